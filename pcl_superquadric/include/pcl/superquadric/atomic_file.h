@@ -1,0 +1,54 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_cloud.h>
+
+#include <functional>
+#include <string>
+
+namespace pcl
+{
+namespace superquadric
+{
+/** \brief Write a file atomically: \a writer writes to a temporary file beside \a path, which is then renamed
+  * over \a path. On any failure the temporary file is removed and \a path is left untouched.
+  * \param[in] path destination
+  * \param[in] writer called with the temporary file name; returns true on success
+  * \param[out] error the reason on failure
+  */
+bool
+writeFileAtomically (const std::string &path, const std::function<bool (const std::string &)> &writer,
+                     std::string &error);
+
+/** \brief True when the two names refer to the same existing file (same device and inode). */
+bool
+isSameFile (const std::string &a, const std::string &b);
+
+/** \brief Save a cloud as a binary PCD file atomically, keeping its sensor origin and orientation. */
+template <typename PointT>
+bool
+savePCDFileAtomic (const std::string &path, const pcl::PointCloud<PointT> &cloud, std::string &error)
+{
+  return writeFileAtomically (
+      path,
+      [&cloud] (const std::string &tmp) { return pcl::io::savePCDFileBinaryCompressed (tmp, cloud) == 0; },
+      error);
+}
+
+/** \brief Save a generic (any fields) cloud as a binary PCD file atomically.
+  * \param[in] path destination
+  * \param[in] cloud the cloud, with all its fields
+  * \param[in] origin sensor origin to store in the header (as returned by pcl::io::loadPCDFile)
+  * \param[in] orientation sensor orientation to store in the header
+  * \param[out] error the reason on failure
+  */
+bool
+savePCDFileAtomic (const std::string &path, const pcl::PCLPointCloud2 &cloud, const Eigen::Vector4f &origin,
+                   const Eigen::Quaternionf &orientation, std::string &error);
+
+} // namespace superquadric
+} // namespace pcl

@@ -1,0 +1,145 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/superquadric/superquadric.h>
+
+#include <Eigen/Core>
+
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace superquadric
+{
+/** \brief The error measure minimised by the fitter. */
+enum class FitCost
+{
+  /** Solina-Bajcsy: G = a1 a2 a3 sum (F^e1 - 1)^2 (Eq. 4 of Krivic & Solina 2004). */
+  SOLINA_BAJCSY,
+  /** Sum of squared radial Euclidean distances |p - c| (1 - F^(-e1/2)): closer to true geometric distance,
+    * less biased under heavy noise and partial views. */
+  RADIAL_DISTANCE
+};
+
+/** \brief Which parameters the fitter may change. */
+enum class FitMode
+{
+  /** All 11 parameters: size, shape and pose. */
+  FULL,
+  /** Translation and rotation only; size and shape stay those of the initial superquadric (the paper's
+    * verification refit, Eq. 4 with Lambda = pose). */
+  POSE_ONLY
+};
+
+/** \brief Options of SuperquadricFitter. Defaults suit clouds of any scale (the fitter normalises internally). */
+struct FitOptions
+{
+  /** Error measure. */
+  FitCost cost {FitCost::SOLINA_BAJCSY};
+  /** Parameters allowed to change. */
+  FitMode mode {FitMode::FULL};
+  /** Lower bound of e1 and e2. */
+  double min_epsilon {0.1};
+  /** Upper bound of e1 and e2. */
+  double max_epsilon {1.9};
+  /** Smallest semi-axis, as a fraction of the cloud's RMS radius about its centroid. */
+  double min_size_fraction {1e-3};
+  /** Largest number of Levenberg-Marquardt iterations of the final refinement. */
+  int max_iterations {100};
+  /** Relative decrease of the cost below which the iteration has converged. */
+  double tolerance {1e-6};
+  /** Try the three principal-axis assignments of the local z axis (ignored with a warm start). */
+  bool restarts {true};
+  /** Outlier-robust mode: expectation-maximisation over a Gaussian-inlier / uniform-outlier mixture of the
+    * radial distances, with annealed inlier scale, alternating with weighted Levenberg-Marquardt. */
+  bool robust {false};
+  /** Robust mode: largest number of expectation-maximisation rounds (it stops when the inlier scale settles). */
+  int robust_rounds {12};
+};
+
+/** \brief Outcome of a fit. */
+struct FitResult
+{
+  /** The fitted superquadric (world coordinates). */
+  Superquadric model;
+  /** Root-mean-square radial Euclidean distance of the (inlier-weighted) points to the fitted surface. */
+  double rms_distance {0.0};
+  /** Final value of the minimised cost (Eq. 4 or the sum of squared radial distances), in the cloud's units. */
+  double cost {0.0};
+  /** Levenberg-Marquardt iterations used, over all restarts and rounds. */
+  int iterations {0};
+  /** True when the final refinement met the tolerance before max_iterations. */
+  bool converged {false};
+  /** False when the input could not be fitted (too few or degenerate points); model is then the input guess. */
+  bool success {false};
+  /** Why the fit failed, when success is false. */
+  std::string message;
+  /** Robust mode: the posterior inlier probability of each point (empty otherwise). */
+  std::vector<double> inlier_probability;
+};
+
+/** \brief Recovers a superquadric from 3-D points with Levenberg-Marquardt and analytic derivatives
+  * (Solina & Bajcsy 1990), with principal-axis restarts, bounds on the exponents, warm start, a pose-only
+  * mode and an outlier-robust mode.
+  *
+  * The fitter is stateless apart from its options: fit() is const and may be called from several threads.
+  */
+class SuperquadricFitter
+{
+public:
+  /** \brief Fitter with default options. */
+  SuperquadricFitter () = default;
+  /** \brief Fitter with the given options. */
+  explicit SuperquadricFitter (const FitOptions &options) : options_ (options) {}
+
+  /** \brief Set the options. */
+  void setOptions (const FitOptions &options) { options_ = options; }
+  /** \brief Get the options. */
+  const FitOptions &getOptions () const { return options_; }
+
+  /** \brief Fit from scratch (initial estimate from centroid and scatter matrix).
+    * \param[in] points 3xN finite points; at least 11 for a full fit
+    */
+  FitResult
+  fit (const Eigen::Matrix3Xd &points) const;
+
+  /** \brief Fit starting from a given superquadric (warm start; no restarts).
+    * \param[in] points 3xN finite points
+    * \param[in] initial the starting superquadric; in POSE_ONLY mode its size and shape are kept
+    */
+  FitResult
+  fit (const Eigen::Matrix3Xd &points, const Superquadric &initial) const;
+
+  /** \brief Initial estimate from centroid and scatter matrix, local z along principal axis \a z_axis
+    * (0 = smallest spread, 2 = largest).
+    */
+  static Superquadric
+  initialEstimate (const Eigen::Matrix3Xd &points, int z_axis);
+
+  /** \brief Minimum number of points for a full fit. */
+  static constexpr int kMinimumPoints = Superquadric::kParameterCount;
+
+private:
+  FitOptions options_;
+};
+
+/** \brief Cost and gradient of a single point, exposed for tests of the analytic derivatives.
+  *
+  * The gradient is with respect to [a1 a2 a3 e1 e2 tx ty tz wx wy wz], where w is a rotation vector applied in
+  * the local frame: R = R0 * exp([w]x), evaluated at w = 0.
+  * \param[in] point world point
+  * \param[in] model the superquadric (R0 is its rotation)
+  * \param[in] cost which residual
+  * \param[out] gradient d residual / d parameters
+  * \return the residual
+  */
+double
+pointResidual (const Eigen::Vector3d &point, const Superquadric &model, FitCost cost,
+               Eigen::Matrix<double, 11, 1> &gradient);
+
+} // namespace superquadric
+} // namespace pcl

@@ -1,0 +1,185 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl/superquadric/pcd_validation.h>
+
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+namespace pcl
+{
+namespace superquadric
+{
+namespace
+{
+std::vector<std::string>
+tokens (const std::string &line)
+{
+  std::istringstream in (line);
+  std::vector<std::string> out;
+  std::string t;
+  while (in >> t)
+    out.push_back (t);
+  return out;
+}
+
+bool
+toUnsigned (const std::string &s, std::uint64_t &value)
+{
+  if (s.empty () || s.size () > 12)
+    return false;
+  value = 0;
+  for (char c : s)
+  {
+    if (c < '0' || c > '9')
+      return false;
+    value = value * 10 + static_cast<std::uint64_t> (c - '0');
+  }
+  return true;
+}
+} // namespace
+
+bool
+validatePCDFile (const std::string &path, std::string &error)
+{
+  std::ifstream in (path, std::ios::binary);
+  if (!in)
+  {
+    error = "cannot open '" + path + "'";
+    return false;
+  }
+  const std::string where = "'" + path + "' is not a valid PCD file: ";
+  std::vector<std::string> fields, sizes, types, counts;
+  std::uint64_t width = 0, height = 1, points = 0;
+  bool have_width = false, have_points = false;
+  std::string data;
+  std::string line;
+  for (int n = 0; n < 200 && std::getline (in, line); ++n)
+  {
+    if (line.size () > 65536)
+      break;
+    if (!line.empty () && line.back () == '\r')
+      line.pop_back ();
+    const std::vector<std::string> t = tokens (line);
+    if (t.empty () || t[0][0] == '#')
+      continue;
+    const std::vector<std::string> rest (t.begin () + 1, t.end ());
+    if (t[0] == "VERSION" || t[0] == "VIEWPOINT")
+      continue;
+    if (t[0] == "FIELDS" || t[0] == "COLUMNS")
+      fields = rest;
+    else if (t[0] == "SIZE")
+      sizes = rest;
+    else if (t[0] == "TYPE")
+      types = rest;
+    else if (t[0] == "COUNT")
+      counts = rest;
+    else if (t[0] == "WIDTH")
+      have_width = rest.size () == 1 && toUnsigned (rest[0], width);
+    else if (t[0] == "HEIGHT")
+    {
+      if (rest.size () != 1 || !toUnsigned (rest[0], height))
+      {
+        error = where + "bad HEIGHT";
+        return false;
+      }
+    }
+    else if (t[0] == "POINTS")
+      have_points = rest.size () == 1 && toUnsigned (rest[0], points);
+    else if (t[0] == "DATA")
+    {
+      data = rest.empty () ? "" : rest[0];
+      break;
+    }
+    else
+    {
+      error = where + "unexpected header line '" + line.substr (0, 40) + "'";
+      return false;
+    }
+  }
+  if (data.empty ())
+  {
+    error = where + "no DATA line in the header";
+    return false;
+  }
+  if (data != "ascii" && data != "binary" && data != "binary_compressed")
+  {
+    error = where + "unknown DATA kind '" + data + "'";
+    return false;
+  }
+  if (fields.empty () || sizes.size () != fields.size () || types.size () != fields.size () ||
+      (!counts.empty () && counts.size () != fields.size ()))
+  {
+    error = where + "FIELDS, SIZE, TYPE and COUNT do not match";
+    return false;
+  }
+  std::uint64_t point_bytes = 0;
+  for (std::size_t i = 0; i < fields.size (); ++i)
+  {
+    std::uint64_t size = 0, count = 1;
+    if (!toUnsigned (sizes[i], size) || (size != 1 && size != 2 && size != 4 && size != 8))
+    {
+      error = where + "bad SIZE of field '" + fields[i] + "'";
+      return false;
+    }
+    if (types[i] != "F" && types[i] != "I" && types[i] != "U")
+    {
+      error = where + "bad TYPE of field '" + fields[i] + "'";
+      return false;
+    }
+    if (!counts.empty () && (!toUnsigned (counts[i], count) || count == 0 || count > 100000))
+    {
+      error = where + "bad COUNT of field '" + fields[i] + "'";
+      return false;
+    }
+    point_bytes += size * count;
+  }
+  if (!have_width)
+  {
+    error = where + "missing or bad WIDTH";
+    return false;
+  }
+  if (!have_points)
+    points = width * height;
+  if (width * height != points)
+  {
+    error = where + "WIDTH x HEIGHT does not match POINTS";
+    return false;
+  }
+  if (data == "ascii")
+    return true;
+  const std::streampos start = in.tellg ();
+  in.seekg (0, std::ios::end);
+  const std::uint64_t available = static_cast<std::uint64_t> (in.tellg () - start);
+  if (data == "binary" && available < points * point_bytes)
+  {
+    error = where + "truncated: the header announces " + std::to_string (points) + " points (" +
+            std::to_string (points * point_bytes) + " bytes) but only " + std::to_string (available) +
+            " bytes follow";
+    return false;
+  }
+  if (data == "binary_compressed" && points > 0 && available < 8)
+  {
+    error = where + "truncated compressed data";
+    return false;
+  }
+  if (data == "binary_compressed" && points > 0)
+  {
+    in.seekg (start);
+    std::uint32_t compressed = 0, uncompressed = 0;
+    in.read (reinterpret_cast<char *> (&compressed), 4);
+    in.read (reinterpret_cast<char *> (&uncompressed), 4);
+    if (!in || compressed + 8ull > available || uncompressed != points * point_bytes)
+    {
+      error = where + "truncated or corrupt compressed data";
+      return false;
+    }
+  }
+  return true;
+}
+
+} // namespace superquadric
+} // namespace pcl

@@ -1,0 +1,631 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/math_utils.h>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+namespace pcl
+{
+namespace superquadric
+{
+namespace
+{
+using Vec11 = Eigen::Matrix<double, 11, 1>;
+using Mat11 = Eigen::Matrix<double, 11, 11>;
+
+constexpr int kPoseFirst = 5; // index of tx in the parameter layout
+constexpr double kNegligibleWeight = 1e-4; // points weighted less are skipped by the least-squares passes
+
+/** Rotation exp([w]x). */
+Eigen::Matrix3d
+expMap (const Eigen::Vector3d &w)
+{
+  const double angle = w.norm ();
+  if (angle < 1e-300)
+    return Eigen::Matrix3d::Identity ();
+  return Eigen::AngleAxisd (angle, w / angle).toRotationMatrix ();
+}
+
+double
+residualAndGradient (const Eigen::Vector3d &point, const Superquadric &model, const Eigen::Vector3d &log_size,
+                     FitCost cost, Vec11 *gradient)
+{
+  const Eigen::Vector3d &a = model.getSize ();
+  const double e1 = model.getEpsilon1 ();
+  const double e2 = model.getEpsilon2 ();
+  const Eigen::Vector3d p = model.toLocal (point);
+
+  // Clamp coordinates away from zero, keeping their sign, so that logs and 1/x stay finite.
+  Eigen::Vector3d pc;
+  for (int k = 0; k < 3; ++k)
+    pc[k] = std::abs (p[k]) < kTinyMagnitude ? (p[k] < 0.0 ? -kTinyMagnitude : kTinyMagnitude) : p[k];
+
+  const double lx = std::log (std::abs (pc.x ())) - log_size[0];
+  const double ly = std::log (std::abs (pc.y ())) - log_size[1];
+  const double lz = std::log (std::abs (pc.z ())) - log_size[2];
+  const double log_a = 2.0 * lx / e2;
+  const double log_b = 2.0 * ly / e2;
+  // log-sum-exp, keeping the softmax weights for the derivatives
+  const double ratio_ab = std::exp (-std::abs (log_a - log_b));
+  const double log_s = std::max (log_a, log_b) + std::log1p (ratio_ab);
+  const double log_t = (e2 / e1) * log_s;
+  const double log_c = 2.0 * lz / e1;
+  const double ratio_tc = std::exp (-std::abs (log_t - log_c));
+  const double log_f = std::max (log_t, log_c) + std::log1p (ratio_tc);
+
+  double residual = 0.0;
+  double d_res_d_logf = 0.0; // d residual / d log F
+  Vec11 direct = Vec11::Zero (); // explicit dependence of the residual, besides through log F
+  Eigen::Vector3d direct_p = Eigen::Vector3d::Zero (); // explicit dependence on the local point
+
+  if (cost == FitCost::SOLINA_BAJCSY)
+  {
+    const double vol = std::sqrt (a.prod ());
+    const double g = std::exp (e1 * log_f); // F^e1
+    residual = vol * (g - 1.0);
+    if (gradient)
+    {
+      d_res_d_logf = vol * g * e1;
+      direct[3] = vol * g * log_f; // d/d e1 of F^e1 at fixed F
+      for (int k = 0; k < 3; ++k)
+        direct[k] = residual / (2.0 * a[k]);
+    }
+  }
+  else
+  {
+    const double r = p.norm ();
+    if (r < kTinyMagnitude)
+    {
+      // At the centre the radial direction is undefined: distance to the nearest surface point along an axis.
+      residual = -a.minCoeff ();
+      if (gradient)
+        gradient->setZero ();
+      return residual;
+    }
+    const double h = std::exp (std::log (r) - 0.5 * e1 * log_f); // r F^(-e1/2)
+    residual = r - h;
+    if (gradient)
+    {
+      d_res_d_logf = 0.5 * e1 * h;
+      direct[3] = 0.5 * h * log_f;
+      // d(r - h)/dp at fixed F: p/r - h p/r^2
+      direct_p = p * ((1.0 - h / r) / r);
+    }
+  }
+  if (!gradient)
+    return residual;
+
+  // Derivatives of log F.
+  const double w_hi_ab = 1.0 / (1.0 + ratio_ab);
+  const double w_a = log_a >= log_b ? w_hi_ab : 1.0 - w_hi_ab;
+  const double w_b = 1.0 - w_a;
+  const double w_hi_tc = 1.0 / (1.0 + ratio_tc);
+  const double w_t = log_t >= log_c ? w_hi_tc : 1.0 - w_hi_tc;
+  const double w_c = 1.0 - w_t;
+  const double k_t = w_t * (e2 / e1); // d log F / d log S
+
+  Vec11 dlogf = Vec11::Zero ();
+  dlogf[0] = k_t * w_a * (-2.0 / (e2 * a[0]));
+  dlogf[1] = k_t * w_b * (-2.0 / (e2 * a[1]));
+  dlogf[2] = w_c * (-2.0 / (e1 * a[2]));
+  // e1: log T = (e2/e1) log S, log C = 2 lz / e1
+  dlogf[3] = w_t * (-(e2 / (e1 * e1)) * log_s) + w_c * (-log_c / e1);
+  // e2: d log S / d e2 = -(w_a log A + w_b log B) / e2 ; d log T / d e2 = (e2/e1) dlogS + log S / e1
+  const double dlogs_de2 = -(w_a * log_a + w_b * log_b) / e2;
+  dlogf[4] = w_t * ((e2 / e1) * dlogs_de2 + log_s / e1);
+
+  Eigen::Vector3d dlogf_dp (k_t * w_a * 2.0 / (e2 * pc.x ()), k_t * w_b * 2.0 / (e2 * pc.y ()),
+                            w_c * 2.0 / (e1 * pc.z ()));
+
+  Vec11 &g = *gradient;
+  g = direct + d_res_d_logf * dlogf;
+  const Eigen::Vector3d g_p = direct_p + d_res_d_logf * dlogf_dp; // d residual / d local point
+  // p = R^T (x - t): d/dt = -R g_p ; rotation R = R0 exp([w]x): dp/dw = [p]x, so d/dw = g_p x p.
+  g.segment<3> (kPoseFirst) = -(model.getRotation () * g_p);
+  g.segment<3> (kPoseFirst + 3) = g_p.cross (p);
+  return residual;
+}
+
+/** Everything the Levenberg-Marquardt loop needs about one parameter set. */
+struct Evaluation
+{
+  double cost {0.0};
+  Mat11 jtj {Mat11::Zero ()};
+  Vec11 jtr {Vec11::Zero ()};
+};
+
+Evaluation
+evaluate (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, const Superquadric &model,
+          FitCost cost, bool with_jacobian)
+{
+  Evaluation ev;
+  Vec11 g;
+  const Eigen::Vector3d log_size = model.getSize ().array ().log ();
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+  {
+    const double w = weights ? (*weights)[i] : 1.0;
+    if (w <= kNegligibleWeight)
+      continue;
+    const double r = residualAndGradient (points.col (i), model, log_size, cost, with_jacobian ? &g : nullptr);
+    ev.cost += w * r * r;
+    if (with_jacobian)
+    {
+      for (int c = 0; c < 11; ++c)
+      {
+        const double wg = w * g[c];
+        for (int row = c; row < 11; ++row)
+          ev.jtj (row, c) += wg * g[row];
+      }
+      ev.jtr += (w * r) * g;
+    }
+  }
+  if (with_jacobian)
+    ev.jtj.triangularView<Eigen::StrictlyUpper> () = ev.jtj.transpose ();
+  return ev;
+}
+
+struct Bounds
+{
+  double min_size;
+  double max_size;
+  double min_epsilon;
+  double max_epsilon;
+};
+
+Superquadric
+applyStep (const Superquadric &model, const Vec11 &step, const Bounds &bounds, bool shape_active)
+{
+  Superquadric next = model;
+  next.setTranslation (model.getTranslation () + step.segment<3> (kPoseFirst));
+  next.setRotation (model.getRotation () * expMap (step.tail<3> ()));
+  if (!shape_active)
+    return next;
+  Eigen::Vector3d size = model.getSize () + step.head<3> ();
+  for (int k = 0; k < 3; ++k)
+    size[k] = std::clamp (size[k], bounds.min_size, bounds.max_size);
+  next.setSize (size);
+  next.setShape (std::clamp (model.getEpsilon1 () + step[3], bounds.min_epsilon, bounds.max_epsilon),
+                 std::clamp (model.getEpsilon2 () + step[4], bounds.min_epsilon, bounds.max_epsilon));
+  return next;
+}
+
+struct LmOutcome
+{
+  Superquadric model;
+  double cost {0.0};
+  int iterations {0};
+  bool converged {false};
+};
+
+LmOutcome
+levenbergMarquardt (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, Superquadric model,
+                    FitCost cost, FitMode mode, const Bounds &bounds, int max_iterations, double tolerance)
+{
+  const int first = mode == FitMode::POSE_ONLY ? kPoseFirst : 0;
+  const int n = Superquadric::kParameterCount - first;
+  LmOutcome out;
+  Evaluation current = evaluate (points, weights, model, cost, true);
+  double lambda = 1e-3;
+  for (int it = 0; it < max_iterations; ++it)
+  {
+    out.iterations = it + 1;
+    const Eigen::MatrixXd jtj = current.jtj.bottomRightCorner (n, n);
+    const Eigen::VectorXd jtr = current.jtr.tail (n);
+    bool accepted = false;
+    for (int attempt = 0; attempt < 12 && !accepted; ++attempt)
+    {
+      Eigen::MatrixXd damped = jtj;
+      for (int k = 0; k < n; ++k)
+        damped (k, k) += lambda * std::max (jtj (k, k), 1e-12);
+      const Eigen::LDLT<Eigen::MatrixXd> solver (damped);
+      Eigen::VectorXd delta = solver.solve (-jtr);
+      if (!delta.allFinite ())
+      {
+        lambda *= 10.0;
+        continue;
+      }
+      Vec11 step = Vec11::Zero ();
+      step.tail (n) = delta;
+      const Superquadric candidate = applyStep (model, step, bounds, first == 0);
+      Evaluation trial = evaluate (points, weights, candidate, cost, true);
+      if (std::isfinite (trial.cost) && trial.cost <= current.cost)
+      {
+        const double decrease = current.cost - trial.cost;
+        model = candidate;
+        current = trial;
+        lambda = std::max (lambda * 0.3, 1e-9);
+        accepted = true;
+        if (decrease <= tolerance * std::max (current.cost, 1e-30))
+        {
+          out.converged = true;
+          out.model = model;
+          out.cost = current.cost;
+          return out;
+        }
+      }
+      else
+        lambda *= 10.0;
+    }
+    if (!accepted)
+    {
+      // No step decreases the cost: a (local) minimum within the numerical precision.
+      out.converged = true;
+      break;
+    }
+  }
+  out.model = model;
+  out.cost = current.cost;
+  return out;
+}
+
+/** Deterministic subsample of at most \a count columns (evenly strided). */
+Eigen::Matrix3Xd
+subsample (const Eigen::Matrix3Xd &points, Eigen::Index count)
+{
+  if (points.cols () <= count)
+    return points;
+  Eigen::Matrix3Xd out (3, count);
+  const double stride = static_cast<double> (points.cols ()) / static_cast<double> (count);
+  for (Eigen::Index i = 0; i < count; ++i)
+    out.col (i) = points.col (static_cast<Eigen::Index> (i * stride));
+  return out;
+}
+
+double
+weightedRmsDistance (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, const Superquadric &model)
+{
+  double sum = 0.0;
+  double wsum = 0.0;
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+  {
+    const double w = weights ? (*weights)[i] : 1.0;
+    const double d = model.radialDistance (points.col (i));
+    sum += w * d * d;
+    wsum += w;
+  }
+  return wsum > 0.0 ? std::sqrt (sum / wsum) : 0.0;
+}
+
+Superquadric
+normalise (const Superquadric &model, const Eigen::Vector3d &centre, double scale)
+{
+  Superquadric out = model;
+  out.setSize (model.getSize () / scale);
+  out.setTranslation ((model.getTranslation () - centre) / scale);
+  return out;
+}
+
+Superquadric
+denormalise (const Superquadric &model, const Eigen::Vector3d &centre, double scale)
+{
+  Superquadric out = model;
+  out.setSize (model.getSize () * scale);
+  out.setTranslation (model.getTranslation () * scale + centre);
+  return out;
+}
+
+/** Initial inlier weights from local density: points on a sampled surface have much closer neighbours than
+  * points scattered through the volume. A point is kept (weight 1) while at least k of its neighbours that are
+  * still kept lie within a radius of a few times the lower quartile of the k-th-neighbour distances; the pruning
+  * is repeated so that sparse clusters of outliers, which keep each other alive at first, fall away too. */
+std::vector<double>
+densityWeights (const Eigen::Matrix3Xd &points)
+{
+  constexpr int k = 6;
+  constexpr double kDensityRadiusFactor = 2.0;
+  constexpr int k_search = 16;
+  constexpr int passes = 4;
+  const Eigen::Index n = points.cols ();
+  std::vector<double> weights (n, 1.0);
+  if (n <= 4 * k_search)
+    return weights;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
+  cloud->resize (n);
+  for (Eigen::Index i = 0; i < n; ++i)
+    (*cloud)[i].getVector3fMap () = points.col (i).cast<float> ();
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setSortedResults (true);
+  tree.setInputCloud (cloud);
+  std::vector<int> neighbours (n * k_search, -1);
+  std::vector<float> sqr_distance (n * k_search, std::numeric_limits<float>::infinity ());
+  std::vector<double> kth (n);
+  pcl::Indices idx (k_search + 1);
+  std::vector<float> sqr (k_search + 1);
+  for (Eigen::Index i = 0; i < n; ++i)
+  {
+    const int found = tree.nearestKSearch ((*cloud)[i], k_search + 1, idx, sqr);
+    int m = 0;
+    for (int j = 0; j < found && m < k_search; ++j)
+      if (idx[j] != static_cast<int> (i))
+      {
+        neighbours[i * k_search + m] = idx[j];
+        sqr_distance[i * k_search + m] = sqr[j];
+        ++m;
+      }
+    kth[i] = std::sqrt (static_cast<double> (sqr_distance[i * k_search + k - 1]));
+  }
+  std::vector<double> sorted = kth;
+  std::nth_element (sorted.begin (), sorted.begin () + n / 4, sorted.end ());
+  const float sqr_radius = static_cast<float> (std::pow (kDensityRadiusFactor * sorted[n / 4], 2));
+  for (int pass = 0; pass < passes; ++pass)
+  {
+    std::vector<double> next (n, 0.0);
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      if (weights[i] <= 0.0)
+        continue;
+      int close = 0;
+      for (int j = 0; j < k_search; ++j)
+      {
+        const int q = neighbours[i * k_search + j];
+        if (q >= 0 && sqr_distance[i * k_search + j] <= sqr_radius && weights[q] > 0.0)
+          ++close;
+      }
+      next[i] = close >= k ? 1.0 : 0.0;
+    }
+    weights.swap (next);
+  }
+  return weights;
+}
+
+/** Columns whose weight is positive. */
+Eigen::Matrix3Xd
+selectWeighted (const Eigen::Matrix3Xd &points, const std::vector<double> &weights)
+{
+  Eigen::Index count = 0;
+  for (double w : weights)
+    count += w > 0.0;
+  Eigen::Matrix3Xd out (3, count);
+  for (Eigen::Index i = 0, j = 0; i < points.cols (); ++i)
+    if (weights[i] > 0.0)
+      out.col (j++) = points.col (i);
+  return out;
+}
+
+/** Outcome of the robust expectation-maximisation. */
+struct EmOutcome
+{
+  LmOutcome lm;
+  std::vector<double> weights;
+  double log_likelihood {-std::numeric_limits<double>::infinity ()};
+};
+
+/** Expectation-maximisation over a mixture of the radial distances: inliers ~ N(0, sigma^2), outliers uniform
+  * over the cloud's extent. Alternates posterior inlier weights with weighted Levenberg-Marquardt. */
+EmOutcome
+robustRefine (const Eigen::Matrix3Xd &points, std::vector<double> weights, const Superquadric &initial,
+              FitCost cost, FitMode mode, const Bounds &bounds, int rounds, int lm_iterations, double tolerance)
+{
+  EmOutcome out;
+  out.lm = levenbergMarquardt (points, &weights, initial, cost, mode, bounds, 3 * lm_iterations, tolerance);
+  // The inlier scale never grows: from the density-filtered start, the mixture may only sharpen. (Letting it
+  // grow lets a superquadric bloated by outliers "explain" everything as noise.)
+  double sigma_cap = std::numeric_limits<double>::infinity ();
+  int iterations = out.lm.iterations;
+  const Eigen::Vector3d extent = points.rowwise ().maxCoeff () - points.rowwise ().minCoeff ();
+  const double outlier_density = 1.0 / std::max (extent.norm (), 1e-9);
+  const Eigen::Index n = points.cols ();
+  std::vector<double> distance (n);
+  double inlier_ratio = 0.5;
+  double previous_sigma = 0.0;
+  for (int round = 0; round < rounds; ++round)
+  {
+    double num = 0.0, den = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      distance[i] = out.lm.model.radialDistance (points.col (i));
+      num += weights[i] * distance[i] * distance[i];
+      den += weights[i];
+    }
+    const double sigma = std::min (sigma_cap, std::max (std::sqrt (num / std::max (den, 1e-12)), 1e-6));
+    sigma_cap = sigma;
+    double wsum = 0.0;
+    double log_likelihood = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      const double z = distance[i] / sigma;
+      const double inlier = inlier_ratio * std::exp (-0.5 * z * z) / (sigma * std::sqrt (2.0 * M_PI));
+      const double outlier = (1.0 - inlier_ratio) * outlier_density;
+      weights[i] = inlier / (inlier + outlier);
+      wsum += weights[i];
+      log_likelihood += std::log (inlier + outlier);
+    }
+    out.log_likelihood = log_likelihood;
+    inlier_ratio = std::clamp (wsum / n, 0.05, 0.99);
+    out.lm = levenbergMarquardt (points, &weights, out.lm.model, cost, mode, bounds, lm_iterations, tolerance);
+    iterations += out.lm.iterations;
+    if (std::abs (sigma - previous_sigma) <= 1e-3 * sigma)
+      break;
+    previous_sigma = sigma;
+  }
+  out.lm.iterations = iterations;
+  out.weights = std::move (weights);
+  return out;
+}
+
+} // namespace
+
+double
+pointResidual (const Eigen::Vector3d &point, const Superquadric &model, FitCost cost, Vec11 &gradient)
+{
+  return residualAndGradient (point, model, model.getSize ().array ().log (), cost, &gradient);
+}
+
+Superquadric
+SuperquadricFitter::initialEstimate (const Eigen::Matrix3Xd &points, int z_axis)
+{
+  const Eigen::Vector3d centroid = points.rowwise ().mean ();
+  const Eigen::Matrix3Xd centred = points.colwise () - centroid;
+  const Eigen::Matrix3d scatter = centred * centred.transpose () / std::max<double> (1.0, points.cols ());
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (scatter);
+  Eigen::Matrix3d axes = eig.eigenvectors (); // columns sorted by increasing eigenvalue
+  // Local z along the chosen principal axis; x, y along the other two, right-handed.
+  const int zi = std::clamp (z_axis, 0, 2);
+  const int xi = (zi + 1) % 3;
+  const int yi = (zi + 2) % 3;
+  Eigen::Matrix3d rotation;
+  rotation.col (0) = axes.col (xi);
+  rotation.col (1) = axes.col (yi);
+  rotation.col (2) = rotation.col (0).cross (rotation.col (1));
+  // Half extents and mid-range along the axes.
+  const Eigen::Matrix3Xd local = rotation.transpose () * centred;
+  const Eigen::Vector3d lo = local.rowwise ().minCoeff ();
+  const Eigen::Vector3d hi = local.rowwise ().maxCoeff ();
+  Eigen::Vector3d size = 0.5 * (hi - lo);
+  const double floor = std::max (1e-12, 1e-3 * size.maxCoeff ());
+  size = size.cwiseMax (floor);
+  const Eigen::Vector3d centre = centroid + rotation * (0.5 * (hi + lo));
+  return Superquadric (size, 1.0, 1.0, centre, rotation);
+}
+
+/** Empty when the points can support a solid; otherwise why not. */
+static std::string
+degeneracy (const Eigen::Matrix3Xd &points, int minimum)
+{
+  if (points.cols () < minimum)
+    return "need at least " + std::to_string (minimum) + " points, got " + std::to_string (points.cols ());
+  if (!points.allFinite ())
+    return "the points contain NaN or Inf";
+  const Eigen::Vector3d centre = points.rowwise ().mean ();
+  const Eigen::Matrix3Xd centred = points.colwise () - centre;
+  const Eigen::Vector3d ev =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> (centred * centred.transpose () / points.cols ()).eigenvalues ();
+  if (!(ev[2] > 0.0))
+    return "all points coincide";
+  const double rel = 1e-10; // relative to the largest spread; far below any sensor noise
+  if (ev[1] <= rel * ev[2])
+    return "the points are collinear";
+  if (ev[0] <= rel * ev[2])
+    return "the points are coplanar";
+  return {};
+}
+
+FitResult
+SuperquadricFitter::fit (const Eigen::Matrix3Xd &points) const
+{
+  FitResult result;
+  result.message = degeneracy (points, kMinimumPoints);
+  if (!result.message.empty ())
+    return result;
+  const Eigen::Vector3d centre = points.rowwise ().mean ();
+  const double scale = std::sqrt ((points.colwise () - centre).squaredNorm () / points.cols ());
+  const Eigen::Matrix3Xd normalised = (points.colwise () - centre) / scale;
+  const Bounds bounds {options_.min_size_fraction, 1e3, options_.min_epsilon, options_.max_epsilon};
+
+  // Restarts: each principal-axis assignment of the local z axis, a few iterations on a subsample (of the
+  // density-filtered points in robust mode).
+  Eigen::Matrix3Xd support = normalised;
+  if (options_.robust)
+  {
+    support = selectWeighted (normalised, densityWeights (normalised));
+    if (support.cols () < kMinimumPoints)
+      support = normalised;
+  }
+  const Eigen::Matrix3Xd coarse = subsample (support, 256);
+  Superquadric best = initialEstimate (support, 2);
+  if (options_.restarts)
+  {
+    double best_score = std::numeric_limits<double>::infinity ();
+    for (int axis = 0; axis < 3; ++axis)
+    {
+      double score = 0.0;
+      Superquadric candidate;
+      if (options_.robust)
+      {
+        // Robust restarts are scored by the mixture likelihood: a superquadric bloated by outliers explains
+        // the surface points badly and scores low.
+        const EmOutcome em = robustRefine (coarse, std::vector<double> (coarse.cols (), 1.0),
+                                           initialEstimate (support, axis), options_.cost, FitMode::FULL, bounds,
+                                           4, 5, options_.tolerance);
+        result.iterations += em.lm.iterations;
+        candidate = em.lm.model;
+        score = -em.log_likelihood;
+      }
+      else
+      {
+        const LmOutcome trial = levenbergMarquardt (coarse, nullptr, initialEstimate (support, axis),
+                                                    options_.cost, FitMode::FULL, bounds, 15, options_.tolerance);
+        result.iterations += trial.iterations;
+        candidate = trial.model;
+        // Compare restarts by geometric distance: the Solina-Bajcsy cost favours small superquadrics.
+        score = weightedRmsDistance (coarse, nullptr, trial.model);
+      }
+      if (score < best_score)
+      {
+        best_score = score;
+        best = candidate;
+      }
+    }
+  }
+  FitResult out = fit (points, denormalise (best, centre, scale));
+  out.iterations += result.iterations;
+  return out;
+}
+
+FitResult
+SuperquadricFitter::fit (const Eigen::Matrix3Xd &points, const Superquadric &initial) const
+{
+  FitResult result;
+  result.model = initial;
+  const int needed = options_.mode == FitMode::POSE_ONLY ? 6 : kMinimumPoints;
+  result.message = degeneracy (points, needed);
+  if (result.message.empty () && !initial.isValid ())
+    result.message = "the initial superquadric is invalid";
+  if (!result.message.empty ())
+    return result;
+  const Eigen::Vector3d centre = points.rowwise ().mean ();
+  double scale = std::sqrt ((points.colwise () - centre).squaredNorm () / points.cols ());
+  if (!(scale > 0.0) || !std::isfinite (scale))
+    return result;
+  if (options_.mode == FitMode::POSE_ONLY)
+    scale = std::max (scale, initial.getSize ().maxCoeff ()); // keep the fixed size well conditioned
+  const Eigen::Matrix3Xd normalised = (points.colwise () - centre) / scale;
+  const Bounds fit_bounds {options_.min_size_fraction, 1e3, options_.min_epsilon, options_.max_epsilon};
+
+  Superquadric model = normalise (initial, centre, scale);
+  if (options_.mode == FitMode::FULL)
+  {
+    model.setShape (std::clamp (model.getEpsilon1 (), options_.min_epsilon, options_.max_epsilon),
+                    std::clamp (model.getEpsilon2 (), options_.min_epsilon, options_.max_epsilon));
+    model.setSize (model.getSize ().cwiseMax (options_.min_size_fraction));
+  }
+
+  LmOutcome lm;
+  std::vector<double> weights;
+  if (options_.robust)
+  {
+    EmOutcome em = robustRefine (normalised, densityWeights (normalised), model, options_.cost, options_.mode,
+                                 fit_bounds, options_.robust_rounds, 5, options_.tolerance);
+    lm = em.lm;
+    weights = std::move (em.weights);
+    result.inlier_probability = weights;
+  }
+  else
+    lm = levenbergMarquardt (normalised, nullptr, model, options_.cost, options_.mode, fit_bounds,
+                             options_.max_iterations, options_.tolerance);
+  result.iterations = lm.iterations;
+
+  result.model = denormalise (lm.model, centre, scale);
+  result.converged = lm.converged;
+  result.success = result.model.isValid ();
+  const double unit = options_.cost == FitCost::SOLINA_BAJCSY ? scale * scale * scale : scale * scale;
+  result.cost = lm.cost * unit;
+  result.rms_distance = weightedRmsDistance (normalised, options_.robust ? &weights : nullptr, lm.model) * scale;
+  return result;
+}
+
+} // namespace superquadric
+} // namespace pcl

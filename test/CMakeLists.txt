@@ -1,0 +1,50 @@
+# Unit tests (GoogleTest) and tool tests; run with ctest.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+foreach(name test_superquadric test_fitting test_sac_model test_io)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# Tool tests: bad input gets a clear message and exit status 1, never a crash; outputs never clobbered.
+add_test(NAME tools_bad_input
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_bad_input.sh $<TARGET_FILE_DIR:pcl_sq_fit>)
+add_test(NAME tools_fit_sample_roundtrip
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_roundtrip.sh $<TARGET_FILE_DIR:pcl_sq_fit>)
+# --- render tests (visualization) ---
+# Rendering needs an X display with GLX: run under xvfb-run when it is installed (the tests skip themselves
+# when there is no display), and check that pcl_sq_render fails cleanly, never crashes, without one.
+if(TARGET pcl_superquadric_visualization)
+  find_package(GTest REQUIRED)
+  find_package(VTK REQUIRED COMPONENTS CommonCore CommonDataModel IOImage)
+  find_program(PCL_SQ_XVFB_RUN xvfb-run)
+
+  add_executable(test_render ${CMAKE_CURRENT_SOURCE_DIR}/test_render.cpp)
+  target_link_libraries(test_render PRIVATE pcl_superquadric_visualization GTest::gtest_main
+                        VTK::CommonCore VTK::CommonDataModel VTK::IOImage)
+  vtk_module_autoinit(TARGETS test_render MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOImage)
+  if(PCL_SQ_XVFB_RUN)
+    add_test(NAME test_render COMMAND ${PCL_SQ_XVFB_RUN} -a $<TARGET_FILE:test_render>)
+  else()
+    add_test(NAME test_render COMMAND test_render)
+  endif()
+  set_tests_properties(test_render PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
+
+  if(TARGET pcl_sq_render)
+    set(_pcl_sq_render_check ${CMAKE_CURRENT_SOURCE_DIR}/render_tool_check.cmake)
+    set(_pcl_sq_render_modes no_display no_xvfb bad_input)
+    if(PCL_SQ_XVFB_RUN)
+      list(APPEND _pcl_sq_render_modes xvfb_fallback)
+    endif()
+    foreach(_mode IN LISTS _pcl_sq_render_modes)
+      add_test(NAME tool_render_${_mode}
+               COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:pcl_sq_render>
+                       -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tool_render_${_mode} -DMODE=${_mode}
+                       -P ${_pcl_sq_render_check})
+      set_tests_properties(tool_render_${_mode} PROPERTIES TIMEOUT 300)
+    endforeach()
+  endif()
+endif()

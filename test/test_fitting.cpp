@@ -1,0 +1,263 @@
+/*
+ * Superquadric recovery: analytic derivatives, accuracy on synthetic clouds (noise, outliers, one-sided views),
+ * warm start, pose-only refit, and degenerate input.
+ */
+#include <pcl/superquadric/superquadric_fitting.h>
+
+#include "synthetic_clouds.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace pcl::superquadric;
+using namespace pcl::superquadric::test;
+
+namespace
+{
+const Eigen::Vector3d kSize (1.0, 0.6, 1.5);
+constexpr double kE1 = 0.5;
+constexpr double kE2 = 1.2;
+constexpr int kPoses = 20;
+
+Superquadric
+truthForPose (int k, std::mt19937 &rng)
+{
+  return Superquadric (kSize, kE1, kE2, Eigen::Vector3d (0.3 * k, -1.0, 2.0), randomRotation (rng));
+}
+
+enum class Scenario
+{
+  NOISE,
+  ONE_SIDED
+};
+
+/** Number of poses (of 20) whose fitted surface is within factor x the Chamfer floor. */
+int
+posesWithin (double sigma, double outliers, Scenario scenario, bool robust, double factor)
+{
+  std::mt19937 rng (42);
+  int good = 0;
+  for (int k = 0; k < kPoses; ++k)
+  {
+    const Superquadric truth = truthForPose (k, rng);
+    Eigen::Matrix3Xd points = scenario == Scenario::ONE_SIDED
+                                  ? oneSidedSurface (truth, 2000, sigma, randomRotation (rng).col (0), 100 + k)
+                                  : noisySurface (truth, 2000, sigma, 100 + k);
+    if (outliers > 0.0)
+      points = withOutliers (points, outliers, 1.5, 7 + k);
+    FitOptions options;
+    options.robust = robust;
+    const FitResult fit = SuperquadricFitter (options).fit (points);
+    EXPECT_TRUE (fit.success);
+    const double floor = surfaceChamfer (truth, truth, 2000, 555 + k);
+    const double error = surfaceChamfer (fit.model, truth, 2000, 555 + k);
+    if (error <= factor * floor)
+      ++good;
+    else
+      std::cout << "  pose " << k << ": chamfer " << error << " = " << error / floor << " x floor\n";
+  }
+  return good;
+}
+} // namespace
+
+class DerivativeTest : public ::testing::TestWithParam<FitCost>
+{};
+
+TEST_P (DerivativeTest, AnalyticMatchesFiniteDifferences)
+{
+  std::mt19937 rng (3);
+  std::uniform_real_distribution<double> u (-2.0, 2.0);
+  for (double e1 : {0.3, 1.0, 1.6})
+    for (double e2 : {0.4, 1.0, 1.7})
+    {
+      const Superquadric sq (Eigen::Vector3d (1.0, 0.7, 1.3), e1, e2, Eigen::Vector3d (0.1, 0.2, -0.3),
+                             randomRotation (rng));
+      for (int k = 0; k < 20; ++k)
+      {
+        const Eigen::Vector3d p (u (rng), u (rng), u (rng));
+        Eigen::Matrix<double, 11, 1> g, unused;
+        pointResidual (p, sq, GetParam (), g);
+        for (int j = 0; j < 11; ++j)
+        {
+          const double h = 1e-6;
+          auto shifted = [&] (double delta) {
+            Superquadric s = sq;
+            if (j < 3)
+            {
+              Eigen::Vector3d a = s.getSize ();
+              a[j] += delta;
+              s.setSize (a);
+            }
+            else if (j == 3)
+              s.setShape (s.getEpsilon1 () + delta, s.getEpsilon2 ());
+            else if (j == 4)
+              s.setShape (s.getEpsilon1 (), s.getEpsilon2 () + delta);
+            else if (j < 8)
+            {
+              Eigen::Vector3d t = s.getTranslation ();
+              t[j - 5] += delta;
+              s.setTranslation (t);
+            }
+            else
+              s.setRotation (s.getRotation () *
+                             Eigen::AngleAxisd (delta, Eigen::Vector3d::Unit (j - 8)).toRotationMatrix ());
+            return pointResidual (p, s, GetParam (), unused);
+          };
+          const double numeric = (shifted (h) - shifted (-h)) / (2.0 * h);
+          EXPECT_NEAR (g[j], numeric, 1e-4 * std::max (1.0, std::abs (numeric)))
+              << "parameter " << j << " e=" << e1 << "," << e2 << " p=" << p.transpose ();
+        }
+      }
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P (BothCosts, DerivativeTest,
+                          ::testing::Values (FitCost::SOLINA_BAJCSY, FitCost::RADIAL_DISTANCE));
+
+TEST (FittingAccuracy, GaussianNoise001)
+{
+  EXPECT_GE (posesWithin (0.01, 0.0, Scenario::NOISE, false, 1.5), 19);
+}
+
+TEST (FittingAccuracy, GaussianNoise005)
+{
+  EXPECT_GE (posesWithin (0.05, 0.0, Scenario::NOISE, false, 1.5), 19);
+}
+
+TEST (FittingAccuracy, RobustWith20PercentOutliers)
+{
+  EXPECT_GE (posesWithin (0.01, 0.2, Scenario::NOISE, true, 1.5), 19);
+}
+
+TEST (FittingAccuracy, RobustWith50PercentOutliers)
+{
+  EXPECT_GE (posesWithin (0.01, 0.5, Scenario::NOISE, true, 1.5), 19);
+}
+
+TEST (FittingAccuracy, RobustModeOnCleanDataLosesNothing)
+{
+  EXPECT_GE (posesWithin (0.01, 0.0, Scenario::NOISE, true, 1.5), 19);
+}
+
+TEST (FittingAccuracy, OneSidedViews)
+{
+  EXPECT_GE (posesWithin (0.01, 0.0, Scenario::ONE_SIDED, false, 3.0), 16);
+}
+
+TEST (FittingAccuracy, PlainFitIsNotRobust)
+{
+  // The reason the robust mode exists: plain least squares is ruined by 50% outliers.
+  EXPECT_LE (posesWithin (0.01, 0.5, Scenario::NOISE, false, 1.5), 2);
+}
+
+TEST (Fitting, WarmStartConvergesFromNearbyGuess)
+{
+  std::mt19937 rng (5);
+  const Superquadric truth = truthForPose (0, rng);
+  const Eigen::Matrix3Xd points = noisySurface (truth, 1000, 0.005, 1);
+  Superquadric guess = truth;
+  guess.setSize (truth.getSize () * 1.2);
+  guess.setTranslation (truth.getTranslation () + Eigen::Vector3d (0.1, -0.1, 0.05));
+  const FitResult fit = SuperquadricFitter ().fit (points, guess);
+  ASSERT_TRUE (fit.success);
+  EXPECT_LT (surfaceChamfer (fit.model, truth, 1500, 3), 1.5 * surfaceChamfer (truth, truth, 1500, 3));
+}
+
+TEST (Fitting, PoseOnlyKeepsSizeAndShapeAndRecoversPose)
+{
+  std::mt19937 rng (6);
+  const Superquadric truth = truthForPose (1, rng);
+  const Eigen::Matrix3Xd points = noisySurface (truth, 1000, 0.005, 2);
+  Superquadric guess = truth;
+  guess.setTranslation (truth.getTranslation () + Eigen::Vector3d (0.15, 0.1, -0.1));
+  guess.setRotation (truth.getRotation () * Eigen::AngleAxisd (0.2, Eigen::Vector3d (1, 1, 0).normalized ()));
+  FitOptions options;
+  options.mode = FitMode::POSE_ONLY;
+  const FitResult fit = SuperquadricFitter (options).fit (points, guess);
+  ASSERT_TRUE (fit.success);
+  EXPECT_TRUE (fit.model.getSize ().isApprox (truth.getSize (), 1e-12));
+  EXPECT_DOUBLE_EQ (fit.model.getEpsilon1 (), kE1);
+  EXPECT_DOUBLE_EQ (fit.model.getEpsilon2 (), kE2);
+  EXPECT_LT ((fit.model.getTranslation () - truth.getTranslation ()).norm (), 0.01);
+  EXPECT_LT (surfaceChamfer (fit.model, truth, 1500, 3), 1.2 * surfaceChamfer (truth, truth, 1500, 3));
+}
+
+TEST (Fitting, ExponentBoundsAreRespected)
+{
+  std::mt19937 rng (7);
+  const Superquadric box (Eigen::Vector3d (1.0, 0.8, 0.6), 0.1, 0.1, Eigen::Vector3d::Zero (), randomRotation (rng));
+  FitOptions options;
+  options.min_epsilon = 0.3;
+  options.max_epsilon = 1.0;
+  const FitResult fit = SuperquadricFitter (options).fit (noisySurface (box, 1000, 0.0, 3));
+  ASSERT_TRUE (fit.success);
+  EXPECT_GE (fit.model.getEpsilon1 (), 0.3 - 1e-12);
+  EXPECT_GE (fit.model.getEpsilon2 (), 0.3 - 1e-12);
+  EXPECT_LE (fit.model.getEpsilon1 (), 1.0 + 1e-12);
+}
+
+TEST (Fitting, ReportsResidualAndIterations)
+{
+  std::mt19937 rng (8);
+  const Superquadric truth = truthForPose (2, rng);
+  const FitResult fit = SuperquadricFitter ().fit (noisySurface (truth, 1000, 0.01, 4));
+  ASSERT_TRUE (fit.success);
+  EXPECT_GT (fit.iterations, 0);
+  EXPECT_TRUE (fit.converged);
+  EXPECT_NEAR (fit.rms_distance, 0.01 * std::sqrt (3.0), 0.01); // ~ the noise (3-D Gaussian, radial component)
+}
+
+TEST (FittingBadInput, EmptyAndTooFewPoints)
+{
+  const SuperquadricFitter fitter;
+  EXPECT_FALSE (fitter.fit (Eigen::Matrix3Xd (3, 0)).success);
+  EXPECT_FALSE (fitter.fit (Eigen::Matrix3Xd::Random (3, 10)).success);
+}
+
+TEST (FittingBadInput, NonFinitePoints)
+{
+  Eigen::Matrix3Xd points = Eigen::Matrix3Xd::Random (3, 100);
+  points (1, 50) = std::numeric_limits<double>::quiet_NaN ();
+  EXPECT_FALSE (SuperquadricFitter ().fit (points).success);
+}
+
+TEST (FittingBadInput, DuplicatedPointsGiveNoFitAndNoNaN)
+{
+  Eigen::Matrix3Xd points (3, 200);
+  points.colwise () = Eigen::Vector3d (1.0, 2.0, 3.0);
+  const FitResult fit = SuperquadricFitter ().fit (points);
+  EXPECT_FALSE (fit.success);
+  EXPECT_TRUE (fit.model.toParameters ().allFinite ());
+}
+
+TEST (FittingBadInput, CollinearAndCoplanarPointsStayFinite)
+{
+  Eigen::Matrix3Xd line (3, 200), plane (3, 400);
+  for (int i = 0; i < 200; ++i)
+    line.col (i) = Eigen::Vector3d (1.0, 2.0, 3.0) * (i / 200.0);
+  std::mt19937 rng (1);
+  std::uniform_real_distribution<double> u (-1.0, 1.0);
+  for (int i = 0; i < 400; ++i)
+    plane.col (i) = Eigen::Vector3d (u (rng), u (rng), 0.0);
+  for (const Eigen::Matrix3Xd *pts : {&line, &plane})
+  {
+    const FitResult fit = SuperquadricFitter ().fit (*pts);
+    EXPECT_TRUE (fit.model.toParameters ().allFinite ());
+    if (fit.success)
+    {
+      EXPECT_TRUE (fit.model.isValid ());
+      EXPECT_TRUE (std::isfinite (fit.rms_distance));
+    }
+  }
+}
+
+TEST (FittingBadInput, CoordinatesAroundOneMillion)
+{
+  std::mt19937 rng (9);
+  Superquadric truth = truthForPose (3, rng);
+  truth.setTranslation (Eigen::Vector3d (1e6, -1e6, 2e6));
+  const FitResult fit = SuperquadricFitter ().fit (noisySurface (truth, 2000, 0.01, 5));
+  ASSERT_TRUE (fit.success);
+  EXPECT_LT (surfaceChamfer (fit.model, truth, 1000, 2), 1.5 * surfaceChamfer (truth, truth, 1000, 2));
+}

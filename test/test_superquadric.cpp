@@ -1,0 +1,196 @@
+/*
+ * Geometry of the superquadric value type: inside-outside function, distances, parametric surface, volume,
+ * inertia, poles and the ZYZ convention.
+ */
+#include <pcl/superquadric/superquadric.h>
+#include <pcl/superquadric/surface_sampling.h>
+
+#include "synthetic_clouds.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+using namespace pcl::superquadric;
+
+namespace
+{
+struct PaperPart
+{
+  const char *name;
+  double a1, a2, a3, e1, e2, volume;
+};
+
+// Table 2 of Krivic & Solina (2004): sizes, shapes and the printed volumes of the figurine's parts.
+const PaperPart kTable2[] = {{"head", 8, 8, 10, 0.7, 1.0, 3185},   {"torso", 14, 10, 15, 0.3, 0.9, 13077},
+                             {"upper arm", 5, 5, 13, 0.1, 1.0, 2027}, {"thigh", 7, 7, 17, 0.3, 1.0, 4995},
+                             {"forearm", 5, 5, 10, 0.1, 1.0, 1559},   {"shank", 6, 6, 17, 0.3, 1.0, 3670}};
+
+Superquadric
+posed (const Eigen::Vector3d &a, double e1, double e2, std::uint32_t seed)
+{
+  std::mt19937 rng (seed);
+  return Superquadric (a, e1, e2, Eigen::Vector3d (0.3, -2.0, 5.0), test::randomRotation (rng));
+}
+} // namespace
+
+TEST (Superquadric, Table2VolumesWithinOnePercent)
+{
+  for (const PaperPart &p : kTable2)
+  {
+    const Superquadric sq (Eigen::Vector3d (p.a1, p.a2, p.a3), p.e1, p.e2);
+    EXPECT_NEAR (sq.volume (), p.volume, 0.01 * p.volume) << p.name;
+  }
+}
+
+TEST (Superquadric, InsideOutsideIsOneOnTheParametricSurface)
+{
+  for (double e1 : {0.1, 0.3, 0.7, 1.0, 1.5, 1.9})
+    for (double e2 : {0.1, 0.5, 1.0, 1.9})
+    {
+      const Superquadric sq = posed (Eigen::Vector3d (1.0, 0.6, 1.5), e1, e2, 7);
+      for (const SurfaceSample &s : sampleSurfaceUniform (sq, 300, 11))
+      {
+        EXPECT_NEAR (sq.insideOutside (s.point), 1.0, 1e-6) << "e=" << e1 << "," << e2;
+        EXPECT_NEAR (sq.radialDistance (s.point), 0.0, 1e-6);
+      }
+    }
+}
+
+TEST (Superquadric, InsideOutsideOrdersInsideAndOutside)
+{
+  const Superquadric sq = posed (Eigen::Vector3d (1.0, 0.6, 1.5), 0.5, 1.2, 3);
+  for (const SurfaceSample &s : sampleSurfaceUniform (sq, 200, 5))
+  {
+    const Eigen::Vector3d c = sq.getTranslation ();
+    EXPECT_LT (sq.insideOutside (c + 0.9 * (s.point - c)), 1.0);
+    EXPECT_GT (sq.insideOutside (c + 1.1 * (s.point - c)), 1.0);
+    EXPECT_LT (sq.signedRadialDistance (c + 0.9 * (s.point - c)), 0.0);
+    EXPECT_NEAR (sq.signedRadialDistance (c + 1.5 * (s.point - c)), 0.5 * (s.point - c).norm (), 1e-9);
+  }
+}
+
+TEST (Superquadric, StableAtCentreAxesAndFarAway)
+{
+  for (double e1 : {0.1, 1.0, 1.9})
+    for (double e2 : {0.1, 1.0, 1.9})
+    {
+      const Superquadric sq (Eigen::Vector3d (1.0, 2.0, 3.0), e1, e2);
+      const Eigen::Vector3d probes[] = {{0, 0, 0},       {1e-300, 0, 0}, {0.5, 0, 0},  {0, 0, 7},
+                                        {0, -1e-12, 0},  {1e6, 1e6, 1e6}, {1e12, 0, 1}, {-1e15, 3, -1e15}};
+      for (const Eigen::Vector3d &p : probes)
+      {
+        EXPECT_TRUE (std::isfinite (sq.logInsideOutside (p))) << p.transpose ();
+        EXPECT_TRUE (std::isfinite (sq.insideOutsidePowE1 (p))) << p.transpose ();
+        EXPECT_TRUE (std::isfinite (sq.radialDistance (p))) << p.transpose ();
+      }
+      EXPECT_LT (sq.insideOutside (Eigen::Vector3d::Zero ()), 1e-6);
+      EXPECT_NEAR (sq.radialDistance (Eigen::Vector3d (0, 0, 7)), 4.0, 1e-9);
+      EXPECT_NEAR (sq.radialDistance (Eigen::Vector3d (1e6, 0, 0)), 1e6 - 1.0, 1e-3);
+    }
+}
+
+TEST (Superquadric, EulerZYZRoundTrip)
+{
+  std::mt19937 rng (1);
+  std::uniform_real_distribution<double> angle (-M_PI, M_PI);
+  std::uniform_real_distribution<double> tilt (0.0, M_PI);
+  for (int k = 0; k < 500; ++k)
+  {
+    const Eigen::Vector3d a (angle (rng), tilt (rng), angle (rng));
+    const Eigen::Matrix3d r = rotationFromEulerZYZ (a);
+    const Eigen::Vector3d back = eulerZYZFromRotation (r);
+    EXPECT_TRUE (rotationFromEulerZYZ (back).isApprox (r, 1e-9));
+    if (a[1] > 1e-3 && a[1] < M_PI - 1e-3)
+      EXPECT_TRUE (back.isApprox (a, 1e-9)) << a.transpose () << " vs " << back.transpose ();
+  }
+  // Singular cases: theta = 0 and theta = pi keep the rotation.
+  for (double theta : {0.0, M_PI})
+  {
+    const Eigen::Matrix3d r = rotationFromEulerZYZ (0.7, theta, -0.2);
+    EXPECT_TRUE (rotationFromEulerZYZ (eulerZYZFromRotation (r)).isApprox (r, 1e-9));
+  }
+  // The convention itself: R = Rz(phi) Ry(theta) Rz(psi) maps local z to (cos phi sin theta, sin phi sin theta, cos theta).
+  const Eigen::Vector3d z = rotationFromEulerZYZ (0.4, 0.9, 1.3) * Eigen::Vector3d::UnitZ ();
+  EXPECT_TRUE (z.isApprox (Eigen::Vector3d (std::cos (0.4) * std::sin (0.9), std::sin (0.4) * std::sin (0.9), std::cos (0.9)), 1e-12));
+}
+
+TEST (Superquadric, ParametersRoundTrip)
+{
+  const Superquadric sq = posed (Eigen::Vector3d (1.0, 0.6, 1.5), 0.5, 1.2, 9);
+  const Superquadric back = Superquadric::fromParameters (sq.toParameters ());
+  EXPECT_TRUE (back.getRotation ().isApprox (sq.getRotation (), 1e-12));
+  EXPECT_TRUE (back.getTranslation ().isApprox (sq.getTranslation ()));
+  EXPECT_TRUE (back.getSize ().isApprox (sq.getSize ()));
+}
+
+TEST (Superquadric, VolumeAndInertiaMatchMonteCarlo)
+{
+  std::mt19937 rng (17);
+  for (const auto &shape : {std::make_pair (0.3, 0.9), std::make_pair (1.0, 1.0), std::make_pair (0.1, 1.0),
+                            std::make_pair (1.6, 0.4)})
+  {
+    const Superquadric sq (Eigen::Vector3d (1.0, 0.6, 1.5), shape.first, shape.second);
+    std::uniform_real_distribution<double> ux (-1.0, 1.0), uy (-0.6, 0.6), uz (-1.5, 1.5);
+    const int n = 400000;
+    int inside = 0;
+    Eigen::Vector3d second = Eigen::Vector3d::Zero ();
+    for (int i = 0; i < n; ++i)
+    {
+      const Eigen::Vector3d p (ux (rng), uy (rng), uz (rng));
+      if (sq.insideOutside (p) <= 1.0)
+      {
+        ++inside;
+        second += p.cwiseProduct (p);
+      }
+    }
+    const double box = 2.0 * 1.2 * 3.0;
+    const double volume = box * inside / n;
+    second *= box / n;
+    const Eigen::Vector3d inertia (second[1] + second[2], second[0] + second[2], second[0] + second[1]);
+    EXPECT_NEAR (sq.volume (), volume, 0.01 * volume) << shape.first << "," << shape.second;
+    EXPECT_TRUE (sq.principalMoments ().isApprox (inertia, 0.02))
+        << sq.principalMoments ().transpose () << " vs " << inertia.transpose ();
+  }
+}
+
+TEST (Superquadric, MainAxisAndPoles)
+{
+  const Superquadric sq = posed (Eigen::Vector3d (1.0, 0.6, 3.0), 0.5, 1.0, 4);
+  EXPECT_EQ (sq.minimalInertiaAxisIndex (), 2);
+  const auto poles = sq.poles ();
+  EXPECT_NEAR (sq.insideOutside (poles[0]), 1.0, 1e-9);
+  EXPECT_NEAR (sq.insideOutside (poles[1]), 1.0, 1e-9);
+  EXPECT_NEAR ((poles[0] - poles[1]).norm (), 6.0, 1e-9);
+  const Superquadric flat (Eigen::Vector3d (3.0, 1.0, 1.0), 1.0, 1.0);
+  EXPECT_EQ (flat.minimalInertiaAxisIndex (), 0);
+}
+
+TEST (Superquadric, NormalsAreOutwardAndUnit)
+{
+  const Superquadric sq = posed (Eigen::Vector3d (1.0, 0.6, 1.5), 0.4, 1.3, 2);
+  for (const SurfaceSample &s : sampleSurfaceUniform (sq, 300, 3))
+  {
+    EXPECT_NEAR (s.normal.norm (), 1.0, 1e-9);
+    EXPECT_GT (sq.insideOutside (s.point + 1e-3 * s.normal), 1.0);
+  }
+}
+
+TEST (Superquadric, EqualDistanceSamplingIsEven)
+{
+  const Superquadric sq = posed (Eigen::Vector3d (1.0, 0.6, 1.5), 0.5, 1.2, 8);
+  const double spacing = 0.05;
+  const auto samples = sampleSurfaceEqualDistance (sq, spacing);
+  ASSERT_GT (samples.size (), 100u);
+  // Every point lies on the surface, and no surface point is far from a sample.
+  for (const SurfaceSample &s : samples)
+    EXPECT_NEAR (sq.insideOutside (s.point), 1.0, 1e-6);
+  const Eigen::Matrix3Xd grid = test::toMatrix (samples);
+  for (const SurfaceSample &probe : sampleSurfaceUniform (sq, 300, 1))
+    EXPECT_LT ((grid.colwise () - probe.point).colwise ().norm ().minCoeff (), 1.5 * spacing);
+  // The count matches the area / spacing^2 estimate within a factor of two.
+  const double expected = surfaceArea (sq) / (spacing * spacing);
+  EXPECT_GT (samples.size (), 0.5 * expected);
+  EXPECT_LT (samples.size (), 2.0 * expected);
+}

@@ -1,0 +1,18 @@
+# pcl_sq_* command-line tools.
+add_library(pcl_sq_tool_common STATIC tool_common.cpp)
+target_link_libraries(pcl_sq_tool_common PUBLIC pcl_superquadric)
+target_include_directories(pcl_sq_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+
+foreach(tool pcl_sq_fit pcl_sq_sample)
+  add_executable(${tool} ${tool}.cpp)
+  target_link_libraries(${tool} PRIVATE pcl_sq_tool_common)
+  install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()
+# --- pcl_sq_render (visualization) ---
+# Offscreen PNG rendering of a cloud and its parts; only when the VTK visualization library is built.
+if(TARGET pcl_superquadric_visualization)
+  add_executable(pcl_sq_render ${CMAKE_CURRENT_SOURCE_DIR}/pcl_sq_render.cpp)
+  target_link_libraries(pcl_sq_render PRIVATE pcl_superquadric_visualization)
+  target_compile_options(pcl_sq_render PRIVATE -Wall -Wextra)
+  install(TARGETS pcl_sq_render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,0 +1,176 @@
+/*
+ * pcl_sq_fit: recover one superquadric from the finite points of a PCD file (or from one label's points).
+ */
+#include "tool_common.h"
+
+#include <pcl/superquadric/cloud_conversion.h>
+#include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/atomic_file.h>
+
+#include <pcl/common/time.h>
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/console/time.h>
+#include <pcl/conversions.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+
+using namespace pcl::console;
+namespace sq = pcl::superquadric;
+
+namespace
+{
+const char *const kTool = "pcl_sq_fit";
+
+void
+printHelp (const char *name)
+{
+  const sq::FitOptions d;
+  print_info ("Recover one superquadric from the finite points of a cloud (Solina-Bajcsy fitting).\n\n"
+              "Usage: %s in.pcd out_sq.pcd [options]\n\n", name);
+  print_info ("Options:\n");
+  print_info ("  -robust            outlier-robust fit (density filter + EM mixture model)   (default: off)\n");
+  print_info ("  -label N           fit only the points whose 'label' field equals N          (default: all points)\n");
+  print_info ("  -surface F.pcd     also write the fitted surface as points with normals (x y z normal_* label)\n");
+  print_info ("  -spacing S         point spacing of -surface, cloud units      (default: 1/50 of the largest size)\n");
+  print_info ("  -cost sb|radial    Solina-Bajcsy Eq. 4 or radial Euclidean distance          (default: sb)\n");
+  print_info ("  -emin E, -emax E   bounds of the shape exponents e1, e2              (default: %g, %g)\n",
+              d.min_epsilon, d.max_epsilon);
+  print_info ("  -iterations N      maximum Levenberg-Marquardt iterations                     (default: %d)\n",
+              d.max_iterations);
+  print_info ("  -h                 this help\n\n");
+  print_info ("out_sq.pcd holds one PointSuperquadric (x y z a1 a2 a3 e1 e2 phi theta psi label support fit_error\n"
+              "model_type); outputs are written atomically and never over an input file.\n");
+}
+} // namespace
+
+int
+main (int argc, char **argv)
+{
+  if (argc < 2 || find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help"))
+  {
+    printHelp (argv[0]);
+    return argc < 2 ? 1 : 0;
+  }
+  const std::vector<std::string> files = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
+  std::string surface_path;
+  parse_argument (argc, argv, "-surface", surface_path);
+  std::vector<std::string> positional;
+  for (const std::string &f : files)
+    if (f != surface_path)
+      positional.push_back (f);
+  if (positional.size () != 2)
+    return pcl_sq_tools::fail (kTool, "expected exactly two .pcd files: in.pcd out_sq.pcd (see -h)");
+  const std::string &in_path = positional[0];
+  const std::string &out_path = positional[1];
+
+  sq::FitOptions options;
+  options.robust = find_switch (argc, argv, "-robust");
+  std::string cost = "sb";
+  parse_argument (argc, argv, "-cost", cost);
+  if (cost == "radial")
+    options.cost = sq::FitCost::RADIAL_DISTANCE;
+  else if (cost != "sb")
+    return pcl_sq_tools::fail (kTool, "-cost must be 'sb' or 'radial'");
+  parse_argument (argc, argv, "-emin", options.min_epsilon);
+  parse_argument (argc, argv, "-emax", options.max_epsilon);
+  parse_argument (argc, argv, "-iterations", options.max_iterations);
+  if (!(options.min_epsilon > 0.0) || !(options.max_epsilon >= options.min_epsilon) || options.max_epsilon > 10.0)
+    return pcl_sq_tools::fail (kTool, "need 0 < -emin <= -emax <= 10");
+  if (options.max_iterations < 1 || options.max_iterations > 100000)
+    return pcl_sq_tools::fail (kTool, "-iterations must be in [1, 100000]");
+  int label = -1;
+  const bool by_label = parse_argument (argc, argv, "-label", label) > 0;
+  if (by_label && label < 0)
+    return pcl_sq_tools::fail (kTool, "-label must be a non-negative integer");
+  double spacing = 0.0;
+  parse_argument (argc, argv, "-spacing", spacing);
+  if (spacing < 0.0 || !std::isfinite (spacing))
+    return pcl_sq_tools::fail (kTool, "-spacing must be positive");
+  if (!pcl_sq_tools::checkNotOverwritingInputs (out_path, {in_path}) ||
+      (!surface_path.empty () && !pcl_sq_tools::checkNotOverwritingInputs (surface_path, {in_path, out_path})))
+    return 1;
+
+  TicToc tt;
+  tt.tic ();
+  print_highlight ("Loading ");
+  print_value ("%s ", in_path.c_str ());
+  pcl_sq_tools::LoadedCloud loaded;
+  if (!pcl_sq_tools::loadCloud (in_path, loaded))
+    return 1;
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  const bool has_label = pcl_sq_tools::hasField (loaded.blob, "label");
+  if (by_label && !has_label)
+    return pcl_sq_tools::fail (kTool, "-label given but '" + in_path + "' has no 'label' field");
+  if (has_label)
+    pcl::fromPCLPointCloud2 (loaded.blob, cloud);
+  else
+  {
+    pcl::PointCloud<pcl::PointXYZ> xyz;
+    pcl::fromPCLPointCloud2 (loaded.blob, xyz);
+    pcl::copyPointCloud (xyz, cloud);
+  }
+  pcl::Indices indices;
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+    if (!by_label || cloud[i].label == static_cast<std::uint32_t> (label))
+      indices.push_back (static_cast<pcl::index_t> (i));
+  const Eigen::Matrix3Xd points = sq::toPointMatrix (cloud, &indices);
+  print_info ("[done, ");
+  print_value ("%g", tt.toc ());
+  print_info (" ms : %zu points, %ld finite%s]\n", cloud.size (), static_cast<long> (points.cols ()),
+              by_label ? " with the label" : "");
+  if (points.cols () < sq::SuperquadricFitter::kMinimumPoints)
+    return pcl_sq_tools::fail (kTool, "need at least 11 finite points to fit a superquadric, got " +
+                                          std::to_string (points.cols ()));
+
+  tt.tic ();
+  print_highlight ("Fitting ");
+  const sq::FitResult fit = sq::SuperquadricFitter (options).fit (points);
+  print_info ("[done, ");
+  print_value ("%g", tt.toc ());
+  print_info (" ms : %d iterations, %s]\n", fit.iterations, fit.converged ? "converged" : "not converged");
+  if (!fit.success)
+    return pcl_sq_tools::fail (kTool, "cannot fit a superquadric: " + fit.message);
+  print_info ("  %s\n  rms radial distance %g, volume %g\n", fit.model.toString ().c_str (), fit.rms_distance,
+              fit.model.volume ());
+
+  tt.tic ();
+  print_highlight ("Saving ");
+  print_value ("%s ", out_path.c_str ());
+  sq::SuperquadricPart part;
+  part.model = fit.model;
+  part.label = by_label ? static_cast<std::uint32_t> (label) : 1u;
+  part.support = static_cast<std::uint32_t> (points.cols ());
+  part.fit_error = static_cast<float> (fit.rms_distance);
+  std::string error;
+  if (!sq::saveSuperquadricPCD (out_path, {part}, error))
+    return pcl_sq_tools::fail (kTool, error);
+  if (!surface_path.empty ())
+  {
+    const double step = spacing > 0.0 ? spacing : fit.model.getSize ().maxCoeff () / 50.0;
+    const std::vector<sq::SurfaceSample> samples = sq::sampleSurfaceEqualDistance (fit.model, step, 2000000);
+    pcl::PointCloud<pcl::PointXYZLNormal> surface;
+    for (const sq::SurfaceSample &s : samples)
+    {
+      pcl::PointXYZLNormal p;
+      p.getVector3fMap () = s.point.cast<float> ();
+      p.getNormalVector3fMap () = s.normal.cast<float> ();
+      p.label = part.label;
+      p.curvature = 0.0f;
+      surface.push_back (p);
+    }
+    surface.width = static_cast<std::uint32_t> (surface.size ());
+    surface.height = 1;
+    surface.sensor_origin_ = loaded.origin;
+    surface.sensor_orientation_ = loaded.orientation;
+    if (!sq::savePCDFileAtomic (surface_path, surface, error))
+      return pcl_sq_tools::fail (kTool, error);
+  }
+  print_info ("[done, ");
+  print_value ("%g", tt.toc ());
+  print_info (" ms]\n");
+  return 0;
+}

@@ -1,0 +1,166 @@
+/*
+ * pcl_sq_sample: point clouds sampled from the superquadrics of a superquadric PCD file.
+ */
+#include "tool_common.h"
+
+#include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/surface_sampling.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/console/time.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+#include <random>
+
+using namespace pcl::console;
+namespace sq = pcl::superquadric;
+
+namespace
+{
+const char *const kTool = "pcl_sq_sample";
+
+void
+printHelp (const char *name)
+{
+  print_info ("Sample point clouds from superquadrics (x y z label; label = the part's label).\n\n"
+              "Usage: %s sq.pcd out.pcd [options]\n\n", name);
+  print_info ("Options:\n");
+  print_info ("  -points N           points per superquadric, before the view is applied   (default: 2000)\n");
+  print_info ("  -view full|one-sided  one-sided keeps the points whose normal faces the viewpoint (default: full)\n");
+  print_info ("  -viewpoint x,y,z    sensor position for -view one-sided; stored as the PCD sensor origin\n"
+              "                      (default: 5 x the largest size in front of the parts, along -z)\n");
+  print_info ("  -noise S            Gaussian noise, standard deviation per coordinate, cloud units (default: 0)\n");
+  print_info ("  -outliers R         fraction of the output that is outliers, uniform in 1.5 x the bounding box,\n"
+              "                      label 0, in [0, 0.95)                                   (default: 0)\n");
+  print_info ("  -seed S             random seed; the same seed gives the same cloud        (default: 1)\n");
+  print_info ("  -h                  this help\n");
+}
+} // namespace
+
+int
+main (int argc, char **argv)
+{
+  if (argc < 2 || find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help"))
+  {
+    printHelp (argv[0]);
+    return argc < 2 ? 1 : 0;
+  }
+  const std::vector<std::string> files = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
+  if (files.size () != 2)
+    return pcl_sq_tools::fail (kTool, "expected exactly two .pcd files: sq.pcd out.pcd (see -h)");
+  int points = 2000;
+  std::string view = "full";
+  double noise = 0.0, outliers = 0.0;
+  int seed = 1;
+  parse_argument (argc, argv, "-points", points);
+  parse_argument (argc, argv, "-view", view);
+  parse_argument (argc, argv, "-noise", noise);
+  parse_argument (argc, argv, "-outliers", outliers);
+  parse_argument (argc, argv, "-seed", seed);
+  if (points < 1 || points > 10000000)
+    return pcl_sq_tools::fail (kTool, "-points must be in [1, 10000000]");
+  if (view != "full" && view != "one-sided")
+    return pcl_sq_tools::fail (kTool, "-view must be 'full' or 'one-sided'");
+  if (!(noise >= 0.0) || !std::isfinite (noise))
+    return pcl_sq_tools::fail (kTool, "-noise must be a non-negative number");
+  if (!(outliers >= 0.0 && outliers < 0.95))
+    return pcl_sq_tools::fail (kTool, "-outliers must be in [0, 0.95)");
+  if (!pcl_sq_tools::checkNotOverwritingInputs (files[1], {files[0]}))
+    return 1;
+
+  TicToc tt;
+  tt.tic ();
+  print_highlight ("Loading ");
+  print_value ("%s ", files[0].c_str ());
+  std::vector<sq::SuperquadricPart> parts;
+  std::string error;
+  if (!sq::loadSuperquadricPCD (files[0], parts, error))
+    return pcl_sq_tools::fail (kTool, error);
+  print_info ("[done, ");
+  print_value ("%g", tt.toc ());
+  print_info (" ms : %zu parts]\n", parts.size ());
+  if (parts.empty ())
+    return pcl_sq_tools::fail (kTool, "'" + files[0] + "' holds no superquadric");
+
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero ();
+  double largest = 0.0;
+  for (const auto &p : parts)
+  {
+    centre += p.model.getTranslation () / static_cast<double> (parts.size ());
+    largest = std::max (largest, p.model.getSize ().maxCoeff ());
+  }
+  Eigen::Vector3d viewpoint = centre - Eigen::Vector3d::UnitZ () * 5.0 * largest;
+  std::vector<double> vp;
+  if (parse_x_arguments (argc, argv, "-viewpoint", vp) > 0)
+  {
+    if (vp.size () != 3 || !std::isfinite (vp[0]) || !std::isfinite (vp[1]) || !std::isfinite (vp[2]))
+      return pcl_sq_tools::fail (kTool, "-viewpoint takes x,y,z");
+    viewpoint = Eigen::Vector3d (vp[0], vp[1], vp[2]);
+  }
+
+  tt.tic ();
+  print_highlight ("Sampling ");
+  pcl::PointCloud<pcl::PointXYZL> cloud;
+  std::mt19937 rng (static_cast<std::uint32_t> (seed));
+  std::normal_distribution<double> gauss (0.0, 1.0);
+  for (std::size_t k = 0; k < parts.size (); ++k)
+  {
+    if (parts[k].type != sq::PartModelType::SUPERQUADRIC)
+      continue;
+    const auto samples = sq::sampleSurfaceUniform (parts[k].model, static_cast<std::size_t> (points),
+                                                   static_cast<std::uint32_t> (seed) * 7919u + static_cast<std::uint32_t> (k));
+    for (const sq::SurfaceSample &s : samples)
+    {
+      if (view == "one-sided" && s.normal.dot (viewpoint - s.point) <= 0.0)
+        continue;
+      Eigen::Vector3d p = s.point;
+      if (noise > 0.0)
+        p += noise * Eigen::Vector3d (gauss (rng), gauss (rng), gauss (rng));
+      pcl::PointXYZL q;
+      q.getVector3fMap () = p.cast<float> ();
+      q.label = parts[k].label;
+      cloud.push_back (q);
+    }
+  }
+  if (cloud.empty ())
+    return pcl_sq_tools::fail (kTool, "no point is visible from the viewpoint");
+  if (outliers > 0.0)
+  {
+    Eigen::Vector3f lo = cloud[0].getVector3fMap (), hi = lo;
+    for (const auto &p : cloud)
+    {
+      lo = lo.cwiseMin (p.getVector3fMap ());
+      hi = hi.cwiseMax (p.getVector3fMap ());
+    }
+    const Eigen::Vector3f mid = 0.5f * (lo + hi), half = 0.75f * (hi - lo);
+    const auto n_out = static_cast<std::size_t> (std::round (outliers / (1.0 - outliers) * cloud.size ()));
+    std::uniform_real_distribution<float> u (-1.0f, 1.0f);
+    for (std::size_t i = 0; i < n_out; ++i)
+    {
+      pcl::PointXYZL q;
+      q.getVector3fMap () = mid + Eigen::Vector3f (u (rng) * half[0], u (rng) * half[1], u (rng) * half[2]);
+      q.label = 0;
+      cloud.push_back (q);
+    }
+  }
+  cloud.width = static_cast<std::uint32_t> (cloud.size ());
+  cloud.height = 1;
+  cloud.is_dense = true;
+  cloud.sensor_origin_ = Eigen::Vector4f (viewpoint[0], viewpoint[1], viewpoint[2], 0.0f);
+  print_info ("[done, ");
+  print_value ("%g", tt.toc ());
+  print_info (" ms : %zu points]\n", cloud.size ());
+
+  tt.tic ();
+  print_highlight ("Saving ");
+  print_value ("%s ", files[1].c_str ());
+  if (!sq::savePCDFileAtomic (files[1], cloud, error))
+    return pcl_sq_tools::fail (kTool, error);
+  print_info ("[done, ");
+  print_value ("%g", tt.toc ());
+  print_info (" ms]\n");
+  return 0;
+}

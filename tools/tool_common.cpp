@@ -1,0 +1,93 @@
+#include "tool_common.h"
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/pcd_validation.h>
+#include <pcl/io/pcd_io.h>
+
+#include <sys/stat.h>
+
+namespace pcl_sq_tools
+{
+bool
+hasField (const pcl::PCLPointCloud2 &cloud, const std::string &name)
+{
+  for (const auto &f : cloud.fields)
+    if (f.name == name)
+      return true;
+  return false;
+}
+
+bool
+loadCloud (const std::string &path, LoadedCloud &cloud)
+{
+  struct stat st {};
+  if (::stat (path.c_str (), &st) != 0)
+  {
+    pcl::console::print_error ("Error: cannot open '%s': no such file.\n", path.c_str ());
+    return false;
+  }
+  std::string error;
+  if (!pcl::superquadric::validatePCDFile (path, error))
+  {
+    pcl::console::print_error ("Error: %s\n", error.c_str ());
+    return false;
+  }
+  pcl::PCDReader reader;
+  int version = 0;
+  if (reader.read (path, cloud.blob, cloud.origin, cloud.orientation, version) < 0)
+  {
+    pcl::console::print_error ("Error: '%s' is not a readable PCD file (malformed or truncated).\n", path.c_str ());
+    return false;
+  }
+  for (const char *name : {"x", "y", "z"})
+  {
+    bool ok = false;
+    for (const auto &f : cloud.blob.fields)
+      if (f.name == name)
+        ok = f.datatype == pcl::PCLPointField::FLOAT32 && f.count == 1;
+    if (!ok)
+    {
+      pcl::console::print_error ("Error: '%s' has no float field '%s'.\n", path.c_str (), name);
+      return false;
+    }
+  }
+  if (static_cast<std::size_t> (cloud.blob.width) * cloud.blob.height * cloud.blob.point_step !=
+      cloud.blob.data.size ())
+  {
+    pcl::console::print_error ("Error: '%s': WIDTH x HEIGHT does not match the data.\n", path.c_str ());
+    return false;
+  }
+  return true;
+}
+
+bool
+checkNotOverwritingInputs (const std::string &output, const std::vector<std::string> &inputs)
+{
+  for (const std::string &in : inputs)
+    if (output == in || pcl::superquadric::isSameFile (output, in))
+    {
+      pcl::console::print_error ("Error: refusing to overwrite the input file '%s'.\n", in.c_str ());
+      return false;
+    }
+  return true;
+}
+
+std::vector<std::string>
+filesWithExtension (int argc, char **argv, const std::string &extension)
+{
+  std::vector<std::string> out;
+  for (int idx : pcl::console::parse_file_extension_argument (argc, argv, extension))
+    out.emplace_back (argv[idx]);
+  return out;
+}
+
+int
+fail (const std::string &tool, const std::string &message)
+{
+  pcl::console::print_error ("[%s] Error: %s\n", tool.c_str (), message.c_str ());
+  return 1;
+}
+
+} // namespace pcl_sq_tools
