@@ -1,1 +1,9 @@
-
+# Google Benchmark programs (build Release; run by hand, never as timed unit tests).
+find_package(benchmark REQUIRED)
+foreach(name bench_fitting)
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE pcl_superquadric benchmark::benchmark)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)
+endforeach()
+# Smoke test: every benchmark runs once (no timing asserted).
+add_test(NAME bench_fitting_smoke COMMAND bench_fitting --benchmark_min_time=0.001)

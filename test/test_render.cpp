@@ -184,7 +184,8 @@ TEST (SceneRenderer, DefaultCameraFramesTheScene)
   for (const pcl::PointXYZL &p : cloud)
   {
     Eigen::Vector2d px;
-    ASSERT_TRUE (renderer.projectToPixel (p.getVector3fMap ().cast<double> (), px));
+    ASSERT_TRUE (sqv::SceneRenderer::projectToPixel (camera, options.width, options.height,
+                                                     p.getVector3fMap ().cast<double> (), px));
     EXPECT_GE (px.x (), 0.0);
     EXPECT_LE (px.x (), options.width);
     EXPECT_GE (px.y (), 0.0);

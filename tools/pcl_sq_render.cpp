@@ -178,6 +178,27 @@ selfExecutable (const char *argv0)
   return argv0;
 }
 
+/** PCL 1.13's PCDReader::read () crashes on files whose header has no FIELDS (e.g. empty or text files): check
+  * the header first. */
+bool
+looksLikePCD (const std::string &path, std::string &error)
+{
+  pcl::PCDReader reader;
+  pcl::PCLPointCloud2 header;
+  Eigen::Vector4f origin;
+  Eigen::Quaternionf orientation;
+  int version = 0;
+  int data_type = 0;
+  unsigned int data_index = 0;
+  if (reader.readHeader (path, header, origin, orientation, version, data_type, data_index) != 0 ||
+      header.fields.empty ())
+  {
+    error = "cannot read '" + path + "' as a PCD file (malformed or missing header)";
+    return false;
+  }
+  return true;
+}
+
 std::string
 commandLine (int argc, char **argv)
 {
@@ -190,7 +211,7 @@ commandLine (int argc, char **argv)
 /** Make sure rendering will find a display: returns true to go on rendering here. Otherwise it re-executes
   * the program under xvfb-run (and does not return), or prints what to do and returns false.
   *
-  * The re-executed program gets kXvfbAttemptsVariable = attempt number, so it never loops: when the virtual
+  * The re-executed program gets PCL_SQ_RENDER_UNDER_XVFB = attempt number, so it never loops: when the virtual
   * display is unusable (e.g. another xvfb-run raced for the same server number) it retries under a new
   * xvfb-run at most kMaxXvfbAttempts times, then fails. The server number search starts at a number derived
   * from the process id rather than at xvfb-run's fixed 99, which makes such races unlikely.
@@ -398,7 +419,7 @@ run (int argc, char **argv)
   pcl::PCLPointCloud2 cloud;
   Eigen::Vector4f origin = Eigen::Vector4f::Zero ();
   Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity ();
-  if (pcl::io::loadPCDFile (cloud_path, cloud, origin, orientation) < 0)
+  if (!looksLikePCD (cloud_path, error) || pcl::io::loadPCDFile (cloud_path, cloud, origin, orientation) < 0)
   {
     print_info ("\n");
     print_error ("Cannot read '%s' as a PCD file (malformed or unsupported).\n", cloud_path.c_str ());
@@ -431,7 +452,7 @@ run (int argc, char **argv)
     print_highlight ("Loading ");
     print_value ("%s ", sq_path.c_str ());
     std::vector<sq::SuperquadricPart> parts;
-    if (!sq::loadSuperquadricPCD (sq_path, parts, error))
+    if (!looksLikePCD (sq_path, error) || !sq::loadSuperquadricPCD (sq_path, parts, error))
     {
       print_info ("\n");
       print_error ("'%s' is not a valid superquadric PCD file: %s.\n", sq_path.c_str (), error.c_str ());

@@ -5,14 +5,12 @@
 #include <pcl/superquadric/superquadric_fitting.h>
 #include <pcl/superquadric/math_utils.h>
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -28,6 +26,8 @@ using Mat11 = Eigen::Matrix<double, 11, 11>;
 
 constexpr int kPoseFirst = 5; // index of tx in the parameter layout
 constexpr double kNegligibleWeight = 1e-4; // points weighted less are skipped by the least-squares passes
+constexpr Eigen::Index kRobustSubsample = 3000; // robust mode: EM runs on this many points, then polishes on all
+constexpr double kSigmaTolerance = 1e-2; // EM stops when the inlier scale changes less than this, relatively
 
 /** Rotation exp([w]x). */
 Eigen::Matrix3d
@@ -225,7 +225,7 @@ levenbergMarquardt (const Eigen::Matrix3Xd &points, const std::vector<double> *w
     const Eigen::MatrixXd jtj = current.jtj.bottomRightCorner (n, n);
     const Eigen::VectorXd jtr = current.jtr.tail (n);
     bool accepted = false;
-    for (int attempt = 0; attempt < 12 && !accepted; ++attempt)
+    for (int attempt = 0; attempt < 8 && !accepted; ++attempt)
     {
       Eigen::MatrixXd damped = jtj;
       for (int k = 0; k < n; ++k)
@@ -236,6 +236,15 @@ levenbergMarquardt (const Eigen::Matrix3Xd &points, const std::vector<double> *w
       {
         lambda *= 10.0;
         continue;
+      }
+      // Decrease predicted by the linearised model: cost(delta) ~ cost + 2 g'delta + delta' H delta.
+      const double predicted = -2.0 * jtr.dot (delta) - delta.dot (jtj * delta);
+      if (predicted <= tolerance * std::max (current.cost, 1e-30))
+      {
+        out.converged = true;
+        out.model = model;
+        out.cost = current.cost;
+        return out;
       }
       Vec11 step = Vec11::Zero ();
       step.tail (n) = delta;
@@ -317,49 +326,176 @@ denormalise (const Superquadric &model, const Eigen::Vector3d &centre, double sc
   return out;
 }
 
+/** Points of a cloud bucketed in a uniform grid, for fixed-radius neighbour queries (deterministic). */
+class UniformGrid
+{
+public:
+  UniformGrid (const Eigen::Matrix3Xd &points, double cell) : points_ (points), cell_ (cell)
+  {
+    origin_ = points.rowwise ().minCoeff ();
+    const Eigen::Index n = points.cols ();
+    std::vector<std::pair<std::uint64_t, int>> keyed (n);
+    for (Eigen::Index i = 0; i < n; ++i)
+      keyed[i] = {key (cellOf (points.col (i))), static_cast<int> (i)};
+    std::sort (keyed.begin (), keyed.end ());
+    order_.resize (n);
+    for (Eigen::Index i = 0; i < n; ++i)
+    {
+      order_[i] = keyed[i].second;
+      if (i == 0 || keyed[i].first != keyed[i - 1].first)
+      {
+        cell_keys_.push_back (keyed[i].first);
+        cell_begin_.push_back (static_cast<int> (i));
+      }
+    }
+    cell_begin_.push_back (static_cast<int> (n));
+  }
+
+  /** Number of occupied cells. */
+  std::size_t cellCount () const { return cell_keys_.size (); }
+
+  /** Points of occupied cell c, as positions [begin, end) in order(). */
+  std::pair<int, int> cellRange (std::size_t c) const { return {cell_begin_[c], cell_begin_[c + 1]}; }
+
+  /** Point indices sorted by cell. */
+  const std::vector<int> &order () const { return order_; }
+
+  /** Occupied cells among the 27 around (and including) the cell of point i, as ranges into order(). */
+  void
+  neighbourRanges (const Eigen::Vector3d &p, std::vector<std::pair<int, int>> &ranges) const
+  {
+    ranges.clear ();
+    const Eigen::Vector3i c = cellOf (p);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz)
+        {
+          const Eigen::Vector3i q = c + Eigen::Vector3i (dx, dy, dz);
+          if ((q.array () < 0).any ())
+            continue;
+          const auto it = std::lower_bound (cell_keys_.begin (), cell_keys_.end (), key (q));
+          if (it != cell_keys_.end () && *it == key (q))
+          {
+            const std::size_t idx = static_cast<std::size_t> (it - cell_keys_.begin ());
+            ranges.emplace_back (cell_begin_[idx], cell_begin_[idx + 1]);
+          }
+        }
+  }
+
+  /** Calls visit(j, squared distance) for every other point within \a radius (<= cell) of point i. */
+  template <typename Visit>
+  void
+  forNeighbours (Eigen::Index i, double radius, Visit visit) const
+  {
+    std::vector<std::pair<int, int>> ranges;
+    neighbourRanges (points_.col (i), ranges);
+    const double r2 = radius * radius;
+    for (const auto &range : ranges)
+      for (int pos = range.first; pos < range.second; ++pos)
+      {
+        const int j = order_[pos];
+        if (j == i)
+          continue;
+        const double d2 = (points_.col (j) - points_.col (i)).squaredNorm ();
+        if (d2 <= r2)
+          visit (j, d2);
+      }
+  }
+
+private:
+  Eigen::Vector3i
+  cellOf (const Eigen::Vector3d &p) const
+  {
+    const Eigen::Vector3d c = ((p - origin_) / cell_).array ().floor ();
+    return c.cwiseMin (double (kMaxCell - 2)).cast<int> ();
+  }
+
+  static std::uint64_t
+  key (const Eigen::Vector3i &c)
+  {
+    return (static_cast<std::uint64_t> (c[0]) << 42) | (static_cast<std::uint64_t> (c[1]) << 21) |
+           static_cast<std::uint64_t> (c[2]);
+  }
+
+  static constexpr int kMaxCell = 1 << 21;
+  const Eigen::Matrix3Xd &points_;
+  double cell_;
+  Eigen::Vector3d origin_;
+  std::vector<int> order_;
+  std::vector<std::uint64_t> cell_keys_;
+  std::vector<int> cell_begin_;
+};
+
 /** Initial inlier weights from local density: points on a sampled surface have much closer neighbours than
-  * points scattered through the volume. A point is kept (weight 1) while at least k of its neighbours that are
-  * still kept lie within a radius of a few times the lower quartile of the k-th-neighbour distances; the pruning
-  * is repeated so that sparse clusters of outliers, which keep each other alive at first, fall away too. */
+  * points scattered through the volume. The radius R is twice the lower quartile of the distances to the k-th
+  * neighbour (estimated on a strided subset of query points); a point is kept (weight 1) while at least k of
+  * its neighbours within R are still kept. The pruning is repeated, so that sparse clusters of outliers, which
+  * keep each other alive at first, fall away too. */
 std::vector<double>
 densityWeights (const Eigen::Matrix3Xd &points)
 {
   constexpr int k = 6;
-  constexpr double kDensityRadiusFactor = 2.0;
-  constexpr int k_search = 16;
   constexpr int passes = 4;
+  constexpr Eigen::Index queries = 256;
+  constexpr double radius_factor = 2.0;
   const Eigen::Index n = points.cols ();
   std::vector<double> weights (n, 1.0);
-  if (n <= 4 * k_search)
+  if (n <= 8 * k)
     return weights;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->resize (n);
-  for (Eigen::Index i = 0; i < n; ++i)
-    (*cloud)[i].getVector3fMap () = points.col (i).cast<float> ();
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setSortedResults (true);
-  tree.setInputCloud (cloud);
-  std::vector<int> neighbours (n * k_search, -1);
-  std::vector<float> sqr_distance (n * k_search, std::numeric_limits<float>::infinity ());
-  std::vector<double> kth (n);
-  pcl::Indices idx (k_search + 1);
-  std::vector<float> sqr (k_search + 1);
-  for (Eigen::Index i = 0; i < n; ++i)
+  // k-th neighbour distance of a strided subset of points, found in a grid whose cell is the mean spacing the
+  // points would have if they filled their bounding box: an upper bound for points on a surface. Queries with
+  // fewer than k neighbours that close count as "far".
+  const Eigen::Vector3d extent = points.rowwise ().maxCoeff () - points.rowwise ().minCoeff ();
+  const double box = std::max (extent.prod (), std::pow (extent.maxCoeff (), 3) * 1e-6);
+  const double coarse_cell = std::cbrt (box / static_cast<double> (n)) * 2.0;
+  if (!(coarse_cell > 0.0) || !std::isfinite (coarse_cell))
+    return weights;
+  std::vector<double> kth;
   {
-    const int found = tree.nearestKSearch ((*cloud)[i], k_search + 1, idx, sqr);
-    int m = 0;
-    for (int j = 0; j < found && m < k_search; ++j)
-      if (idx[j] != static_cast<int> (i))
+    const UniformGrid coarse (points, coarse_cell);
+    const Eigen::Index step = std::max<Eigen::Index> (1, n / queries);
+    std::vector<double> found;
+    for (Eigen::Index q = 0; q < n; q += step)
+    {
+      found.clear ();
+      coarse.forNeighbours (q, coarse_cell, [&] (int, double d2) { found.push_back (d2); });
+      if (static_cast<int> (found.size ()) < k)
+        kth.push_back (std::numeric_limits<double>::infinity ());
+      else
       {
-        neighbours[i * k_search + m] = idx[j];
-        sqr_distance[i * k_search + m] = sqr[j];
-        ++m;
+        std::nth_element (found.begin (), found.begin () + (k - 1), found.end ());
+        kth.push_back (std::sqrt (found[k - 1]));
       }
-    kth[i] = std::sqrt (static_cast<double> (sqr_distance[i * k_search + k - 1]));
+    }
   }
-  std::vector<double> sorted = kth;
-  std::nth_element (sorted.begin (), sorted.begin () + n / 4, sorted.end ());
-  const float sqr_radius = static_cast<float> (std::pow (kDensityRadiusFactor * sorted[n / 4], 2));
+  std::nth_element (kth.begin (), kth.begin () + kth.size () / 4, kth.end ());
+  const double radius = radius_factor * kth[kth.size () / 4];
+  if (!(radius > 0.0) || !std::isfinite (radius))
+    return weights;
+  // Neighbour lists within the radius, cell by cell (the 27 surrounding cells are looked up once per cell),
+  // stored flat: neighbours of point i are adjacency[start[i] .. start[i + 1]).
+  const UniformGrid grid (points, radius);
+  const double r2 = radius * radius;
+  std::vector<std::vector<int>> per_point (n);
+  std::vector<std::pair<int, int>> ranges;
+  const std::vector<int> &order = grid.order ();
+  for (std::size_t c = 0; c < grid.cellCount (); ++c)
+  {
+    const auto own = grid.cellRange (c);
+    grid.neighbourRanges (points.col (order[own.first]), ranges);
+    for (int a = own.first; a < own.second; ++a)
+    {
+      const int i = order[a];
+      std::vector<int> &list = per_point[i];
+      for (const auto &range : ranges)
+        for (int b = range.first; b < range.second; ++b)
+        {
+          const int j = order[b];
+          if (j != i && (points.col (j) - points.col (i)).squaredNorm () <= r2)
+            list.push_back (j);
+        }
+    }
+  }
   for (int pass = 0; pass < passes; ++pass)
   {
     std::vector<double> next (n, 0.0);
@@ -367,14 +503,10 @@ densityWeights (const Eigen::Matrix3Xd &points)
     {
       if (weights[i] <= 0.0)
         continue;
-      int close = 0;
-      for (int j = 0; j < k_search; ++j)
-      {
-        const int q = neighbours[i * k_search + j];
-        if (q >= 0 && sqr_distance[i * k_search + j] <= sqr_radius && weights[q] > 0.0)
-          ++close;
-      }
-      next[i] = close >= k ? 1.0 : 0.0;
+      int alive = 0;
+      for (int j : per_point[i])
+        alive += weights[j] > 0.0;
+      next[i] = alive >= k ? 1.0 : 0.0;
     }
     weights.swap (next);
   }
@@ -401,55 +533,90 @@ struct EmOutcome
   LmOutcome lm;
   std::vector<double> weights;
   double log_likelihood {-std::numeric_limits<double>::infinity ()};
+  double sigma {0.0};
+  double inlier_ratio {0.5};
+  double outlier_density {1.0};
 };
 
+/** E-step: posterior inlier probabilities of every point under the mixture; returns the log-likelihood. */
+double
+expectation (const Eigen::Matrix3Xd &points, const Superquadric &model, double sigma, double inlier_ratio,
+             double outlier_density, std::vector<double> &weights)
+{
+  weights.resize (points.cols ());
+  double log_likelihood = 0.0;
+  const double norm = inlier_ratio / (sigma * std::sqrt (2.0 * M_PI));
+  const double outlier = (1.0 - inlier_ratio) * outlier_density;
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+  {
+    const double z = model.radialDistance (points.col (i)) / sigma;
+    const double inlier = norm * std::exp (-0.5 * z * z);
+    weights[i] = inlier / (inlier + outlier);
+    log_likelihood += std::log (inlier + outlier);
+  }
+  return log_likelihood;
+}
+
 /** Expectation-maximisation over a mixture of the radial distances: inliers ~ N(0, sigma^2), outliers uniform
-  * over the cloud's extent. Alternates posterior inlier weights with weighted Levenberg-Marquardt. */
+  * over the cloud's extent. Alternates posterior inlier weights with weighted Levenberg-Marquardt, starting
+  * from the given weights. */
 EmOutcome
 robustRefine (const Eigen::Matrix3Xd &points, std::vector<double> weights, const Superquadric &initial,
               FitCost cost, FitMode mode, const Bounds &bounds, int rounds, int lm_iterations, double tolerance)
 {
   EmOutcome out;
-  out.lm = levenbergMarquardt (points, &weights, initial, cost, mode, bounds, 3 * lm_iterations, tolerance);
+  out.lm.model = initial;
+  int iterations = 0;
+  const Eigen::Vector3d extent = points.rowwise ().maxCoeff () - points.rowwise ().minCoeff ();
+  out.outlier_density = 1.0 / std::max (extent.norm (), 1e-9);
+  const Eigen::Index n = points.cols ();
+  // Start from a robust scale of the initial model's distances over the initially weighted points (median
+  // absolute distance), not from a least-squares fit to them: those may still hold many outliers.
+  {
+    std::vector<double> kept;
+    double wsum = 0.0;
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (weights[i] > kNegligibleWeight)
+      {
+        kept.push_back (initial.radialDistance (points.col (i)));
+        wsum += weights[i];
+      }
+    if (kept.empty ())
+      for (Eigen::Index i = 0; i < n; ++i)
+        kept.push_back (initial.radialDistance (points.col (i)));
+    std::nth_element (kept.begin (), kept.begin () + kept.size () / 2, kept.end ());
+    out.sigma = std::max (1.4826 * kept[kept.size () / 2], 1e-6);
+    out.inlier_ratio = std::clamp (wsum / n, 0.05, 0.99);
+    expectation (points, initial, out.sigma, out.inlier_ratio, out.outlier_density, weights);
+  }
+  double previous_sigma = 0.0;
   // The inlier scale never grows: from the density-filtered start, the mixture may only sharpen. (Letting it
   // grow lets a superquadric bloated by outliers "explain" everything as noise.)
-  double sigma_cap = std::numeric_limits<double>::infinity ();
-  int iterations = out.lm.iterations;
-  const Eigen::Vector3d extent = points.rowwise ().maxCoeff () - points.rowwise ().minCoeff ();
-  const double outlier_density = 1.0 / std::max (extent.norm (), 1e-9);
-  const Eigen::Index n = points.cols ();
-  std::vector<double> distance (n);
-  double inlier_ratio = 0.5;
-  double previous_sigma = 0.0;
-  for (int round = 0; round < rounds; ++round)
+  double sigma_cap = out.sigma;
+  for (int round = 0; round < std::max (rounds, 1); ++round)
   {
+    out.lm = levenbergMarquardt (points, &weights, out.lm.model, cost, mode, bounds, lm_iterations, tolerance);
+    iterations += out.lm.iterations;
     double num = 0.0, den = 0.0;
     for (Eigen::Index i = 0; i < n; ++i)
     {
-      distance[i] = out.lm.model.radialDistance (points.col (i));
-      num += weights[i] * distance[i] * distance[i];
+      if (weights[i] <= kNegligibleWeight)
+        continue;
+      const double d = out.lm.model.radialDistance (points.col (i));
+      num += weights[i] * d * d;
       den += weights[i];
     }
-    const double sigma = std::min (sigma_cap, std::max (std::sqrt (num / std::max (den, 1e-12)), 1e-6));
-    sigma_cap = sigma;
+    out.sigma = std::min (sigma_cap, std::max (std::sqrt (num / std::max (den, 1e-12)), 1e-6));
+    sigma_cap = out.sigma;
+    out.log_likelihood =
+        expectation (points, out.lm.model, out.sigma, out.inlier_ratio, out.outlier_density, weights);
     double wsum = 0.0;
-    double log_likelihood = 0.0;
-    for (Eigen::Index i = 0; i < n; ++i)
-    {
-      const double z = distance[i] / sigma;
-      const double inlier = inlier_ratio * std::exp (-0.5 * z * z) / (sigma * std::sqrt (2.0 * M_PI));
-      const double outlier = (1.0 - inlier_ratio) * outlier_density;
-      weights[i] = inlier / (inlier + outlier);
-      wsum += weights[i];
-      log_likelihood += std::log (inlier + outlier);
-    }
-    out.log_likelihood = log_likelihood;
-    inlier_ratio = std::clamp (wsum / n, 0.05, 0.99);
-    out.lm = levenbergMarquardt (points, &weights, out.lm.model, cost, mode, bounds, lm_iterations, tolerance);
-    iterations += out.lm.iterations;
-    if (std::abs (sigma - previous_sigma) <= 1e-3 * sigma)
+    for (double w : weights)
+      wsum += w;
+    out.inlier_ratio = std::clamp (wsum / n, 0.05, 0.99);
+    if (std::abs (out.sigma - previous_sigma) <= kSigmaTolerance * out.sigma)
       break;
-    previous_sigma = sigma;
+    previous_sigma = out.sigma;
   }
   out.lm.iterations = iterations;
   out.weights = std::move (weights);
@@ -528,9 +695,11 @@ SuperquadricFitter::fit (const Eigen::Matrix3Xd &points) const
   // Restarts: each principal-axis assignment of the local z axis, a few iterations on a subsample (of the
   // density-filtered points in robust mode).
   Eigen::Matrix3Xd support = normalised;
+  std::vector<double> density;
   if (options_.robust)
   {
-    support = selectWeighted (normalised, densityWeights (normalised));
+    density = densityWeights (subsample (normalised, kRobustSubsample));
+    support = selectWeighted (subsample (normalised, kRobustSubsample), density);
     if (support.cols () < kMinimumPoints)
       support = normalised;
   }
@@ -570,13 +739,20 @@ SuperquadricFitter::fit (const Eigen::Matrix3Xd &points) const
       }
     }
   }
-  FitResult out = fit (points, denormalise (best, centre, scale));
+  FitResult out = fitFrom (points, denormalise (best, centre, scale), options_.robust ? &density : nullptr);
   out.iterations += result.iterations;
   return out;
 }
 
 FitResult
 SuperquadricFitter::fit (const Eigen::Matrix3Xd &points, const Superquadric &initial) const
+{
+  return fitFrom (points, initial, nullptr);
+}
+
+FitResult
+SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric &initial,
+                             const std::vector<double> *density) const
 {
   FitResult result;
   result.model = initial;
@@ -607,10 +783,15 @@ SuperquadricFitter::fit (const Eigen::Matrix3Xd &points, const Superquadric &ini
   std::vector<double> weights;
   if (options_.robust)
   {
-    EmOutcome em = robustRefine (normalised, densityWeights (normalised), model, options_.cost, options_.mode,
-                                 fit_bounds, options_.robust_rounds, 5, options_.tolerance);
-    lm = em.lm;
-    weights = std::move (em.weights);
+    // EM on a deterministic subsample, then one E-step and a weighted polish on all points.
+    const Eigen::Matrix3Xd sample = subsample (normalised, kRobustSubsample);
+    EmOutcome em = robustRefine (sample, density ? *density : densityWeights (sample), model, options_.cost,
+                                 options_.mode, fit_bounds, options_.robust_rounds, 5, options_.tolerance);
+    expectation (normalised, em.lm.model, em.sigma, em.inlier_ratio, em.outlier_density, weights);
+    lm = levenbergMarquardt (normalised, &weights, em.lm.model, options_.cost, options_.mode, fit_bounds, 10,
+                             options_.tolerance);
+    lm.iterations += em.lm.iterations;
+    expectation (normalised, lm.model, em.sigma, em.inlier_ratio, em.outlier_density, weights);
     result.inlier_probability = weights;
   }
   else

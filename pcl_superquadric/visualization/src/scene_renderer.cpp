@@ -478,17 +478,24 @@ SceneRenderer::getCamera () const
 bool
 SceneRenderer::projectToPixel (const Eigen::Vector3d &world, Eigen::Vector2d &pixel) const
 {
-  const Camera camera = getCamera ();
+  return projectToPixel (getCamera (), options_.width, options_.height, world, pixel);
+}
+
+bool
+SceneRenderer::projectToPixel (const Camera &camera, int width, int height, const Eigen::Vector3d &world,
+                               Eigen::Vector2d &pixel)
+{
   Eigen::Vector3d d, u, r;
-  if (!cameraBasis (camera, d, u, r))
+  if (!cameraBasis (camera, d, u, r) || !(camera.view_angle > 0.0 && camera.view_angle < 180.0))
     return false;
   const Eigen::Vector3d q = world - camera.position;
   const double z = q.dot (d);
   if (!(z > 0.0))
     return false;
-  const double f = 0.5 * options_.height / std::tan (0.5 * camera.view_angle * kPi / 180.0);
-  pixel.x () = 0.5 * options_.width + f * q.dot (r) / z;
-  pixel.y () = 0.5 * options_.height - f * q.dot (u) / z;
+  // vtkCamera: the view angle is vertical, the image centre is on the optical axis.
+  const double f = 0.5 * height / std::tan (0.5 * camera.view_angle * kPi / 180.0);
+  pixel.x () = 0.5 * width + f * q.dot (r) / z;
+  pixel.y () = 0.5 * height - f * q.dot (u) / z;
   return true;
 }
 

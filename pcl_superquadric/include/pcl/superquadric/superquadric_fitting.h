@@ -124,6 +124,10 @@ public:
   static constexpr int kMinimumPoints = Superquadric::kParameterCount;
 
 private:
+  /** Warm-start fit; \a density, when given, are the robust mode's initial weights (already computed). */
+  FitResult
+  fitFrom (const Eigen::Matrix3Xd &points, const Superquadric &initial, const std::vector<double> *density) const;
+
   FitOptions options_;
 };
 

@@ -196,6 +196,19 @@ public:
   bool
   projectToPixel (const Eigen::Vector3d &world, Eigen::Vector2d &pixel) const;
 
+  /** \brief Project a world point with a given camera (no scene needed; cheaper for many points, since
+    * getCamera () visits the whole scene).
+    * \param[in] camera the camera, e.g. from getCamera ()
+    * \param[in] width image width in pixels
+    * \param[in] height image height in pixels
+    * \param[in] world the point
+    * \param[out] pixel (column, row) in pixels, row 0 at the top of the image
+    * \return false when the point is behind the camera or the camera is degenerate
+    */
+  static bool
+  projectToPixel (const Camera &camera, int width, int height, const Eigen::Vector3d &world,
+                  Eigen::Vector2d &pixel);
+
   /** \brief Render the scene offscreen.
     * \param[out] image the rendered image (options' width x height)
     * \param[out] error the reason when false is returned (e.g. no display, no OpenGL, VTK error)
