@@ -135,6 +135,21 @@ TEST (FittingAccuracy, RobustWith50PercentOutliers)
   EXPECT_GE (posesWithin (0.01, 0.5, Scenario::NOISE, true, 1.5), 19);
 }
 
+TEST (FittingAccuracy, RobustWith20PercentOutliersNoise005)
+{
+  EXPECT_GE (posesWithin (0.05, 0.2, Scenario::NOISE, true, 1.5), 19);
+}
+
+TEST (FittingAccuracy, RobustWith50PercentOutliersNoise005)
+{
+  EXPECT_GE (posesWithin (0.05, 0.5, Scenario::NOISE, true, 1.5), 19);
+}
+
+TEST (FittingAccuracy, RobustOneSidedWith20PercentOutliers)
+{
+  EXPECT_GE (posesWithin (0.01, 0.2, Scenario::ONE_SIDED, true, 3.0), 16);
+}
+
 TEST (FittingAccuracy, RobustModeOnCleanDataLosesNothing)
 {
   EXPECT_GE (posesWithin (0.01, 0.0, Scenario::NOISE, true, 1.5), 19);

@@ -194,3 +194,39 @@ TEST (Superquadric, EqualDistanceSamplingIsEven)
   EXPECT_GT (samples.size (), 0.5 * expected);
   EXPECT_LT (samples.size (), 2.0 * expected);
 }
+
+TEST (SurfaceSampling, UniformByAreaEvenForSmallExponents)
+{
+  // A cylinder (e1 = 0.1): the side's middle band |z| < a3/2 holds half the side area.
+  const Superquadric cylinder (Eigen::Vector3d (1.0, 1.0, 2.0), 0.1, 1.0);
+  const auto c = sampleSurfaceUniform (cylinder, 20000, 3);
+  const double area = surfaceArea (cylinder);
+  const double side = 2.0 * M_PI * 1.0 * 4.0;
+  int band = 0;
+  for (const SurfaceSample &s : c)
+    band += std::abs (s.point.z ()) < 1.0;
+  EXPECT_NEAR (band / 20000.0, 0.5 * side / area, 0.02);
+  // A near-cube (e1 = e2 = 0.1): each face pair holds about a third of the points, and no face has a gap.
+  const Superquadric cube (Eigen::Vector3d (1.0, 1.0, 1.0), 0.1, 0.1);
+  const auto b = sampleSurfaceUniform (cube, 20000, 4);
+  int on_x = 0;
+  for (const SurfaceSample &s : b)
+    on_x += std::abs (s.point.x ()) > 0.97;
+  EXPECT_NEAR (on_x / 20000.0, 1.0 / 3.0, 0.03);
+  const Eigen::Matrix3Xd m = test::toMatrix (b);
+  for (double u = -0.8; u <= 0.8; u += 0.2)
+    for (double v = -0.8; v <= 0.8; v += 0.2)
+    {
+      const Eigen::Vector3d probe (1.0, u, v); // on the +x face
+      EXPECT_LT ((m.colwise () - probe).colwise ().norm ().minCoeff (), 0.06) << u << "," << v;
+    }
+}
+
+TEST (SurfaceSampling, EqualDistanceCoversSmallExponentShapes)
+{
+  const Superquadric cylinder (Eigen::Vector3d (1.0, 1.0, 2.0), 0.1, 1.0);
+  const double spacing = 0.1;
+  const Eigen::Matrix3Xd m = test::toMatrix (sampleSurfaceEqualDistance (cylinder, spacing));
+  for (const SurfaceSample &probe : sampleSurfaceUniform (cylinder, 500, 9))
+    EXPECT_LT ((m.colwise () - probe.point).colwise ().norm ().minCoeff (), 1.5 * spacing);
+}

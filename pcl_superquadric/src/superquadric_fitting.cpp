@@ -703,7 +703,8 @@ SuperquadricFitter::fit (const Eigen::Matrix3Xd &points) const
     if (support.cols () < kMinimumPoints)
       support = normalised;
   }
-  const Eigen::Matrix3Xd coarse = subsample (support, 256);
+  // Robust restarts look at more points: with outliers left after the density filter, 256 can mislead.
+  const Eigen::Matrix3Xd coarse = subsample (support, options_.robust ? 512 : 256);
   Superquadric best = initialEstimate (support, 2);
   if (options_.restarts)
   {
