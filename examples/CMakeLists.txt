@@ -1,1 +1,13 @@
-
+# Short example programs, one per feature; built in CI and run on the bundled data by ctest.
+foreach(name fit_superquadric ransac_superquadric)
+  add_executable(example_${name} ${name}.cpp)
+  target_link_libraries(example_${name} PRIVATE pcl_superquadric)
+endforeach()
+if(PCL_SQ_BUILD_TESTS)
+  add_test(NAME example_fit_superquadric
+           COMMAND example_fit_superquadric ${PROJECT_SOURCE_DIR}/data/clouds/superellipsoid_one_sided.pcd)
+  set_tests_properties(example_fit_superquadric PROPERTIES PASS_REGULAR_EXPRESSION "robust: a=")
+  add_test(NAME example_ransac_superquadric
+           COMMAND example_ransac_superquadric ${PROJECT_SOURCE_DIR}/data/clouds/superellipsoid_one_sided.pcd 0.003)
+  set_tests_properties(example_ransac_superquadric PROPERTIES PASS_REGULAR_EXPRESSION "inliers [0-9]+")
+endif()

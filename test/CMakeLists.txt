@@ -2,18 +2,24 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-foreach(name test_superquadric test_fitting test_sac_model test_io)
+foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endforeach()
+# Real data lives beside the checkout (../shared/data); tests skip when it is absent.
+target_compile_definitions(test_real_data PRIVATE PCL_SQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
 # Tool tests: bad input gets a clear message and exit status 1, never a crash; outputs never clobbered.
 add_test(NAME tools_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_bad_input.sh $<TARGET_FILE_DIR:pcl_sq_fit>)
 add_test(NAME tools_fit_sample_roundtrip
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_roundtrip.sh $<TARGET_FILE_DIR:pcl_sq_fit>)
+# The installed CMake package works for a downstream project (install, find_package, build, run).
+add_test(NAME consumer_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${CMAKE_BINARY_DIR})
+set_tests_properties(consumer_package PROPERTIES TIMEOUT 600)
+
 # --- render tests (visualization) ---
 # Rendering needs an X display with GLX: run under xvfb-run when it is installed (the tests skip themselves
 # when there is no display), and check that pcl_sq_render fails cleanly, never crashes, without one.
@@ -31,7 +37,9 @@ if(TARGET pcl_superquadric_visualization)
   else()
     add_test(NAME test_render COMMAND test_render)
   endif()
-  set_tests_properties(test_render PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300)
+  # Concurrent xvfb-run -a calls can race for the same display number: never run two X-starting tests at once.
+  set_tests_properties(test_render PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300
+                       RESOURCE_LOCK xvfb)
 
   if(TARGET pcl_sq_render)
     set(_pcl_sq_render_check ${CMAKE_CURRENT_SOURCE_DIR}/render_tool_check.cmake)
@@ -44,7 +52,7 @@ if(TARGET pcl_superquadric_visualization)
                COMMAND ${CMAKE_COMMAND} -DTOOL=$<TARGET_FILE:pcl_sq_render>
                        -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/tool_render_${_mode} -DMODE=${_mode}
                        -P ${_pcl_sq_render_check})
-      set_tests_properties(tool_render_${_mode} PROPERTIES TIMEOUT 300)
+      set_tests_properties(tool_render_${_mode} PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
     endforeach()
   endif()
 endif()
