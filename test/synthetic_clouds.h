@@ -38,17 +38,24 @@ toMatrix (const std::vector<SurfaceSample> &samples)
   return m;
 }
 
+/** Adds Gaussian noise of standard deviation \a sigma to each coordinate. */
+inline Eigen::Matrix3Xd
+addNoise (Eigen::Matrix3Xd m, double sigma, std::uint32_t seed)
+{
+  if (sigma <= 0.0)
+    return m;
+  std::mt19937 rng (seed);
+  std::normal_distribution<double> n (0.0, sigma);
+  for (Eigen::Index i = 0; i < m.cols (); ++i)
+    m.col (i) += Eigen::Vector3d (n (rng), n (rng), n (rng));
+  return m;
+}
+
 /** Surface points with Gaussian noise of standard deviation \a sigma on each coordinate. */
 inline Eigen::Matrix3Xd
 noisySurface (const Superquadric &sq, std::size_t count, double sigma, std::uint32_t seed)
 {
-  Eigen::Matrix3Xd m = toMatrix (sampleSurfaceUniform (sq, count, seed));
-  std::mt19937 rng (seed ^ 0x9e3779b9u);
-  std::normal_distribution<double> n (0.0, sigma);
-  if (sigma > 0.0)
-    for (Eigen::Index i = 0; i < m.cols (); ++i)
-      m.col (i) += Eigen::Vector3d (n (rng), n (rng), n (rng));
-  return m;
+  return addNoise (toMatrix (sampleSurfaceUniform (sq, count, seed)), sigma, seed ^ 0x9e3779b9u);
 }
 
 /** The half of the surface that faces a viewer in direction \a view_dir (pointing from sensor to object). */
@@ -61,13 +68,7 @@ oneSidedSurface (const Superquadric &sq, std::size_t count, double sigma, const 
   for (const SurfaceSample &s : all)
     if (s.normal.dot (view_dir) < 0.0 && visible.size () < count)
       visible.push_back (s);
-  Eigen::Matrix3Xd m = toMatrix (visible);
-  std::mt19937 rng (seed ^ 0x85ebca6bu);
-  std::normal_distribution<double> n (0.0, sigma);
-  if (sigma > 0.0)
-    for (Eigen::Index i = 0; i < m.cols (); ++i)
-      m.col (i) += Eigen::Vector3d (n (rng), n (rng), n (rng));
-  return m;
+  return addNoise (toMatrix (visible), sigma, seed ^ 0x85ebca6bu);
 }
 
 /** Appends \a ratio * cols outliers drawn uniformly in the bounding box of \a points scaled by \a box_scale. */

@@ -50,11 +50,8 @@ printHelp (const char *name)
 int
 main (int argc, char **argv)
 {
-  if (argc < 2 || find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help"))
-  {
-    printHelp (argv[0]);
-    return argc < 2 ? 1 : 0;
-  }
+  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
+    return status;
   const std::vector<std::string> files = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
   std::string surface_path;
   parse_argument (argc, argv, "-surface", surface_path);
@@ -94,10 +91,7 @@ main (int argc, char **argv)
       (!surface_path.empty () && !pcl_sq_tools::checkNotOverwritingInputs (surface_path, {in_path, out_path})))
     return 1;
 
-  TicToc tt;
-  tt.tic ();
-  print_highlight ("Loading ");
-  print_value ("%s ", in_path.c_str ());
+  pcl_sq_tools::Stage loading ("Loading", in_path);
   pcl_sq_tools::LoadedCloud loaded;
   if (!pcl_sq_tools::loadCloud (in_path, loaded))
     return 1;
@@ -118,28 +112,21 @@ main (int argc, char **argv)
     if (!by_label || cloud[i].label == static_cast<std::uint32_t> (label))
       indices.push_back (static_cast<pcl::index_t> (i));
   const Eigen::Matrix3Xd points = sq::toPointMatrix (cloud, &indices);
-  print_info ("[done, ");
-  print_value ("%g", tt.toc ());
-  print_info (" ms : %zu points, %ld finite%s]\n", cloud.size (), static_cast<long> (points.cols ()),
-              by_label ? " with the label" : "");
+  loading.done (std::to_string (cloud.size ()) + " points, " + std::to_string (points.cols ()) + " finite" +
+                (by_label ? " with the label" : ""));
   if (points.cols () < sq::SuperquadricFitter::kMinimumPoints)
     return pcl_sq_tools::fail (kTool, "need at least 11 finite points to fit a superquadric, got " +
                                           std::to_string (points.cols ()));
 
-  tt.tic ();
-  print_highlight ("Fitting ");
+  pcl_sq_tools::Stage fitting ("Fitting");
   const sq::FitResult fit = sq::SuperquadricFitter (options).fit (points);
-  print_info ("[done, ");
-  print_value ("%g", tt.toc ());
-  print_info (" ms : %d iterations, %s]\n", fit.iterations, fit.converged ? "converged" : "not converged");
+  fitting.done (std::to_string (fit.iterations) + " iterations, " + (fit.converged ? "converged" : "not converged"));
   if (!fit.success)
     return pcl_sq_tools::fail (kTool, "cannot fit a superquadric: " + fit.message);
   print_info ("  %s\n  rms radial distance %g, volume %g\n", fit.model.toString ().c_str (), fit.rms_distance,
               fit.model.volume ());
 
-  tt.tic ();
-  print_highlight ("Saving ");
-  print_value ("%s ", out_path.c_str ());
+  pcl_sq_tools::Stage saving ("Saving", out_path);
   sq::SuperquadricPart part;
   part.model = fit.model;
   part.label = by_label ? static_cast<std::uint32_t> (label) : 1u;
@@ -169,8 +156,6 @@ main (int argc, char **argv)
     if (!sq::savePCDFileAtomic (surface_path, surface, error))
       return pcl_sq_tools::fail (kTool, error);
   }
-  print_info ("[done, ");
-  print_value ("%g", tt.toc ());
-  print_info (" ms]\n");
+  saving.done ();
   return 0;
 }

@@ -43,11 +43,8 @@ printHelp (const char *name)
 int
 main (int argc, char **argv)
 {
-  if (argc < 2 || find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help"))
-  {
-    printHelp (argv[0]);
-    return argc < 2 ? 1 : 0;
-  }
+  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
+    return status;
   const std::vector<std::string> files = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
   if (files.size () != 2)
     return pcl_sq_tools::fail (kTool, "expected exactly two .pcd files: sq.pcd out.pcd (see -h)");
@@ -71,17 +68,12 @@ main (int argc, char **argv)
   if (!pcl_sq_tools::checkNotOverwritingInputs (files[1], {files[0]}))
     return 1;
 
-  TicToc tt;
-  tt.tic ();
-  print_highlight ("Loading ");
-  print_value ("%s ", files[0].c_str ());
+  pcl_sq_tools::Stage loading ("Loading", files[0]);
   std::vector<sq::SuperquadricPart> parts;
   std::string error;
   if (!sq::loadSuperquadricPCD (files[0], parts, error))
     return pcl_sq_tools::fail (kTool, error);
-  print_info ("[done, ");
-  print_value ("%g", tt.toc ());
-  print_info (" ms : %zu parts]\n", parts.size ());
+  loading.done (std::to_string (parts.size ()) + " parts");
   if (parts.empty ())
     return pcl_sq_tools::fail (kTool, "'" + files[0] + "' holds no superquadric");
 
@@ -101,8 +93,7 @@ main (int argc, char **argv)
     viewpoint = Eigen::Vector3d (vp[0], vp[1], vp[2]);
   }
 
-  tt.tic ();
-  print_highlight ("Sampling ");
+  pcl_sq_tools::Stage sampling ("Sampling");
   pcl::PointCloud<pcl::PointXYZL> cloud;
   std::mt19937 rng (static_cast<std::uint32_t> (seed));
   std::normal_distribution<double> gauss (0.0, 1.0);
@@ -150,17 +141,11 @@ main (int argc, char **argv)
   cloud.height = 1;
   cloud.is_dense = true;
   cloud.sensor_origin_ = Eigen::Vector4f (viewpoint[0], viewpoint[1], viewpoint[2], 0.0f);
-  print_info ("[done, ");
-  print_value ("%g", tt.toc ());
-  print_info (" ms : %zu points]\n", cloud.size ());
+  sampling.done (std::to_string (cloud.size ()) + " points");
 
-  tt.tic ();
-  print_highlight ("Saving ");
-  print_value ("%s ", files[1].c_str ());
+  pcl_sq_tools::Stage saving ("Saving", files[1]);
   if (!sq::savePCDFileAtomic (files[1], cloud, error))
     return pcl_sq_tools::fail (kTool, error);
-  print_info ("[done, ");
-  print_value ("%g", tt.toc ());
-  print_info (" ms]\n");
+  saving.done ();
   return 0;
 }

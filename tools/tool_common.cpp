@@ -6,6 +6,7 @@
 #include <pcl/superquadric/pcd_validation.h>
 #include <pcl/io/pcd_io.h>
 
+#include <chrono>
 #include <sys/stat.h>
 
 namespace pcl_sq_tools
@@ -81,6 +82,39 @@ filesWithExtension (int argc, char **argv, const std::string &extension)
   for (int idx : pcl::console::parse_file_extension_argument (argc, argv, extension))
     out.emplace_back (argv[idx]);
   return out;
+}
+
+int
+handleHelp (int argc, char **argv, void (*print_help) (const char *))
+{
+  if (argc >= 2 && !pcl::console::find_switch (argc, argv, "-h") && !pcl::console::find_switch (argc, argv, "--help"))
+    return -1;
+  print_help (argv[0]);
+  return argc < 2 ? 1 : 0;
+}
+
+namespace
+{
+double
+nowMs ()
+{
+  return std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now ().time_since_epoch ()).count ();
+}
+} // namespace
+
+Stage::Stage (const char *what, const std::string &subject) : start_ms_ (nowMs ())
+{
+  pcl::console::print_highlight ("%s ", what);
+  if (!subject.empty ())
+    pcl::console::print_value ("%s ", subject.c_str ());
+}
+
+void
+Stage::done (const std::string &detail)
+{
+  pcl::console::print_info ("[done, ");
+  pcl::console::print_value ("%g", nowMs () - start_ms_);
+  pcl::console::print_info (detail.empty () ? " ms]\n" : " ms : %s]\n", detail.c_str ());
 }
 
 int

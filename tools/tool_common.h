@@ -37,6 +37,25 @@ checkNotOverwritingInputs (const std::string &output, const std::vector<std::str
 std::vector<std::string>
 filesWithExtension (int argc, char **argv, const std::string &extension);
 
+/** Help handling shared by the tools: with no argument, -h or --help, calls \a print_help and returns the exit
+  * status (1 without arguments, 0 for -h); otherwise returns -1 and the tool goes on. */
+int
+handleHelp (int argc, char **argv, void (*print_help) (const char *));
+
+/** A timed stage printed the way PCL's tools do: "> Loading file [done, 12.3 ms : detail]". */
+class Stage
+{
+public:
+  /** Starts the clock and prints "> what subject ". */
+  Stage (const char *what, const std::string &subject = "");
+  /** Prints "[done, T ms : detail]" (or "[done, T ms]" without detail). */
+  void
+  done (const std::string &detail = "");
+
+private:
+  double start_ms_;
+};
+
 /** Prints "[tool] error: message" to stderr and returns 1, for `return fail (...)`. */
 int
 fail (const std::string &tool, const std::string &message);
