@@ -24,6 +24,7 @@ endif()
 
 find_package(PCL 1.13 REQUIRED COMPONENTS common io sample_consensus search kdtree)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(nlohmann_json 3 REQUIRED)
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

@@ -1,6 +1,6 @@
 # Google Benchmark programs (build Release; run by hand, never as timed unit tests).
 find_package(benchmark REQUIRED)
-foreach(name bench_fitting)
+foreach(name bench_fitting bench_scanner)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric benchmark::benchmark)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/test)

@@ -8,6 +8,18 @@ add_library(pcl_superquadric
   src/superquadric_io.cpp
   src/pcd_validation.cpp
   src/sample_consensus_model_superquadric.cpp
+  # part model families (the segmenter's interface)
+  src/part_model_families.cpp
+  src/recover_and_select.cpp
+  # part-level object models (JSON) and forward kinematics
+  src/object_model.cpp
+  src/forward_kinematics.cpp
+  # range-scanner simulator
+  src/scene_description.cpp
+  src/ray_casting.cpp
+  src/part_deformation.cpp
+  src/range_scanner.cpp
+  src/segmentation_evaluation.cpp
 )
 target_include_directories(pcl_superquadric PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -15,6 +27,8 @@ target_include_directories(pcl_superquadric PUBLIC
 target_include_directories(pcl_superquadric SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_link_libraries(pcl_superquadric PUBLIC pcl_common pcl_io pcl_sample_consensus pcl_search pcl_kdtree
                       OpenMP::OpenMP_CXX)
+# JSON (object models, scene files) is an implementation detail: headers only, not in the public API.
+target_link_libraries(pcl_superquadric PRIVATE nlohmann_json::nlohmann_json)
 target_compile_options(pcl_superquadric PRIVATE -Wall -Wextra)
 # Eigen must not spawn its own threads: parallelism is ours (OpenMP over points and seeds), and results
 # must not depend on the thread count.

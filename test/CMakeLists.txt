@@ -2,7 +2,8 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data)
+foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data test_object_model
+        test_range_scanner test_part_model_contract test_segmentation_evaluation)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -16,6 +17,12 @@ add_test(NAME tools_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_bad_input.sh $<TARGET_FILE_DIR:pcl_sq_fit>)
 add_test(NAME tools_fit_sample_roundtrip
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_roundtrip.sh $<TARGET_FILE_DIR:pcl_sq_fit>)
+add_test(NAME tools_make_sets
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
+add_test(NAME tools_evaluate_segmentation
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_evaluate_segmentation.sh
+                 $<TARGET_FILE_DIR:pcl_sq_evaluate_segmentation> ${PROJECT_SOURCE_DIR}/data)
+
 # The installed CMake package works for a downstream project (install, find_package, build, run).
 add_test(NAME consumer_package COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer/check.sh ${CMAKE_BINARY_DIR})
 set_tests_properties(consumer_package PROPERTIES TIMEOUT 600)

@@ -19,12 +19,24 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
 #include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <sys/types.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 namespace sq = pcl::superquadric;
@@ -122,6 +134,167 @@ near (const sqv::Color8 &a, const sqv::Color8 &b, int tolerance)
       return false;
   return true;
 }
+
+/** A private Xvfb for one test, started with -displayfd so that it picks a free display number itself (no race
+  * with xvfb-run -a). Like xvfb-run's servers it resets whenever its last client disconnects. */
+class PrivateXvfb
+{
+public:
+  PrivateXvfb () = default;
+  PrivateXvfb (const PrivateXvfb &) = delete;
+  PrivateXvfb &
+  operator= (const PrivateXvfb &) = delete;
+  ~PrivateXvfb () { stop (); }
+
+  /** Start the server; false (with the reason) when Xvfb is not installed or does not come up. */
+  bool
+  start (std::string &why)
+  {
+    int fds[2];
+    if (::pipe (fds) != 0)
+    {
+      why = "pipe failed";
+      return false;
+    }
+    const std::string fd = std::to_string (fds[1]);
+    std::vector<std::string> args = {"Xvfb", "-displayfd", fd, "-screen", "0", "640x480x24", "-nolisten", "tcp"};
+    std::vector<char *> argv;
+    for (std::string &a : args)
+      argv.push_back (a.data ());
+    argv.push_back (nullptr);
+    pid_ = ::fork ();
+    if (pid_ == 0)
+    {
+      ::close (fds[0]);
+      const int null = ::open ("/dev/null", O_RDWR);
+      if (null >= 0)
+      {
+        ::dup2 (null, 0);
+        ::dup2 (null, 1);
+        ::dup2 (null, 2);
+      }
+      ::execvp ("Xvfb", argv.data ());
+      ::_exit (127);
+    }
+    ::close (fds[1]);
+    if (pid_ < 0)
+    {
+      ::close (fds[0]);
+      why = "fork failed";
+      return false;
+    }
+    // The server writes its display number when it accepts connections (EOF: it could not start).
+    std::string number;
+    const auto deadline = std::chrono::steady_clock::now () + std::chrono::seconds (30);
+    char c = 0;
+    while (std::chrono::steady_clock::now () < deadline)
+    {
+      pollfd p {fds[0], POLLIN, 0};
+      if (::poll (&p, 1, 100) <= 0)
+        continue;
+      const ssize_t n = ::read (fds[0], &c, 1);
+      if (n <= 0 || c == '\n')
+        break;
+      number += c;
+    }
+    ::close (fds[0]);
+    if (number.empty () || c != '\n')
+    {
+      stop ();
+      why = "could not start Xvfb (not installed?)";
+      return false;
+    }
+    display_ = ":" + number;
+    return true;
+  }
+
+  /** Terminate the server (as xvfb-run does when its command ends) and reap it. */
+  void
+  stop ()
+  {
+    if (pid_ > 0)
+    {
+      ::kill (pid_, SIGTERM);
+      ::waitpid (pid_, nullptr, 0);
+    }
+    pid_ = -1;
+  }
+
+  /** Terminate the server after \a delay_ms from a forked process (a thread would make this process
+    * multi-threaded, which changes how SceneRenderer renders); returns that process, to be reaped. */
+  pid_t
+  terminateLater (int delay_ms) const
+  {
+    const pid_t server = pid_;
+    const pid_t killer = ::fork ();
+    if (killer == 0)
+    {
+      ::usleep (static_cast<useconds_t> (delay_ms) * 1000u);
+      ::kill (server, SIGTERM);
+      ::_exit (0);
+    }
+    return killer;
+  }
+
+  const std::string &
+  display () const { return display_; }
+
+private:
+  pid_t pid_ {-1};
+  std::string display_;
+};
+
+/** Sets DISPLAY for a scope. */
+class ScopedDisplay
+{
+public:
+  explicit ScopedDisplay (const std::string &display)
+  {
+    const char *old = std::getenv ("DISPLAY");
+    had_ = old != nullptr;
+    if (had_)
+      old_ = old;
+    ::setenv ("DISPLAY", display.c_str (), 1);
+  }
+  ~ScopedDisplay ()
+  {
+    if (had_)
+      ::setenv ("DISPLAY", old_.c_str (), 1);
+    else
+      ::unsetenv ("DISPLAY");
+  }
+
+private:
+  bool had_ {false};
+  std::string old_;
+};
+
+/** Keeps a second, idle thread alive for a scope: SceneRenderer then renders in this process (no fork ()). */
+class ExtraThread
+{
+public:
+  ExtraThread ()
+      : thread_ ([this] {
+          std::unique_lock<std::mutex> lock (mutex_);
+          released_.wait (lock, [this] { return done_; });
+        })
+  {}
+  ~ExtraThread ()
+  {
+    {
+      std::lock_guard<std::mutex> lock (mutex_);
+      done_ = true;
+    }
+    released_.notify_one ();
+    thread_.join ();
+  }
+
+private:
+  std::mutex mutex_;
+  std::condition_variable released_;
+  bool done_ {false};
+  std::thread thread_;
+};
 
 #define SKIP_WITHOUT_DISPLAY()                                                                              \
   do                                                                                                        \
@@ -315,4 +488,163 @@ TEST (SceneRenderer, RendersPlanePartsAndEmptyScenes)
   sqv::SceneRenderer empty (options);
   ASSERT_TRUE (empty.renderToImage (image, error)) << error;
   EXPECT_EQ (image.at (options.width / 2, options.height / 2), kWhite);
+}
+
+// An X server started without -noreset (xvfb-run's default) resets whenever its last client disconnects and
+// drops the connections that arrive during the reset. Checking the display, closing the check's connection and
+// connecting again for rendering used to hit that window often (very often on a loaded machine), and then VTK
+// aborted the process ("bad X server connection ... Aborting"). Back-to-back checks and renders must all work.
+TEST (SceneRenderer, SurvivesXServerResets)
+{
+  SKIP_WITHOUT_DISPLAY ();
+  PrivateXvfb server;
+  std::string why;
+  std::unique_ptr<ScopedDisplay> scoped;
+  if (server.start (why)) // else the current display, however it was started
+    scoped = std::make_unique<ScopedDisplay> (server.display ());
+  sqv::RenderOptions options;
+  options.width = 48;
+  options.height = 32;
+  options.surface_resolution_eta = 8;
+  options.surface_resolution_omega = 12;
+  sqv::SceneRenderer renderer (options);
+  renderer.addParts (makeParts ());
+  for (int i = 0; i < 8; ++i)
+  {
+    // Every other round with a second thread alive, i.e. rendering in this process rather than in a child.
+    const std::unique_ptr<ExtraThread> extra = i % 2 ? std::make_unique<ExtraThread> () : nullptr;
+    ASSERT_TRUE (sqv::displayAvailable (why)) << "check " << i << ": " << why;
+    sqv::Image image;
+    std::string error;
+    ASSERT_TRUE (renderer.renderToImage (image, error)) << "render " << i << ": " << error;
+    EXPECT_EQ (image.width, options.width);
+  }
+}
+
+/** Whether \a program is an executable on PATH. */
+bool
+onPath (const std::string &program)
+{
+  const char *path = std::getenv ("PATH");
+  std::string entries = path ? path : "";
+  std::string::size_type start = 0;
+  while (start <= entries.size ())
+  {
+    std::string::size_type end = entries.find (':', start);
+    if (end == std::string::npos)
+      end = entries.size ();
+    const std::string dir = entries.substr (start, end - start);
+    if (::access (((dir.empty () ? "." : dir) + "/" + program).c_str (), X_OK) == 0)
+      return true;
+    start = end + 1;
+  }
+  return false;
+}
+
+/** The body of LostDisplayIsAnErrorNotACrash, run in a fresh process; exits 0 when all went as expected. Each
+  * round starts a private Xvfb and terminates it (from a forked process, not a thread, so that this process
+  * stays single-threaded and renders in child processes) a little after rendering starts. */
+[[noreturn]] void
+lostDisplayScenario ()
+{
+  const std::vector<sq::SuperquadricPart> parts = makeParts ();
+  const pcl::PointCloud<pcl::PointXYZL> cloud = makeCloud (parts);
+  sqv::RenderOptions options;
+  options.width = 640;
+  options.height = 480;
+  options.surface_resolution_eta = 160;
+  options.surface_resolution_omega = 320;
+  sqv::SceneRenderer renderer (options);
+  int problems = 0;
+  const auto problem = [&problems] (const std::string &what) {
+    std::cerr << "PROBLEM: " << what << std::endl;
+    ++problems;
+  };
+  if (!renderer.addCloud (cloud))
+    problem ("addCloud failed");
+  renderer.addParts (parts);
+
+  int rendered = 0;
+  for (const int delay_ms : {-1, 0, 2, 5, 10, 20, 40, 80, 160, 320})
+  {
+    PrivateXvfb server;
+    std::string why;
+    if (!server.start (why))
+    {
+      problem (why);
+      break;
+    }
+    ScopedDisplay scoped (server.display ());
+    const pid_t killer = delay_ms >= 0 ? server.terminateLater (delay_ms) : -1;
+    sqv::Image image;
+    std::string error;
+    const bool ok = renderer.renderToImage (image, error);
+    if (killer > 0)
+      ::waitpid (killer, nullptr, 0);
+    if (ok)
+    {
+      ++rendered;
+      if (image.width != options.width || image.rgb.size () != 3u * options.width * options.height)
+        problem ("wrong image size");
+    }
+    else if (error.empty ())
+      problem ("failed without an error message");
+    else
+      std::cerr << "server terminated after " << delay_ms << " ms: " << error << std::endl;
+    if (delay_ms < 0 && !ok)
+      problem ("rendering on the private Xvfb failed: " + error);
+    server.stop ();
+
+    // The server is gone now: a prompt error, not a retry loop or a crash.
+    const auto start = std::chrono::steady_clock::now ();
+    if (renderer.renderToImage (image, error))
+      problem ("rendered without a server");
+    else if (error.find ("display") == std::string::npos)
+      problem ("unexpected error without a server: " + error);
+    if (std::chrono::steady_clock::now () - start > std::chrono::seconds (3))
+      problem ("slow error without a server");
+  }
+  std::cerr << rendered << " render(s) finished before the server went away" << std::endl;
+  std::exit (problems == 0 ? 0 : 1);
+}
+
+// The X server going away before or while rendering (killed, or its xvfb-run ended) is an error, never a crash:
+// no Xlib exit (1) on the I/O error, no VTK abort (), no crash in the GL driver. Runs in a fresh process (a
+// "threadsafe" death test re-executes this binary): earlier tests may have left threads behind (VTK's TBB
+// workers), and in a multi-threaded process rendering is not isolated in a child process.
+TEST (SceneRenderer, LostDisplayIsAnErrorNotACrash)
+{
+  if (!onPath ("Xvfb"))
+  {
+    // Not GTEST_SKIP (): ctest would report the whole test_render as skipped.
+    std::cout << "[          ] Xvfb is not installed: not checked\n";
+    return;
+  }
+  GTEST_FLAG_SET (death_test_style, "threadsafe");
+  EXPECT_EXIT (lostDisplayScenario (), ::testing::ExitedWithCode (0), "render\\(s\\) finished");
+}
+
+// With other threads running, rendering happens in this process (no fork ()): it must work there too.
+TEST (SceneRenderer, RendersInMultiThreadedProcess)
+{
+  SKIP_WITHOUT_DISPLAY ();
+  sqv::RenderOptions options;
+  options.width = 160;
+  options.height = 120;
+  sqv::SceneRenderer renderer (options);
+  renderer.addParts (makeParts ());
+  sqv::Image image;
+  std::string error;
+  bool ok = false;
+  {
+    ExtraThread extra;
+    ok = renderer.renderToImage (image, error);
+  }
+  ASSERT_TRUE (ok) << error;
+  ASSERT_EQ (image.width, options.width);
+  std::size_t drawn = 0;
+  for (int row = 0; row < image.height; ++row)
+    for (int col = 0; col < image.width; ++col)
+      drawn += image.at (col, row) != kWhite ? 1 : 0;
+  EXPECT_GT (drawn, 100u);
 }

@@ -36,7 +36,9 @@ namespace
 {
 const char *const kNoXvfbVariable = "PCL_SQ_RENDER_NO_XVFB";
 const char *const kUnderXvfbVariable = "PCL_SQ_RENDER_UNDER_XVFB";
-const char *const kXvfbScreen = "-screen 0 1280x1024x24";
+// -noreset: without it Xvfb resets whenever its last client disconnects and drops connections made meanwhile
+// (the library retries those, but there is no reason to provoke them).
+const char *const kXvfbScreen = "-screen 0 1280x1024x24 -noreset";
 const int kMaxXvfbAttempts = 3;
 
 void

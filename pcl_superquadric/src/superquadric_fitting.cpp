@@ -538,23 +538,42 @@ struct EmOutcome
   double outlier_density {1.0};
 };
 
-/** E-step: posterior inlier probabilities of every point under the mixture; returns the log-likelihood. */
+/** E-step from precomputed radial distances: posterior inlier probabilities; returns the log-likelihood. */
 double
-expectation (const Eigen::Matrix3Xd &points, const Superquadric &model, double sigma, double inlier_ratio,
-             double outlier_density, std::vector<double> &weights)
+expectationFromDistances (const std::vector<double> &distance, double sigma, double inlier_ratio,
+                          double outlier_density, std::vector<double> &weights)
 {
-  weights.resize (points.cols ());
+  weights.resize (distance.size ());
   double log_likelihood = 0.0;
   const double norm = inlier_ratio / (sigma * std::sqrt (2.0 * M_PI));
   const double outlier = (1.0 - inlier_ratio) * outlier_density;
-  for (Eigen::Index i = 0; i < points.cols (); ++i)
+  for (std::size_t i = 0; i < distance.size (); ++i)
   {
-    const double z = model.radialDistance (points.col (i)) / sigma;
+    const double z = distance[i] / sigma;
     const double inlier = norm * std::exp (-0.5 * z * z);
     weights[i] = inlier / (inlier + outlier);
     log_likelihood += std::log (inlier + outlier);
   }
   return log_likelihood;
+}
+
+/** Radial distances of all points to a model. */
+std::vector<double>
+radialDistances (const Eigen::Matrix3Xd &points, const Superquadric &model)
+{
+  std::vector<double> distance (points.cols ());
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+    distance[i] = model.radialDistance (points.col (i));
+  return distance;
+}
+
+/** E-step: posterior inlier probabilities of every point under the mixture; returns the log-likelihood. */
+double
+expectation (const Eigen::Matrix3Xd &points, const Superquadric &model, double sigma, double inlier_ratio,
+             double outlier_density, std::vector<double> &weights)
+{
+  return expectationFromDistances (radialDistances (points, model), sigma, inlier_ratio, outlier_density,
+                                   weights);
 }
 
 /** Expectation-maximisation over a mixture of the radial distances: inliers ~ N(0, sigma^2), outliers uniform
@@ -597,19 +616,17 @@ robustRefine (const Eigen::Matrix3Xd &points, std::vector<double> weights, const
   {
     out.lm = levenbergMarquardt (points, &weights, out.lm.model, cost, mode, bounds, lm_iterations, tolerance);
     iterations += out.lm.iterations;
+    const std::vector<double> distance = radialDistances (points, out.lm.model);
     double num = 0.0, den = 0.0;
     for (Eigen::Index i = 0; i < n; ++i)
     {
-      if (weights[i] <= kNegligibleWeight)
-        continue;
-      const double d = out.lm.model.radialDistance (points.col (i));
-      num += weights[i] * d * d;
+      num += weights[i] * distance[i] * distance[i];
       den += weights[i];
     }
     out.sigma = std::min (sigma_cap, std::max (std::sqrt (num / std::max (den, 1e-12)), 1e-6));
     sigma_cap = out.sigma;
     out.log_likelihood =
-        expectation (points, out.lm.model, out.sigma, out.inlier_ratio, out.outlier_density, weights);
+        expectationFromDistances (distance, out.sigma, out.inlier_ratio, out.outlier_density, weights);
     double wsum = 0.0;
     for (double w : weights)
       wsum += w;

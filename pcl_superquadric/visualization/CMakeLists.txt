@@ -10,6 +10,9 @@ set(PCL_SQ_VTK_COMPONENTS
   RenderingOpenGL2)
 find_package(VTK REQUIRED COMPONENTS ${PCL_SQ_VTK_COMPONENTS})
 find_package(X11 REQUIRED)
+# GLX directly (not only through VTK): the library checks the display's GLX before VTK touches it, because
+# VTK 9.1 aborts the process on GLX failures (src/x_connection.h).
+find_package(OpenGL REQUIRED COMPONENTS GLX)
 
 # Space-separated list for find_dependency(VTK COMPONENTS ...) in cmake/pcl_superquadricConfig.cmake.in,
 # which is configured at the top level (hence the cache, visible from every directory).
@@ -31,10 +34,10 @@ add_library(pcl_superquadric_visualization SHARED
 target_include_directories(pcl_superquadric_visualization PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-# The public headers use no VTK or X11 types: both stay private to the shared library.
+# The public headers use no VTK, X11 or GLX types: all stay private to the shared library.
 target_link_libraries(pcl_superquadric_visualization
   PUBLIC pcl_superquadric
-  PRIVATE ${_pcl_sq_vtk_targets} X11::X11)
+  PRIVATE ${_pcl_sq_vtk_targets} X11::X11 OpenGL::GLX)
 target_compile_options(pcl_superquadric_visualization PRIVATE -Wall -Wextra)
 set_target_properties(pcl_superquadric_visualization PROPERTIES
   VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})

@@ -3,8 +3,9 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl/superquadric/visualization/scene_renderer.h>
-#include <pcl/superquadric/visualization/display.h>
 #include <pcl/superquadric/atomic_file.h>
+
+#include "x_connection.h"
 
 #include <vtkActor.h>
 #include <vtkCallbackCommand.h>
@@ -29,9 +30,19 @@
 #include <vtkWindowToImageFilter.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <csignal>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <memory>
+
+#include <fcntl.h>
+#include <sys/types.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace pcl
 {
@@ -200,7 +211,9 @@ validOptions (const RenderOptions &o, std::string &error)
   return true;
 }
 
-/** Collects VTK error events of the objects it observes instead of letting VTK print them. */
+/** Collects VTK error events of the objects it observes instead of letting VTK print them. Also observes
+  * ExitEvent, which vtkXOpenGLRenderWindow invokes instead of calling abort () when it cannot find GLX or create
+  * a context (it aborts only when nobody observes ExitEvent). */
 class ErrorObserver : public vtkCommand
 {
 public:
@@ -213,15 +226,25 @@ public:
   void
   Execute (vtkObject *, unsigned long event, void *data) override
   {
+    if (event == vtkCommand::ExitEvent)
+    {
+      has_error = true;
+      append ("VTK could not set up an OpenGL window on the X display");
+      return;
+    }
     if (event != vtkCommand::ErrorEvent)
       return;
     has_error = true;
     if (data)
-    {
-      if (!message.empty ())
-        message += "; ";
-      message += static_cast<const char *> (data);
-    }
+      append (static_cast<const char *> (data));
+  }
+
+  void
+  append (const std::string &text)
+  {
+    if (!message.empty ())
+      message += "; ";
+    message += text;
   }
 
   bool has_error {false};
@@ -499,19 +522,209 @@ SceneRenderer::projectToPixel (const Camera &camera, int width, int height, cons
   return true;
 }
 
+namespace
+{
+/** Number of threads of this process, 0 when unknown. */
+int
+threadCount ()
+{
+  std::FILE *status = std::fopen ("/proc/self/status", "r");
+  if (status == nullptr)
+    return 0;
+  int threads = 0;
+  char line[256];
+  while (std::fgets (line, sizeof (line), status) != nullptr)
+    if (std::strncmp (line, "Threads:", 8) == 0)
+    {
+      threads = std::atoi (line + 8);
+      break;
+    }
+  std::fclose (status);
+  return threads;
+}
+
+bool
+writeAll (int fd, const void *data, std::size_t size)
+{
+  const auto *p = static_cast<const char *> (data);
+  while (size > 0)
+  {
+    const ssize_t n = ::write (fd, p, size);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      return false;
+    p += n;
+    size -= static_cast<std::size_t> (n);
+  }
+  return true;
+}
+
+bool
+readAll (int fd, void *data, std::size_t size)
+{
+  auto *p = static_cast<char *> (data);
+  while (size > 0)
+  {
+    const ssize_t n = ::read (fd, p, size);
+    if (n < 0 && errno == EINTR)
+      continue;
+    if (n <= 0)
+      return false;
+    p += n;
+    size -= static_cast<std::size_t> (n);
+  }
+  return true;
+}
+
+/** What the rendering child process sends back, followed by the error text and the pixels. */
+struct ChildResult
+{
+  std::uint32_t magic {0x51534952}; // "RISQ"
+  std::uint32_t ok {0};
+  std::int32_t width {0};
+  std::int32_t height {0};
+  std::uint64_t error_size {0};
+  std::uint64_t rgb_size {0};
+};
+constexpr std::uint64_t kMaxErrorSize = 1 << 20;
+} // namespace
+
 bool
 SceneRenderer::renderToImage (Image &image, std::string &error) const
 {
   error.clear ();
   if (!validOptions (options_, error))
     return false;
+  const char *display = std::getenv ("DISPLAY");
+  if (display == nullptr || *display == '\0')
+  {
+    error = "cannot render: no X display usable for OpenGL (the DISPLAY environment variable is not set); VTK "
+            "needs one, run under a virtual X server, e.g. `xvfb-run -a <program> ...`";
+    return false;
+  }
+  // Rendering runs in a child process when this one is single-threaded (fork () is safe then; the GL driver's
+  // threads end with each render, so this is the usual case): whatever happens inside Xlib, Mesa or VTK, even a
+  // crash when the X server dies during GLX set-up, then becomes an error here. With other threads running, a
+  // fork () could inherit a lock held by one of them, so rendering stays in this process (hardened as well, see
+  // detail::XConnection, but not against crashes inside the GL driver).
+  if (threadCount () == 1)
+  {
+    int fds[2];
+    if (::pipe2 (fds, O_CLOEXEC) == 0)
+    {
+      std::fflush (nullptr); // or the child could write out this process's buffered output again
+      const pid_t pid = ::fork ();
+      if (pid == 0)
+      {
+        ::close (fds[0]);
+        std::signal (SIGPIPE, SIG_IGN);
+        // A crash here is reported by the parent: no crash handler of the application in this copy of it.
+        for (const int crash : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT})
+          std::signal (crash, SIG_DFL);
+        Image child_image;
+        std::string child_error;
+        bool ok = false;
+        try
+        {
+          ok = renderHere (child_image, child_error);
+        }
+        catch (const std::exception &e)
+        {
+          child_error = std::string ("rendering failed: ") + e.what ();
+        }
+        catch (...)
+        {
+          child_error = "rendering failed: unknown exception";
+        }
+        ChildResult result;
+        result.ok = ok ? 1 : 0;
+        result.width = ok ? child_image.width : 0;
+        result.height = ok ? child_image.height : 0;
+        result.error_size = std::min<std::uint64_t> (child_error.size (), kMaxErrorSize);
+        result.rgb_size = ok ? child_image.rgb.size () : 0;
+        const bool sent = writeAll (fds[1], &result, sizeof (result)) &&
+                          writeAll (fds[1], child_error.data (), result.error_size) &&
+                          writeAll (fds[1], child_image.rgb.data (), result.rgb_size);
+        ::_exit (sent ? 0 : 1); // no atexit handlers, no static destructors of the parent's objects
+      }
+      if (pid > 0)
+      {
+        ::close (fds[1]);
+        ChildResult result;
+        std::string child_error;
+        Image child_image;
+        bool complete = readAll (fds[0], &result, sizeof (result)) && result.magic == ChildResult ().magic &&
+                        result.error_size <= kMaxErrorSize;
+        if (complete)
+        {
+          child_error.resize (result.error_size);
+          complete = readAll (fds[0], &child_error[0], child_error.size ());
+        }
+        if (complete && result.ok)
+        {
+          complete = result.width == options_.width && result.height == options_.height &&
+                     result.rgb_size == 3ull * static_cast<std::uint64_t> (result.width) * result.height;
+          if (complete)
+          {
+            child_image.width = result.width;
+            child_image.height = result.height;
+            child_image.rgb.resize (result.rgb_size);
+            complete = readAll (fds[0], child_image.rgb.data (), child_image.rgb.size ());
+          }
+        }
+        ::close (fds[0]);
+        int status = 0;
+        pid_t waited = -1;
+        do
+          waited = ::waitpid (pid, &status, 0);
+        while (waited < 0 && errno == EINTR);
+        if (complete)
+        {
+          if (!result.ok)
+          {
+            error = child_error.empty () ? std::string ("rendering failed") : child_error;
+            return false;
+          }
+          image = std::move (child_image);
+          return true;
+        }
+        if (waited == pid && WIFSIGNALED (status))
+          error = "rendering failed: the rendering process was killed by signal " +
+                  std::to_string (WTERMSIG (status)) + " (" + strsignal (WTERMSIG (status)) +
+                  ") inside VTK / OpenGL, e.g. because the X display went away";
+        else if (waited == pid && WIFEXITED (status))
+          error = "rendering failed: the rendering process exited with status " +
+                  std::to_string (WEXITSTATUS (status)) +
+                  " without a result (Xlib exits so when the X server goes away while connecting)";
+        else
+          error = "rendering failed: the rendering process ended without a result";
+        return false;
+      }
+      // fork () failed: render here.
+      ::close (fds[0]);
+      ::close (fds[1]);
+    }
+  }
+  return renderHere (image, error);
+}
+
+bool
+SceneRenderer::renderHere (Image &image, std::string &error) const
+{
+  // Our own checked connection, handed to VTK (see detail::XConnection for why VTK must not open one): it
+  // outlives every VTK object below, which are destroyed in reverse order of declaration.
   std::string why;
-  if (!displayAvailable (why))
+  const std::unique_ptr<detail::XConnection> x = detail::XConnection::open (why);
+  if (!x)
   {
     error = "cannot render: no X display usable for OpenGL (" + why +
             "); VTK needs one, run under a virtual X server, e.g. `xvfb-run -a <program> ...`";
     return false;
   }
+  const auto x_failure = [&x] (const std::string &what) {
+    return what + ": " + x->errors ();
+  };
 
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground (options_.background.x (), options_.background.y (), options_.background.z ());
@@ -677,19 +890,42 @@ SceneRenderer::renderToImage (Image &image, std::string &error) const
   vtkNew<ErrorObserver> observer;
   vtkNew<vtkRenderWindow> window;
   window->AddObserver (vtkCommand::ErrorEvent, observer);
+  window->AddObserver (vtkCommand::ExitEvent, observer);
+  window->SetDisplayId (x->display ());
   window->SetOffScreenRendering (1);
   window->SetMultiSamples (0);
   window->SetAlphaBitPlanes (1);
   window->SetSize (options_.width, options_.height);
   window->AddRenderer (renderer);
-  if (!window->SupportsOpenGL ())
+  // Window and context first, on their own, so that failures are reported before anything is drawn. (Not
+  // vtkRenderWindow::SupportsOpenGL (): it probes with a second, unobserved window, which calls abort () when
+  // GLX fails. XConnection::open () has checked GLX and context creation already; VTK reports an OpenGL older
+  // than 3.2 as an ErrorEvent here.)
+  auto *gl_window = vtkOpenGLRenderWindow::SafeDownCast (window);
+  if (gl_window == nullptr)
   {
-    error = "the X display does not provide a usable OpenGL (3.2 or newer) context";
-    if (auto *gl_window = vtkOpenGLRenderWindow::SafeDownCast (window))
-      error += std::string (": ") + gl_window->GetOpenGLSupportMessage ();
+    error = "VTK has no OpenGL render window backend";
+    return false;
+  }
+  gl_window->Initialize ();
+  x->sync ();
+  if (x->failed ())
+  {
+    error = x_failure ("cannot render: the X display failed while setting up OpenGL");
+    return false;
+  }
+  if (observer->has_error)
+  {
+    error = "the X display does not provide a usable OpenGL (3.2 or newer) context: " + observer->message;
     return false;
   }
   window->Render ();
+  x->sync ();
+  if (x->failed ())
+  {
+    error = x_failure ("VTK rendering failed");
+    return false;
+  }
   if (observer->has_error)
   {
     error = "VTK rendering failed: " + observer->message;
@@ -706,6 +942,12 @@ SceneRenderer::renderToImage (Image &image, std::string &error) const
   int dims[3] = {0, 0, 0};
   if (frame)
     frame->GetDimensions (dims);
+  x->sync ();
+  if (x->failed ())
+  {
+    error = x_failure ("could not read the rendered image back");
+    return false;
+  }
   if (observer->has_error || !frame || dims[0] != options_.width || dims[1] != options_.height ||
       frame->GetNumberOfScalarComponents () != 3 || frame->GetScalarType () != VTK_UNSIGNED_CHAR)
   {

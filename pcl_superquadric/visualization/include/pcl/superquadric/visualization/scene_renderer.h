@@ -113,8 +113,9 @@ struct Image
   * plane parts as translucent rectangles with an outline, both in the colour of their label.
   *
   * Pure VTK (no PCLVisualizer, no interactor); the VTK pipeline is only built inside renderToImage() /
-  * renderToPNG(), after displayAvailable() has confirmed an X display, so a missing display is reported as an
-  * error and never crashes the process. Adding data and computing the camera need no display.
+  * renderToPNG(), on an X connection the library has opened and checked itself (VTK 9.1 would abort the
+  * process on display or GLX failures), so a missing or failing display is reported as an error and never
+  * crashes the process. Adding data and computing the camera need no display.
   *
   * \code
   * SceneRenderer renderer;
@@ -210,6 +211,14 @@ public:
                   Eigen::Vector2d &pixel);
 
   /** \brief Render the scene offscreen.
+    *
+    * Never terminates the process: a missing or unusable X display, missing GLX / OpenGL, X protocol errors and
+    * the X server going away are all reported through \a error. When the calling process is single-threaded
+    * (the usual case for tools; the GL driver's threads end with each render) the rendering runs in a forked
+    * child process, so that even a crash inside the GL driver (Mesa can crash when the X server dies during its
+    * GLX set-up) becomes an error; with other threads running it stays in this process, where such driver
+    * crashes cannot be caught. Transient connection refusals (an X server without -noreset, e.g. xvfb-run's,
+    * resets when its last client disconnects) are retried for a few seconds.
     * \param[out] image the rendered image (options' width x height)
     * \param[out] error the reason when false is returned (e.g. no display, no OpenGL, VTK error)
     * \return true on success
@@ -235,6 +244,10 @@ public:
   writePNG (const std::string &path, const Image &image, std::string &error);
 
 private:
+  /** \brief renderToImage () in this process (options already validated). */
+  bool
+  renderHere (Image &image, std::string &error) const;
+
   /** \brief Visit the scene geometry (points, part mesh vertices, plane corners) for framing. */
   template <typename Visitor>
   void

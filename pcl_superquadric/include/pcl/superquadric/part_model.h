@@ -1,0 +1,78 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/superquadric/point_types.h>
+#include <pcl/superquadric/superquadric_io.h>
+
+#include <Eigen/Core>
+
+#include <memory>
+#include <string>
+
+namespace pcl
+{
+namespace superquadric
+{
+/** \brief A fitted part model of some family (a superquadric, a plane patch, ...): what the segmenter needs to
+  * know about a description's model. Instances are immutable and may be shared between threads. */
+class PartModel
+{
+public:
+  virtual ~PartModel () = default;
+
+  /** \brief The family's kind, as stored in the \c model_type field of superquadric PCD files. */
+  virtual PartModelType
+  type () const = 0;
+
+  /** \brief Unsigned geometric distance of a point to the model's surface (cloud units); finite for finite
+    * points. */
+  virtual double
+  distance (const Eigen::Vector3d &point) const = 0;
+
+  /** \brief Number of free parameters (the model's cost in minimum-description-length selection). */
+  virtual std::size_t
+  parameterCount () const = 0;
+
+  /** \brief The model as a scene part (label, support and fit error are left for the caller to set). */
+  virtual SuperquadricPart
+  toPart () const = 0;
+
+  /** \brief A copy. */
+  virtual std::unique_ptr<PartModel>
+  clone () const = 0;
+};
+
+/** \brief A family of part models: fits models of its kind to points. The segmenter works through this
+  * interface only, so a new family plugs in without touching it. Implementations must be thread-safe (fit() is
+  * called from several threads at once) and deterministic. */
+class PartModelFamily
+{
+public:
+  virtual ~PartModelFamily () = default;
+
+  /** \brief Short name, e.g. "superquadric" or "plane". */
+  virtual std::string
+  name () const = 0;
+
+  /** \brief The kind of the models it produces. */
+  virtual PartModelType
+  type () const = 0;
+
+  /** \brief The fewest points fit() accepts. */
+  virtual std::size_t
+  minimumPoints () const = 0;
+
+  /** \brief Fit a model to points.
+    * \param[in] points 3xN finite points
+    * \param[in] previous a model of this family to start from (warm start), or nullptr
+    * \return the model, or nullptr when the points cannot be fitted (too few, degenerate)
+    */
+  virtual std::unique_ptr<PartModel>
+  fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const = 0;
+};
+
+} // namespace superquadric
+} // namespace pcl

@@ -1,0 +1,106 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/superquadric/part_model.h>
+#include <pcl/superquadric/superquadric_fitting.h>
+
+namespace pcl
+{
+namespace superquadric
+{
+/** \brief A superquadric as a part model: distance is the radial Euclidean distance. */
+class SuperquadricPartModel : public PartModel
+{
+public:
+  /** \brief Wraps a superquadric. */
+  explicit SuperquadricPartModel (const Superquadric &model) : model_ (model) {}
+
+  PartModelType type () const override { return PartModelType::SUPERQUADRIC; }
+  double distance (const Eigen::Vector3d &point) const override { return model_.radialDistance (point); }
+  std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
+  SuperquadricPart toPart () const override;
+  std::unique_ptr<PartModel> clone () const override { return std::make_unique<SuperquadricPartModel> (*this); }
+
+  /** \brief The superquadric. */
+  const Superquadric &getSuperquadric () const { return model_; }
+
+private:
+  Superquadric model_;
+};
+
+/** \brief The superquadric family: SuperquadricFitter, warm-started from the previous model when given. */
+class SuperquadricFamily : public PartModelFamily
+{
+public:
+  /** \brief Family with default fit options. */
+  SuperquadricFamily () = default;
+  /** \brief Family with the given fit options. */
+  explicit SuperquadricFamily (const FitOptions &options) : options_ (options) {}
+
+  /** \brief Set the fit options. */
+  void setFitOptions (const FitOptions &options) { options_ = options; }
+  /** \brief Get the fit options. */
+  const FitOptions &getFitOptions () const { return options_; }
+
+  std::string name () const override { return "superquadric"; }
+  PartModelType type () const override { return PartModelType::SUPERQUADRIC; }
+  std::size_t minimumPoints () const override { return SuperquadricFitter::kMinimumPoints; }
+  std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
+
+private:
+  FitOptions options_;
+};
+
+/** \brief A bounded plane patch: a point on the plane (the centroid), the unit normal, and the in-plane principal
+  * axes with half extents. Distance is the distance to the infinite plane (the segmenter's regions keep patches
+  * local). Stored in superquadric PCD files as model_type 1 (see PartModelType). */
+class PlanePartModel : public PartModel
+{
+public:
+  /** \brief Plane through \a centre; \a axes columns are the in-plane x, in-plane y and the normal. */
+  PlanePartModel (const Eigen::Vector3d &centre, const Eigen::Matrix3d &axes, const Eigen::Vector2d &half_extents)
+    : centre_ (centre), axes_ (axes), half_extents_ (half_extents)
+  {}
+
+  PartModelType type () const override { return PartModelType::PLANE; }
+  double distance (const Eigen::Vector3d &point) const override
+  {
+    return std::abs (axes_.col (2).dot (point - centre_));
+  }
+  std::size_t parameterCount () const override { return 3; }
+  SuperquadricPart toPart () const override;
+  std::unique_ptr<PartModel> clone () const override { return std::make_unique<PlanePartModel> (*this); }
+
+  /** \brief The unit normal. */
+  Eigen::Vector3d getNormal () const { return axes_.col (2); }
+  /** \brief The centroid of the fitted points. */
+  const Eigen::Vector3d &getCentre () const { return centre_; }
+  /** \brief Half extents along the in-plane principal axes. */
+  const Eigen::Vector2d &getHalfExtents () const { return half_extents_; }
+
+private:
+  Eigen::Vector3d centre_;
+  Eigen::Matrix3d axes_;
+  Eigen::Vector2d half_extents_;
+};
+
+/** \brief The plane family: total least squares (principal component analysis of the points). */
+class PlaneFamily : public PartModelFamily
+{
+public:
+  std::string name () const override { return "plane"; }
+  PartModelType type () const override { return PartModelType::PLANE; }
+  std::size_t minimumPoints () const override { return 3; }
+  std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
+};
+
+/** \brief The part model a scene part describes (a superquadric or a plane patch), e.g. one read from a superquadric
+  * PCD file; nullptr when the part is invalid for its type. */
+std::unique_ptr<PartModel>
+makePartModel (const SuperquadricPart &part);
+
+} // namespace superquadric
+} // namespace pcl

@@ -1,0 +1,109 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/superquadric/part_model.h>
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace superquadric
+{
+/** \brief An organized grid of points (a range image): width x height, row-major, with validity. */
+struct OrganizedPoints
+{
+  int width {0};
+  int height {0};
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::uint8_t> valid;
+};
+
+/** \brief Parameters of recover-and-select segmentation. Lengths are in the cloud's units; 0 means "estimate from
+  * the data" where noted. */
+struct RecoverAndSelectParameters
+{
+  /** Distance between seed windows, pixels. */
+  int seed_spacing {10};
+  /** Side of a seed window, pixels (all its points must be valid). */
+  int seed_window {5};
+  /** Largest point-to-model distance for a point to join a description (tau). 0: 3 x the median residual of the
+    * seed planes, and at least 1.5 x the median spacing of neighbouring points. */
+  double distance_threshold {0.0};
+  /** Largest RMS distance of a description's points for it to keep growing. 0: 0.5 x distance_threshold. */
+  double max_rms_error {0.0};
+  /** How far (pixels) a description may grow in one stage. 0: seed_spacing. */
+  int growth_depth {0};
+  /** Growing stages between selections (growing and selection interleaved). */
+  int stages_per_selection {2};
+  /** Largest number of growing stages. */
+  int max_stages {40};
+  /** Smallest region kept in the result. */
+  int min_region_size {50};
+  /** A description tries the other families once its region has this many points. */
+  int family_switch_points {150};
+  /** Fits use at most this many points of a region (a deterministic strided subsample). */
+  int fit_subsample {800};
+  /** MDL weights: benefit of an explained point, cost of its squared error (in units of tau^2), cost of a
+    * parameter (in points). */
+  double point_weight {1.0};
+  double error_weight {0.5};
+  double parameter_weight {4.0};
+};
+
+/** \brief One selected part: its model, the indices (into the organized grid) of the points it explains, and
+  * the RMS distance of those points. */
+struct RecoveredPart
+{
+  std::shared_ptr<const PartModel> model;
+  std::vector<int> indices;
+  double rms_distance {0.0};
+};
+
+/** \brief Progress report: the stage ("seeds", "growing", "selection", "assignment"), the iteration, the number of
+  * descriptions alive and of points they explain. */
+struct RecoverAndSelectProgress
+{
+  std::string stage;
+  int iteration {0};
+  std::size_t descriptions {0};
+  std::size_t points_explained {0};
+};
+
+/** \brief The outcome: a label per grid point (0 = unassigned, else 1 + index into parts) and the parts. */
+struct RecoverAndSelectResult
+{
+  std::vector<std::uint32_t> labels;
+  std::vector<RecoveredPart> parts;
+  double distance_threshold {0.0};
+  double max_rms_error {0.0};
+  int stages {0};
+};
+
+/** \brief Recover-and-select segmentation of an organized range image into part models (Leonardis, Jaklic &
+  * Solina 1997; Section 2.3 of Krivic & Solina 2004): seeds everywhere, growing (compatible neighbouring points
+  * join, the model is refitted), and selection by minimum description length, interleaved until nothing grows;
+  * then every point goes to the selected model that explains it best, or to none. Descriptions start as the
+  * first family (planes by default) and switch to another family (superquadrics) when that describes the region
+  * more compactly. Growing runs in parallel (OpenMP); the result does not depend on the thread count.
+  * \param[in] grid the range image
+  * \param[in] families the part model families, the seeds' family first
+  * \param[in] parameters the parameters
+  * \param[out] result labels and parts
+  * \param[out] error the reason on failure
+  * \param[in] progress optional progress callback (called from the calling thread)
+  */
+bool
+recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr<const PartModelFamily>> &families,
+                  const RecoverAndSelectParameters &parameters, RecoverAndSelectResult &result, std::string &error,
+                  const std::function<void (const RecoverAndSelectProgress &)> &progress = {});
+
+} // namespace superquadric
+} // namespace pcl

@@ -1,0 +1,490 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl/superquadric/recover_and_select.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace pcl
+{
+namespace superquadric
+{
+namespace
+{
+/** A description: a region of the image and the model that explains it. */
+struct Description
+{
+  std::shared_ptr<const PartModel> model;
+  std::size_t family {0};
+  std::vector<int> region;        // sorted grid indices
+  std::vector<float> sqr_distance; // per region point
+  double rms {0.0};
+  bool growing {true};
+  bool switch_tried {false};
+};
+
+/** Per-thread scratch: a stamp per grid point marks membership without clearing. */
+struct Scratch
+{
+  std::vector<std::uint32_t> stamp;
+  std::uint32_t current {0};
+
+  void
+  next (std::size_t size)
+  {
+    if (stamp.size () != size)
+      stamp.assign (size, 0);
+    if (++current == 0)
+    {
+      std::fill (stamp.begin (), stamp.end (), 0);
+      current = 1;
+    }
+  }
+};
+
+Eigen::Matrix3Xd
+gather (const OrganizedPoints &grid, const std::vector<int> &indices, int limit)
+{
+  const std::size_t n = indices.size ();
+  const std::size_t count = limit > 0 ? std::min<std::size_t> (n, static_cast<std::size_t> (limit)) : n;
+  Eigen::Matrix3Xd m (3, count);
+  const double stride = static_cast<double> (n) / static_cast<double> (count);
+  for (std::size_t i = 0; i < count; ++i)
+    m.col (i) = grid.points[indices[static_cast<std::size_t> (i * stride)]];
+  return m;
+}
+
+/** Keeps the points of \a candidates within tau of the model; returns their squared distances. */
+void
+inliersOf (const OrganizedPoints &grid, const PartModel &model, const std::vector<int> &candidates, double tau,
+           std::vector<int> &region, std::vector<float> &sqr_distance)
+{
+  region.clear ();
+  sqr_distance.clear ();
+  for (int idx : candidates)
+  {
+    const double d = model.distance (grid.points[idx]);
+    if (d < tau)
+    {
+      region.push_back (idx);
+      sqr_distance.push_back (static_cast<float> (d * d));
+    }
+  }
+}
+
+/** MDL value of explaining the region's points with a model of \a parameters parameters. */
+double
+descriptionValue (const std::vector<float> &sqr_distance, std::size_t parameters, double tau,
+                  const RecoverAndSelectParameters &p)
+{
+  double error = 0.0;
+  for (float d2 : sqr_distance)
+    error += d2;
+  return p.point_weight * sqr_distance.size () - p.error_weight * error / (tau * tau) -
+         p.parameter_weight * static_cast<double> (parameters);
+}
+
+double
+rmsOf (const std::vector<float> &sqr_distance)
+{
+  if (sqr_distance.empty ())
+    return 0.0;
+  double s = 0.0;
+  for (float d2 : sqr_distance)
+    s += d2;
+  return std::sqrt (s / sqr_distance.size ());
+}
+
+/** Neighbouring valid points of a region up to \a depth rings (4-neighbours). With a model, only points within tau
+  * of it are passed (and walked through); without, any point whose 3-D step from its neighbour stays below
+  * \a max_step (no jump across a depth discontinuity). */
+std::vector<int>
+neighbourhood (const Description &desc, const OrganizedPoints &grid, const PartModel *model, double tau,
+               double max_step, int depth, Scratch &scratch)
+{
+  scratch.next (grid.points.size ());
+  for (int idx : desc.region)
+    scratch.stamp[idx] = scratch.current;
+  std::vector<int> frontier = desc.region;
+  std::vector<int> added;
+  for (int ring = 0; ring < depth && !frontier.empty (); ++ring)
+  {
+    std::vector<int> next;
+    for (int idx : frontier)
+    {
+      const int u = idx % grid.width, v = idx / grid.width;
+      const int nb[4][2] = {{u - 1, v}, {u + 1, v}, {u, v - 1}, {u, v + 1}};
+      for (const auto &q : nb)
+      {
+        if (q[0] < 0 || q[1] < 0 || q[0] >= grid.width || q[1] >= grid.height)
+          continue;
+        const int j = q[1] * grid.width + q[0];
+        if (!grid.valid[j] || scratch.stamp[j] == scratch.current)
+          continue;
+        const bool ok = model ? model->distance (grid.points[j]) < tau
+                              : (grid.points[j] - grid.points[idx]).norm () < max_step;
+        if (!ok)
+          continue;
+        scratch.stamp[j] = scratch.current;
+        next.push_back (j);
+        added.push_back (j);
+      }
+    }
+    frontier.swap (next);
+  }
+  return added;
+}
+
+/** Fits family \a f to the candidate points; the description of its inliers. */
+Description
+refit (const OrganizedPoints &grid, const PartModelFamily &family, std::size_t f, const PartModel *warm,
+       const std::vector<int> &candidates, double tau, const RecoverAndSelectParameters &p, double &value)
+{
+  Description trial;
+  value = -std::numeric_limits<double>::infinity ();
+  const Eigen::Matrix3Xd sample = gather (grid, candidates, p.fit_subsample);
+  if (static_cast<std::size_t> (sample.cols ()) < family.minimumPoints ())
+    return trial;
+  std::shared_ptr<const PartModel> model = family.fit (sample, warm);
+  if (!model)
+    return trial;
+  trial.model = model;
+  trial.family = f;
+  inliersOf (grid, *model, candidates, tau, trial.region, trial.sqr_distance);
+  trial.rms = rmsOf (trial.sqr_distance);
+  value = descriptionValue (trial.sqr_distance, model->parameterCount (), tau, p);
+  return trial;
+}
+
+/** One growing stage of a description: add compatible neighbouring points up to \a depth rings and refit with
+  * its family (warm start); keep the result while the error stays below the threshold. When the description
+  * stops growing, try once the other families on its region and unfiltered neighbourhood (a plane cannot grow
+  * around a cylinder, a superquadric can) and switch when that describes more points more compactly. */
+void
+growDescription (Description &desc, const OrganizedPoints &grid,
+                 const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
+                 double max_step, int depth, bool may_switch, const RecoverAndSelectParameters &p, Scratch &scratch)
+{
+  if (!desc.growing)
+    return;
+  std::vector<int> added = neighbourhood (desc, grid, desc.model.get (), tau, max_step, depth, scratch);
+  if (!added.empty ())
+  {
+    std::vector<int> candidates = desc.region;
+    candidates.insert (candidates.end (), added.begin (), added.end ());
+    std::sort (candidates.begin (), candidates.end ());
+    double value = 0.0;
+    Description grown = refit (grid, *families[desc.family], desc.family, desc.model.get (), candidates, tau, p, value);
+    if (grown.model && grown.rms <= max_rms && grown.region.size () > desc.region.size ())
+    {
+      grown.growing = true;
+      grown.switch_tried = desc.switch_tried;
+      desc = std::move (grown);
+      return;
+    }
+  }
+  // Stopped with this family.
+  desc.growing = false;
+  if (!may_switch || desc.switch_tried || families.size () < 2 ||
+      static_cast<int> (desc.region.size ()) < p.family_switch_points)
+    return;
+  desc.switch_tried = true;
+  std::vector<int> around = neighbourhood (desc, grid, nullptr, tau, max_step, depth, scratch);
+  std::vector<int> candidates = desc.region;
+  candidates.insert (candidates.end (), around.begin (), around.end ());
+  std::sort (candidates.begin (), candidates.end ());
+  const double current = descriptionValue (desc.sqr_distance, desc.model->parameterCount (), tau, p);
+  double best_value = current;
+  Description best;
+  for (std::size_t f = 0; f < families.size (); ++f)
+  {
+    if (f == desc.family)
+      continue;
+    double value = 0.0;
+    Description trial = refit (grid, *families[f], f, nullptr, candidates, tau, p, value);
+    if (trial.model && trial.rms <= max_rms && value > best_value)
+    {
+      best_value = value;
+      best = std::move (trial);
+    }
+  }
+  if (best.model)
+  {
+    best.growing = true;
+    best.switch_tried = true;
+    desc = std::move (best);
+  }
+}
+
+/** Greedy selection by minimum description length: repeatedly take the description that adds the most value
+  * for the points not yet explained (lazy evaluation: gains only shrink as coverage grows). */
+std::vector<std::size_t>
+selectDescriptions (const std::vector<Description> &descs, std::size_t grid_size, double tau,
+                    const RecoverAndSelectParameters &p)
+{
+  std::vector<std::uint8_t> covered (grid_size, 0);
+  auto gain = [&] (std::size_t i) {
+    const Description &d = descs[i];
+    double g = -p.parameter_weight * static_cast<double> (d.model->parameterCount ());
+    for (std::size_t k = 0; k < d.region.size (); ++k)
+      if (!covered[d.region[k]])
+        g += p.point_weight - p.error_weight * d.sqr_distance[k] / (tau * tau);
+    return g;
+  };
+  using Entry = std::pair<double, std::size_t>; // gain, index (smaller index wins ties)
+  auto less = [] (const Entry &a, const Entry &b) { return a.first != b.first ? a.first < b.first : a.second > b.second; };
+  std::priority_queue<Entry, std::vector<Entry>, decltype (less)> queue (less);
+  for (std::size_t i = 0; i < descs.size (); ++i)
+    if (descs[i].model)
+      queue.emplace (gain (i), i);
+  std::vector<std::size_t> selected;
+  while (!queue.empty ())
+  {
+    const Entry top = queue.top ();
+    queue.pop ();
+    if (top.first <= 0.0)
+      break;
+    const double g = gain (top.second);
+    if (!queue.empty () && less (Entry (g, top.second), queue.top ()))
+    {
+      queue.emplace (g, top.second);
+      continue;
+    }
+    if (g <= 0.0)
+      continue;
+    selected.push_back (top.second);
+    for (int idx : descs[top.second].region)
+      covered[idx] = 1;
+  }
+  std::sort (selected.begin (), selected.end ());
+  return selected;
+}
+
+/** Median residual of plane fits to the seed windows, and the median spacing of neighbouring valid points. */
+void
+estimateScales (const OrganizedPoints &grid, const std::vector<Description> &seeds, double &residual,
+                double &spacing)
+{
+  std::vector<double> residuals;
+  for (const Description &d : seeds)
+    residuals.push_back (d.rms);
+  std::vector<double> gaps;
+  for (int v = 0; v < grid.height; v += 4)
+    for (int u = 0; u + 1 < grid.width; u += 4)
+    {
+      const int i = v * grid.width + u;
+      if (grid.valid[i] && grid.valid[i + 1])
+        gaps.push_back ((grid.points[i] - grid.points[i + 1]).norm ());
+    }
+  auto median = [] (std::vector<double> &v) {
+    if (v.empty ())
+      return 0.0;
+    std::nth_element (v.begin (), v.begin () + v.size () / 2, v.end ());
+    return v[v.size () / 2];
+  };
+  residual = median (residuals);
+  spacing = median (gaps);
+}
+
+} // namespace
+
+bool
+recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr<const PartModelFamily>> &families,
+                  const RecoverAndSelectParameters &p, RecoverAndSelectResult &result, std::string &error,
+                  const std::function<void (const RecoverAndSelectProgress &)> &progress)
+{
+  result = RecoverAndSelectResult ();
+  const std::size_t n = static_cast<std::size_t> (grid.width) * static_cast<std::size_t> (grid.height);
+  if (grid.width <= 0 || grid.height <= 0 || grid.points.size () != n || grid.valid.size () != n)
+  {
+    error = "the range image is empty or its size does not match width x height";
+    return false;
+  }
+  if (families.empty () || std::any_of (families.begin (), families.end (), [] (const auto &f) { return !f; }))
+  {
+    error = "no part model family given";
+    return false;
+  }
+  if (p.seed_spacing < 1 || p.seed_window < 2 || p.stages_per_selection < 1 || p.max_stages < 1 ||
+      p.min_region_size < 1 || p.fit_subsample < 16 || !(p.distance_threshold >= 0.0) ||
+      !(p.max_rms_error >= 0.0) || p.growth_depth < 0 || !(p.point_weight > 0.0) || !(p.error_weight >= 0.0) ||
+      !(p.parameter_weight >= 0.0))
+  {
+    error = "invalid segmentation parameters (non-positive window, spacing, stage counts or weights)";
+    return false;
+  }
+  std::size_t valid_count = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    valid_count += grid.valid[i] != 0;
+  result.labels.assign (n, 0);
+  if (valid_count == 0)
+  {
+    error = "the range image has no valid (finite) point";
+    return false;
+  }
+
+  // Seeds: windows on a grid over the image whose points are all valid, each with a model of the first family.
+  std::vector<std::vector<int>> windows;
+  for (int v = 0; v + p.seed_window <= grid.height; v += p.seed_spacing)
+    for (int u = 0; u + p.seed_window <= grid.width; u += p.seed_spacing)
+    {
+      std::vector<int> w;
+      bool ok = true;
+      for (int dv = 0; dv < p.seed_window && ok; ++dv)
+        for (int du = 0; du < p.seed_window && ok; ++du)
+        {
+          const int idx = (v + dv) * grid.width + (u + du);
+          ok = grid.valid[idx] != 0;
+          w.push_back (idx);
+        }
+      if (ok)
+        windows.push_back (std::move (w));
+    }
+  std::vector<Description> descs (windows.size ());
+#pragma omp parallel for schedule(dynamic, 16)
+  for (std::size_t s = 0; s < windows.size (); ++s)
+  {
+    const Eigen::Matrix3Xd pts = gather (grid, windows[s], 0);
+    std::shared_ptr<const PartModel> model = families[0]->fit (pts, nullptr);
+    if (!model)
+      continue;
+    descs[s].model = model;
+    descs[s].region = windows[s];
+    std::vector<float> d2;
+    for (int idx : windows[s])
+    {
+      const double d = model->distance (grid.points[idx]);
+      d2.push_back (static_cast<float> (d * d));
+    }
+    descs[s].sqr_distance = d2;
+    descs[s].rms = rmsOf (d2);
+  }
+  descs.erase (std::remove_if (descs.begin (), descs.end (), [] (const Description &d) { return !d.model; }),
+               descs.end ());
+  if (descs.empty ())
+  {
+    error = "no seed window of " + std::to_string (p.seed_window) + "x" + std::to_string (p.seed_window) +
+            " valid points could be fitted";
+    return false;
+  }
+  double residual = 0.0, spacing = 0.0;
+  estimateScales (grid, descs, residual, spacing);
+  const double tau = p.distance_threshold > 0.0 ? p.distance_threshold : std::max (3.0 * residual, 1.5 * spacing);
+  const double max_rms = p.max_rms_error > 0.0 ? p.max_rms_error : 0.5 * tau;
+  const double max_step = 4.0 * std::max (spacing, 1e-12); // larger 3-D steps between neighbours are depth jumps
+  result.distance_threshold = tau;
+  result.max_rms_error = max_rms;
+  if (!(tau > 0.0) || !std::isfinite (tau))
+  {
+    error = "cannot estimate a distance threshold (all points coincide?); set it explicitly";
+    return false;
+  }
+  // Seeds that already fit badly (across an edge) are dropped.
+  descs.erase (std::remove_if (descs.begin (), descs.end (), [&] (const Description &d) { return d.rms > max_rms; }),
+               descs.end ());
+  auto report = [&] (const char *stage, int iteration) {
+    if (!progress)
+      return;
+    RecoverAndSelectProgress r;
+    r.stage = stage;
+    r.iteration = iteration;
+    r.descriptions = descs.size ();
+    std::vector<std::uint8_t> seen (n, 0);
+    for (const Description &d : descs)
+      for (int idx : d.region)
+        if (!seen[idx])
+        {
+          seen[idx] = 1;
+          ++r.points_explained;
+        }
+    progress (r);
+  };
+  report ("seeds", 0);
+
+  const int depth = p.growth_depth > 0 ? p.growth_depth : p.seed_spacing;
+  int stage = 0;
+  bool selected_once = false;
+  while (stage < p.max_stages)
+  {
+    bool any_growing = false;
+    for (int k = 0; k < p.stages_per_selection && stage < p.max_stages; ++k, ++stage)
+    {
+      int threads = 1;
+#ifdef _OPENMP
+      threads = omp_get_max_threads ();
+#endif
+      std::vector<Scratch> scratch (static_cast<std::size_t> (threads));
+#pragma omp parallel for schedule(dynamic, 4)
+      for (std::size_t i = 0; i < descs.size (); ++i)
+      {
+        int t = 0;
+#ifdef _OPENMP
+        t = omp_get_thread_num ();
+#endif
+        growDescription (descs[i], grid, families, tau, max_rms, max_step, depth, selected_once, p, scratch[t]);
+      }
+      any_growing = std::any_of (descs.begin (), descs.end (), [] (const Description &d) { return d.growing; });
+      report ("growing", stage + 1);
+      if (!any_growing)
+        break;
+    }
+    const std::vector<std::size_t> keep = selectDescriptions (descs, n, tau, p);
+    std::vector<Description> survivors;
+    survivors.reserve (keep.size ());
+    for (std::size_t i : keep)
+      survivors.push_back (std::move (descs[i]));
+    descs.swap (survivors);
+    selected_once = true;
+    report ("selection", stage);
+    if (!any_growing)
+      break;
+  }
+  result.stages = stage;
+
+  // Every point goes to the selected model that explains it best (within tau), or to none.
+  std::vector<float> best (n, std::numeric_limits<float>::infinity ());
+  std::vector<int> owner (n, -1);
+  for (std::size_t i = 0; i < descs.size (); ++i)
+    for (std::size_t k = 0; k < descs[i].region.size (); ++k)
+    {
+      const int idx = descs[i].region[k];
+      if (descs[i].sqr_distance[k] < best[idx])
+      {
+        best[idx] = descs[i].sqr_distance[k];
+        owner[idx] = static_cast<int> (i);
+      }
+    }
+  std::vector<std::vector<int>> members (descs.size ());
+  for (std::size_t idx = 0; idx < n; ++idx)
+    if (owner[idx] >= 0)
+      members[owner[idx]].push_back (static_cast<int> (idx));
+  for (std::size_t i = 0; i < descs.size (); ++i)
+  {
+    if (static_cast<int> (members[i].size ()) < p.min_region_size)
+      continue;
+    RecoveredPart part;
+    part.model = descs[i].model;
+    part.indices = members[i];
+    double s = 0.0;
+    for (int idx : members[i])
+      s += best[idx];
+    part.rms_distance = std::sqrt (s / members[i].size ());
+    const auto label = static_cast<std::uint32_t> (result.parts.size () + 1);
+    for (int idx : members[i])
+      result.labels[idx] = label;
+    result.parts.push_back (std::move (part));
+  }
+  report ("assignment", stage);
+  return true;
+}
+
+} // namespace superquadric
+} // namespace pcl

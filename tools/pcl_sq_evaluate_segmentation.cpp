@@ -1,0 +1,245 @@
+/*
+ * pcl_sq_evaluate_segmentation: compare a segmentation (per-point labels) with the ground truth using the
+ * Hoover et al. (1996) metrics: correct detection, over- and under-segmentation, missed and noise regions.
+ */
+#include "tool_common.h"
+
+#include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/segmentation_evaluation.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+using namespace pcl::console;
+namespace sq = pcl::superquadric;
+
+namespace
+{
+const char *const kTool = "pcl_sq_evaluate_segmentation";
+
+void
+printHelp (const char *name)
+{
+  const sq::HooverOptions d;
+  print_info ("Compare a segmentation with the ground truth (Hoover et al., IEEE PAMI 18(7), 1996): correct\n"
+              "detections, over-segmentations, under-segmentations, missed and noise regions.\n\n"
+              "Usage: %s gt.pcd labels.pcd [options]\n\n", name);
+  print_info ("Both files need a 'label' field and the same WIDTH x HEIGHT (one label per pixel, same order).\n"
+              "Machine label 0 is 'unassigned', not a region.\n\n");
+  print_info ("Options:\n");
+  print_info ("  -T T               tolerance, 0.5 < T <= 1                                     (default: %g)\n",
+              d.tolerance);
+  print_info ("  -min_size N        drop ground-truth regions with fewer pixels, and their pixels (default: %zu)\n",
+              d.min_region_size);
+  print_info ("  -ignore L1,L2,...  ground-truth labels that are not regions, dropped from both   (default: 0)\n"
+              "                     ('-ignore none' keeps every label)\n");
+  print_info ("  -gt_map none|divN  map ground-truth labels before forming regions, e.g. div10: label / 10\n"
+              "                     (merges the parts of object*10+part labels; -ignore uses raw labels) (default: none)\n");
+  print_info ("  -json out.json     also write the counts and per-region classifications as JSON\n");
+  print_info ("  -h                 this help\n\n");
+  print_info ("Prints a table of the ground-truth regions and, last, the summary line\n"
+              "  hoover T=0.80: gt G, machine M, correct C, over O, under U, missed X, noise N\n");
+}
+
+bool
+parseLabelList (const std::string &text, std::vector<std::uint32_t> &out)
+{
+  out.clear ();
+  if (text == "none")
+    return true;
+  std::stringstream ss (text);
+  std::string item;
+  while (std::getline (ss, item, ','))
+  {
+    if (item.empty () || item.find_first_not_of ("0123456789") != std::string::npos || item.size () > 10)
+      return false;
+    const unsigned long long v = std::stoull (item);
+    if (v > 0xffffffffull)
+      return false;
+    out.push_back (static_cast<std::uint32_t> (v));
+  }
+  return !out.empty ();
+}
+
+std::string
+joinLabels (const std::vector<std::uint32_t> &labels, const char *separator)
+{
+  std::string s;
+  for (std::size_t i = 0; i < labels.size (); ++i)
+    s += (i ? separator : "") + std::to_string (labels[i]);
+  return s;
+}
+
+std::string
+regionsJson (const std::vector<sq::HooverRegion> &regions)
+{
+  std::string s = "[";
+  for (std::size_t i = 0; i < regions.size (); ++i)
+  {
+    const sq::HooverRegion &r = regions[i];
+    s += std::string (i ? ",\n    " : "\n    ") + "{\"label\": " + std::to_string (r.label) +
+         ", \"size\": " + std::to_string (r.size) + ", \"class\": \"" + sq::toString (r.classification) +
+         "\", \"matched\": [" + joinLabels (r.matched, ", ") + "]}";
+  }
+  return s + (regions.empty () ? "]" : "\n  ]");
+}
+
+std::string
+toJson (const sq::HooverResult &r, const std::string &gt_path, const std::string &seg_path,
+        const sq::HooverOptions &options, const std::string &gt_map)
+{
+  auto quoted = [] (const std::string &text) {
+    std::string q = "\"";
+    for (char c : text)
+    {
+      if (c == '"' || c == '\\')
+        q += '\\';
+      if (static_cast<unsigned char> (c) < 0x20)
+      {
+        char buf[8];
+        std::snprintf (buf, sizeof (buf), "\\u%04x", c);
+        q += buf;
+        continue;
+      }
+      q += c;
+    }
+    return q + "\"";
+  };
+  char t[32];
+  std::snprintf (t, sizeof (t), "%.15g", r.tolerance);
+  char f[32];
+  std::snprintf (f, sizeof (f), "%.15g", r.correct_fraction);
+  std::string s = "{\n";
+  s += "  \"ground_truth\": " + quoted (gt_path) + ",\n";
+  s += "  \"segmentation\": " + quoted (seg_path) + ",\n";
+  s += "  \"tolerance\": " + std::string (t) + ",\n";
+  s += "  \"min_region_size\": " + std::to_string (options.min_region_size) + ",\n";
+  s += "  \"ignore_labels\": [" + joinLabels (options.ignore_labels, ", ") + "],\n";
+  s += "  \"gt_map\": " + quoted (gt_map) + ",\n";
+  s += "  \"gt_regions\": " + std::to_string (r.gt_regions) + ",\n";
+  s += "  \"machine_regions\": " + std::to_string (r.machine_regions) + ",\n";
+  s += "  \"correct\": " + std::to_string (r.correct) + ",\n";
+  s += "  \"over\": " + std::to_string (r.over) + ",\n";
+  s += "  \"under\": " + std::to_string (r.under) + ",\n";
+  s += "  \"missed\": " + std::to_string (r.missed) + ",\n";
+  s += "  \"noise\": " + std::to_string (r.noise) + ",\n";
+  s += "  \"correct_fraction\": " + std::string (f) + ",\n";
+  s += "  \"pixels\": " + std::to_string (r.pixels) + ",\n";
+  s += "  \"ignored_pixels\": " + std::to_string (r.ignored_pixels) + ",\n";
+  s += "  \"small_gt_regions\": " + std::to_string (r.small_gt_regions) + ",\n";
+  s += "  \"unassigned_pixels\": " + std::to_string (r.unassigned_pixels) + ",\n";
+  s += "  \"summary\": " + quoted (r.summary ()) + ",\n";
+  s += "  \"gt\": " + regionsJson (r.gt) + ",\n";
+  s += "  \"machine\": " + regionsJson (r.machine) + "\n}\n";
+  return s;
+}
+} // namespace
+
+int
+main (int argc, char **argv)
+{
+  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
+    return status;
+  std::string json_path;
+  const bool want_json = parse_argument (argc, argv, "-json", json_path) > 0;
+  std::vector<std::string> files;
+  for (const std::string &f : pcl_sq_tools::filesWithExtension (argc, argv, ".pcd"))
+    if (!want_json || f != json_path)
+      files.push_back (f);
+  if (files.size () != 2)
+    return pcl_sq_tools::fail (kTool, "expected exactly two .pcd files: gt.pcd labels.pcd (see -h)");
+  const std::string &gt_path = files[0];
+  const std::string &seg_path = files[1];
+
+  sq::HooverOptions options;
+  if (parse_argument (argc, argv, "-T", options.tolerance) < 0 && find_argument (argc, argv, "-T") >= 0)
+    return pcl_sq_tools::fail (kTool, "-T needs a number");
+  if (!std::isfinite (options.tolerance) || !(options.tolerance > 0.5) || options.tolerance > 1.0)
+    return pcl_sq_tools::fail (kTool, "-T must be in (0.5, 1], got " + std::to_string (options.tolerance));
+  int min_size = static_cast<int> (options.min_region_size);
+  parse_argument (argc, argv, "-min_size", min_size);
+  if (min_size < 0)
+    return pcl_sq_tools::fail (kTool, "-min_size must be a non-negative integer");
+  options.min_region_size = static_cast<std::size_t> (min_size);
+  std::string ignore;
+  if (parse_argument (argc, argv, "-ignore", ignore) > 0 && !parseLabelList (ignore, options.ignore_labels))
+    return pcl_sq_tools::fail (kTool, "-ignore needs comma-separated non-negative labels (or 'none'), got '" +
+                                          ignore + "'");
+  std::string gt_map = "none";
+  parse_argument (argc, argv, "-gt_map", gt_map);
+  if (gt_map != "none")
+  {
+    const std::string digits = gt_map.size () > 3 && gt_map.compare (0, 3, "div") == 0 ? gt_map.substr (3) : "";
+    if (digits.empty () || digits.size () > 9 || digits.find_first_not_of ("0123456789") != std::string::npos ||
+        std::stoul (digits) == 0)
+      return pcl_sq_tools::fail (kTool, "-gt_map must be 'none' or 'divN' with N >= 1 (e.g. div10), got '" +
+                                            gt_map + "'");
+    const std::uint32_t divisor = static_cast<std::uint32_t> (std::stoul (digits));
+    options.gt_label_map = [divisor] (std::uint32_t l) { return l / divisor; };
+  }
+  if (want_json && (json_path.empty () || !pcl_sq_tools::checkNotOverwritingInputs (json_path, {gt_path, seg_path})))
+    return json_path.empty () ? pcl_sq_tools::fail (kTool, "-json needs a file name") : 1;
+
+  pcl_sq_tools::LoadedCloud gt, seg;
+  for (auto [path, cloud] : {std::make_pair (&gt_path, &gt), std::make_pair (&seg_path, &seg)})
+  {
+    pcl_sq_tools::Stage loading ("Loading", *path);
+    if (!pcl_sq_tools::loadCloud (*path, *cloud))
+      return 1;
+    if (!pcl_sq_tools::hasField (cloud->blob, "label"))
+      return pcl_sq_tools::fail (kTool, "'" + *path + "' has no 'label' field");
+    loading.done (std::to_string (cloud->blob.width) + " x " + std::to_string (cloud->blob.height) + " points");
+  }
+  if (gt.blob.width != seg.blob.width || gt.blob.height != seg.blob.height)
+    return pcl_sq_tools::fail (kTool, "size mismatch: '" + gt_path + "' is " + std::to_string (gt.blob.width) +
+                                          " x " + std::to_string (gt.blob.height) + ", '" + seg_path + "' is " +
+                                          std::to_string (seg.blob.width) + " x " +
+                                          std::to_string (seg.blob.height) + " (WIDTH x HEIGHT must match)");
+
+  pcl_sq_tools::Stage evaluating ("Evaluating");
+  sq::HooverResult result;
+  std::string error;
+  if (!sq::evaluateSegmentation (gt.blob, seg.blob, options, result, error))
+    return pcl_sq_tools::fail (kTool, error);
+  evaluating.done (std::to_string (result.pixels) + " pixels counted, " + std::to_string (result.ignored_pixels) +
+                   " ignored, " + std::to_string (result.small_gt_regions) + " small ground-truth regions dropped");
+
+  print_info ("\n  %10s %10s  %-7s  %s\n", "gt label", "pixels", "class", "machine regions");
+  for (const sq::HooverRegion &r : result.gt)
+    print_info ("  %10u %10zu  %-7s  %s\n", r.label, r.size, sq::toString (r.classification),
+                r.matched.empty () ? "-" : joinLabels (r.matched, ",").c_str ());
+  std::vector<std::uint32_t> noise;
+  for (const sq::HooverRegion &r : result.machine)
+    if (r.classification == sq::HooverClass::NOISE)
+      noise.push_back (r.label);
+  if (!noise.empty ())
+    print_info ("  noise machine regions: %s\n", joinLabels (noise, ",").c_str ());
+  print_info ("  correct fraction %.4f, %zu unassigned pixels\n\n", result.correct_fraction,
+              result.unassigned_pixels);
+
+  if (!json_path.empty ())
+  {
+    pcl_sq_tools::Stage saving ("Saving", json_path);
+    const std::string text = toJson (result, gt_path, seg_path, options, gt_map);
+    const bool ok = sq::writeFileAtomically (
+        json_path,
+        [&text] (const std::string &tmp) {
+          std::ofstream out (tmp, std::ios::binary);
+          out << text;
+          out.close ();
+          return static_cast<bool> (out);
+        },
+        error);
+    if (!ok)
+      return pcl_sq_tools::fail (kTool, error);
+    saving.done ();
+  }
+  std::printf ("%s\n", result.summary ().c_str ());
+  std::fflush (stdout);
+  return 0;
+}

@@ -1,0 +1,454 @@
+/*
+ * pcl_sq_make_sets: regenerate the benchmark sets (stand-ins for the paper's range images) deterministically
+ * from seeds: for every scan a scene file, the organized range image with ground-truth labels, the ground-truth
+ * superquadrics and a JSON sidecar, plus an index of the whole set.
+ *
+ * Sets (Krivic & Solina 2004, Sections 3-4):
+ *   isolated   the figurine in 7 poses x 8 viewpoints = 56 scans, alone on the table
+ *   complex    20 scenes with one or two figurines among 20-60 other parts on the table
+ *   negatives  10 scenes of clutter, no figurine (any figurine found there is a false positive)
+ *   simple     the H-object among a few other blocks and cylinders (Fig. 5), 4 viewpoints
+ */
+#include "tool_common.h"
+
+#include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/object_model.h>
+#include <pcl/superquadric/range_scanner.h>
+#include <pcl/superquadric/scene_description.h>
+#include <pcl/superquadric/superquadric_io.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+using namespace pcl::console;
+namespace sq = pcl::superquadric;
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace
+{
+const char *const kTool = "pcl_sq_make_sets";
+
+void
+printHelp (const char *name)
+{
+  print_info ("Regenerate the benchmark sets deterministically (scene files, organized scans with ground-truth\n"
+              "labels, ground-truth superquadrics, JSON sidecars and an index.json per set).\n\n"
+              "Usage: %s out_dir [options]\n\n", name);
+  print_info ("Options:\n");
+  print_info ("  -sets a,b,...    any of isolated, complex, negatives, simple   (default: all four)\n");
+  print_info ("  -models DIR      directory with figurine.json and h_object.json (default: data/models beside\n"
+              "                   the tool's source tree, else ./data/models)\n");
+  print_info ("  -seed S          base seed; the same seed gives the same sets             (default: 2004)\n");
+  print_info ("  -realism L       ideal or realistic parts for isolated/complex/negatives  (default: realistic)\n");
+  print_info ("  -threads N       scanner threads, 0 = all cores (output does not depend on it) (default: 0)\n");
+  print_info ("  -h               this help\n\n");
+  print_info ("Scans are 450 x 450, range noise 0.2 mm, projector shadows on; the 'simple' set uses ideal parts.\n");
+}
+
+/** The seven figurine configurations: child part -> ZYZ joint angles in degrees. */
+std::vector<std::pair<std::string, json>>
+figurinePoses ()
+{
+  return {
+      {"neutral", json::object ()},
+      {"arms_out", {{"upper_arm_1", {180, 70, 0}}, {"upper_arm_2", {0, 70, 0}}}},
+      {"walking",
+       {{"thigh_1", {90, 25, 0}}, {"thigh_2", {-90, 25, 0}}, {"shank_1", {90, -20, 0}},
+        {"upper_arm_1", {-90, 25, 0}}, {"upper_arm_2", {90, 25, 0}}, {"forearm_1", {90, 20, 0}}}},
+      {"waving", {{"upper_arm_1", {180, 150, 0}}, {"forearm_1", {180, 30, 0}}, {"head", {40, 0, 0}}}},
+      {"arms_forward", {{"upper_arm_1", {90, 80, 0}}, {"upper_arm_2", {90, 80, 0}}, {"head", {0, 15, 0}}}},
+      {"squatting",
+       {{"thigh_1", {90, 80, 0}}, {"thigh_2", {90, 80, 0}}, {"shank_1", {90, -80, 0}}, {"shank_2", {90, -80, 0}},
+        {"upper_arm_1", {90, 40, 0}}, {"upper_arm_2", {90, 40, 0}}}},
+      {"reaching",
+       {{"upper_arm_2", {0, 120, 0}}, {"forearm_2", {90, 40, 0}}, {"thigh_1", {180, 20, 0}},
+        {"head", {-30, 10, 0}}}},
+  };
+}
+
+/** Height of the object's lowest surface point above its central part's centre (negative: below). */
+double
+lowestPoint (const sq::ObjectModel &model, const json &angles_deg)
+{
+  sq::JointAngles angles;
+  for (auto it = angles_deg.begin (); it != angles_deg.end (); ++it)
+    angles[it.key ()] = Eigen::Vector3d (it.value ()[0], it.value ()[1], it.value ()[2]) * M_PI / 180.0;
+  double lowest = 0.0;
+  for (const sq::Superquadric &part : sq::forwardKinematics (model, Eigen::Isometry3d::Identity (), angles))
+    for (int i = 0; i <= 32; ++i)
+      for (int j = 0; j < 64; ++j)
+        lowest = std::min (lowest, part.surfacePoint (-M_PI / 2 + M_PI * i / 32, -M_PI + 2 * M_PI * j / 64).z ());
+  return lowest;
+}
+
+json
+vec (const Eigen::Vector3d &v)
+{
+  return json::array ({v.x (), v.y (), v.z ()});
+}
+
+/** Sensor on a circle around the work space: azimuth and elevation in degrees, about 60 cm away. */
+json
+sensorAt (double azimuth_deg, double elevation_deg)
+{
+  const double az = azimuth_deg * M_PI / 180.0, el = elevation_deg * M_PI / 180.0;
+  const Eigen::Vector3d look_at (0.0, 0.0, 40.0);
+  const Eigen::Vector3d position = look_at + 600.0 * Eigen::Vector3d (std::cos (el) * std::sin (az),
+                                                                      -std::cos (el) * std::cos (az), std::sin (el));
+  return {{"width", 450}, {"height", 450}, {"position", vec (position)}, {"look_at", vec (look_at)},
+          {"up", {0, 0, 1}}, {"fov_deg", 30}};
+}
+
+/** A scene skeleton: the table, noise, projector shadows (projector 12 cm to the sensor's right). */
+json
+sceneSkeleton (const json &sensor, const std::string &realism, std::uint64_t seed)
+{
+  const Eigen::Vector3d position (sensor["position"][0], sensor["position"][1], sensor["position"][2]);
+  const Eigen::Vector3d look_at (sensor["look_at"][0], sensor["look_at"][1], sensor["look_at"][2]);
+  const Eigen::Vector3d right = (look_at - position).cross (Eigen::Vector3d::UnitZ ()).normalized ();
+  return {{"format", "pcl_superquadric.scene"},
+          {"version", 1},
+          {"units", "mm"},
+          {"objects", json::array ()},
+          {"superquadrics", json::array ()},
+          {"boxes", json::array ()},
+          {"planes", {{{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}},
+          {"sensor", sensor},
+          {"noise", {{"range_sigma", 0.2}}},
+          {"shadows", {{"projector_offset", vec (120.0 * right)}}},
+          {"realism", {{"level", realism}}},
+          {"seed", seed}};
+}
+
+/** Footprints already on the table, for placing things without overlap. */
+struct Table
+{
+  std::vector<std::pair<Eigen::Vector2d, double>> taken;
+  double half_width {110.0};
+
+  bool
+  place (std::mt19937 &rng, double radius, Eigen::Vector2d &at, int tries = 200)
+  {
+    std::uniform_real_distribution<double> u (-half_width + radius, half_width - radius);
+    for (int k = 0; k < tries; ++k)
+    {
+      const Eigen::Vector2d c (u (rng), u (rng));
+      bool free = true;
+      for (const auto &t : taken)
+        free = free && (c - t.first).norm () > radius + t.second + 2.0;
+      if (free)
+      {
+        taken.emplace_back (c, radius);
+        at = c;
+        return true;
+      }
+    }
+    return false;
+  }
+};
+
+/** Adds 1..n clutter items (boxes, cylinders, spheres, random superquadrics, H-objects) until \a parts parts. */
+int
+addClutter (json &scene, Table &table, std::mt19937 &rng, int parts, const std::string &h_model)
+{
+  std::uniform_real_distribution<double> unit (0.0, 1.0);
+  auto range = [&] (double lo, double hi) { return lo + (hi - lo) * unit (rng); };
+  int added = 0;
+  int failures = 0;
+  while (added < parts && failures < 50)
+  {
+    const double kind = unit (rng);
+    const double yaw = range (-180.0, 180.0);
+    Eigen::Vector2d at;
+    if (kind < 0.1 && parts - added >= 3)
+    {
+      // Articulated clutter: an H-object (3 parts) standing on the table.
+      if (!table.place (rng, 40.0, at))
+      {
+        ++failures;
+        continue;
+      }
+      scene["objects"].push_back ({{"model", h_model}, {"pose", {{"t", {at.x (), at.y (), 30.0}}, {"euler_zyz_deg", {yaw, 0, 0}}}}});
+      added += 3;
+      continue;
+    }
+    if (kind < 0.4)
+    {
+      const Eigen::Vector3d half (range (4, 16), range (4, 16), range (3, 14));
+      if (!table.place (rng, half.head<2> ().norm (), at))
+      {
+        ++failures;
+        continue;
+      }
+      scene["boxes"].push_back ({{"size", vec (half)}, {"t", {at.x (), at.y (), half.z ()}}, {"euler_zyz_deg", {yaw, 0, 0}}});
+    }
+    else
+    {
+      double a1, a2, a3, e1, e2, tilt = 0.0;
+      if (kind < 0.65) // cylinder, standing or lying
+      {
+        a1 = a2 = range (3, 10);
+        a3 = range (6, 22);
+        e1 = 0.1;
+        e2 = 1.0;
+        tilt = unit (rng) < 0.5 ? 90.0 : 0.0;
+      }
+      else if (kind < 0.8) // sphere
+      {
+        a1 = a2 = a3 = range (4, 14);
+        e1 = e2 = 1.0;
+      }
+      else // random superquadric
+      {
+        a1 = range (4, 14);
+        a2 = range (4, 14);
+        a3 = range (4, 16);
+        e1 = range (0.1, 1.9);
+        e2 = range (0.1, 1.9);
+      }
+      const double radius = tilt > 0.0 ? std::max (a3, a1) : std::max (a1, a2) * 1.42;
+      const double height = tilt > 0.0 ? a1 : a3;
+      if (!table.place (rng, radius, at))
+      {
+        ++failures;
+        continue;
+      }
+      scene["superquadrics"].push_back ({{"a", {a1, a2, a3}}, {"e", {e1, e2}}, {"t", {at.x (), at.y (), height}},
+                                         {"euler_zyz_deg", {yaw, tilt, 0}}});
+    }
+    ++added;
+  }
+  return added;
+}
+
+struct Generator
+{
+  std::string out_dir;
+  std::string models_dir;
+  std::string realism;
+  std::uint64_t seed;
+  int threads;
+  sq::ObjectModel figurine;
+
+  /** Writes scene.json, scan .pcd, ground truth .gt.pcd and .gt.json; appends to the set's index. */
+  bool
+  emit (const std::string &set, const std::string &name, const json &scene, json &index, std::string &error)
+  {
+    const fs::path dir = fs::path (out_dir) / set;
+    const fs::path scene_path = dir / (name + ".scene.json");
+    // Model paths relative to the scene file, so a set can be moved as a whole.
+    json portable = scene;
+    for (auto &object : portable["objects"])
+      object["model"] = fs::relative (fs::path (object["model"].get<std::string> ()), fs::absolute (dir)).string ();
+    if (!sq::writeFileAtomically (scene_path.string (), [&] (const std::string &tmp) {
+          std::ofstream out (tmp);
+          out << portable.dump (2) << "\n";
+          return static_cast<bool> (out);
+        }, error))
+      return false;
+    sq::SceneDescription description;
+    if (!sq::loadSceneDescription (scene_path.string (), description, error))
+      return false;
+    sq::ScanResult result;
+    if (!sq::renderScene (description, result, error, threads))
+      return false;
+    if (!sq::savePCDFileAtomic ((dir / (name + ".pcd")).string (), result.cloud, error) ||
+        !sq::saveSuperquadricPCD ((dir / (name + ".gt.pcd")).string (), result.parts, error))
+      return false;
+    const std::string gt = sq::groundTruthToJson (description, result);
+    if (!sq::writeFileAtomically ((dir / (name + ".gt.json")).string (), [&] (const std::string &tmp) {
+          std::ofstream out (tmp);
+          out << gt << "\n";
+          return static_cast<bool> (out);
+        }, error))
+      return false;
+    int figurines = 0;
+    for (const auto &object : description.objects)
+      figurines += object.model.name == "figurine";
+    std::size_t hits = 0;
+    for (const auto &p : result.cloud)
+      hits += std::isfinite (p.x);
+    index["scans"].push_back ({{"name", name}, {"scan", name + ".pcd"}, {"figurines", figurines},
+                               {"objects", description.objects.size ()},
+                               {"parts", result.parts.size ()}, {"valid_pixels", hits}});
+    print_info ("  %s/%s: %zu parts, %d figurine(s), %zu valid pixels\n", set.c_str (), name.c_str (),
+                result.parts.size (), figurines, hits);
+    return true;
+  }
+
+  json
+  figurineObject (const std::string &pose_name, const json &angles, const Eigen::Vector2d &at, double yaw) const
+  {
+    (void) pose_name;
+    const double lift = -lowestPoint (figurine, angles);
+    return {{"model", (fs::path (models_dir) / "figurine.json").string ()},
+            {"pose", {{"t", {at.x (), at.y (), lift}}, {"euler_zyz_deg", {yaw, 0, 0}}}},
+            {"joint_angles_deg", angles}};
+  }
+
+  bool
+  isolated (std::string &error)
+  {
+    json index = {{"set", "isolated"}, {"scans", json::array ()}};
+    std::mt19937 rng (static_cast<std::uint32_t> (seed * 31 + 1));
+    std::uniform_real_distribution<double> yaw (-180.0, 180.0);
+    const auto poses = figurinePoses ();
+    for (std::size_t p = 0; p < poses.size (); ++p)
+    {
+      const double object_yaw = yaw (rng);
+      for (int v = 0; v < 8; ++v)
+      {
+        json scene = sceneSkeleton (sensorAt (45.0 * v, 40.0), realism, seed + 100 * p + v);
+        scene["objects"].push_back (figurineObject (poses[p].first, poses[p].second, Eigen::Vector2d::Zero (), object_yaw));
+        const std::string name = "pose" + std::to_string (p + 1) + "_" + poses[p].first + "_view" + std::to_string (v + 1);
+        if (!emit ("isolated", name, scene, index, error))
+          return false;
+      }
+    }
+    return writeIndex ("isolated", index, error);
+  }
+
+  bool
+  cluttered (const std::string &set, int count, bool with_figurines, std::string &error)
+  {
+    json index = {{"set", set}, {"scans", json::array ()}};
+    std::mt19937 rng (static_cast<std::uint32_t> (seed * 31 + (with_figurines ? 2 : 3)));
+    std::uniform_real_distribution<double> unit (0.0, 1.0);
+    const auto poses = figurinePoses ();
+    for (int s = 0; s < count; ++s)
+    {
+      json scene = sceneSkeleton (sensorAt (360.0 * unit (rng), 35.0 + 20.0 * unit (rng)), realism,
+                                  seed + 1000 * (with_figurines ? 1 : 2) + s);
+      Table table;
+      int figurines = 0;
+      if (with_figurines)
+      {
+        const int wanted = 1 + s % 2;
+        for (int f = 0; f < wanted; ++f)
+        {
+          Eigen::Vector2d at;
+          if (!table.place (rng, 40.0, at))
+            continue;
+          const auto &pose = poses[static_cast<std::size_t> (unit (rng) * poses.size ()) % poses.size ()];
+          scene["objects"].push_back (figurineObject (pose.first, pose.second, at, 360.0 * unit (rng) - 180.0));
+          ++figurines;
+        }
+      }
+      // 20-60 other parts (a figurine has 10); the table may hold fewer when it is full.
+      const int clutter = 20 + std::min (40, static_cast<int> (unit (rng) * 41.0));
+      addClutter (scene, table, rng, clutter, (fs::path (models_dir) / "h_object.json").string ());
+      char name[32];
+      std::snprintf (name, sizeof (name), "scene%02d", s + 1);
+      if (!emit (set, name, scene, index, error))
+        return false;
+    }
+    return writeIndex (set, index, error);
+  }
+
+  bool
+  simple (std::string &error)
+  {
+    json index = {{"set", "simple"}, {"scans", json::array ()}};
+    std::mt19937 rng (static_cast<std::uint32_t> (seed * 31 + 4));
+    for (int v = 0; v < 4; ++v)
+    {
+      json scene = sceneSkeleton (sensorAt (30.0 + 90.0 * v, 45.0), "ideal", seed + 3000 + v);
+      scene["objects"].push_back ({{"model", (fs::path (models_dir) / "h_object.json").string ()},
+                                   {"pose", {{"t", {0, 0, 30}}, {"euler_zyz_deg", {20, 0, 0}}}}});
+      // A few blocks and cylinders around it, as in Fig. 5.
+      scene["boxes"].push_back ({{"size", {14, 9, 6}}, {"t", {-60, 35, 6}}, {"euler_zyz_deg", {30, 0, 0}}});
+      scene["boxes"].push_back ({{"size", {8, 8, 12}}, {"t", {55, -45, 12}}, {"euler_zyz_deg", {-15, 0, 0}}});
+      scene["superquadrics"].push_back ({{"a", {7, 7, 16}}, {"e", {0.1, 1.0}}, {"t", {60, 40, 16}}, {"euler_zyz_deg", {0, 0, 0}}});
+      scene["superquadrics"].push_back ({{"a", {6, 6, 18}}, {"e", {0.1, 1.0}}, {"t", {-50, -50, 6}}, {"euler_zyz_deg", {60, 90, 0}}});
+      const std::string name = "h_object_view" + std::to_string (v + 1);
+      if (!emit ("simple", name, scene, index, error))
+        return false;
+    }
+    (void) rng;
+    return writeIndex ("simple", index, error);
+  }
+
+  bool
+  writeIndex (const std::string &set, const json &index, std::string &error)
+  {
+    return sq::writeFileAtomically ((fs::path (out_dir) / set / "index.json").string (), [&] (const std::string &tmp) {
+      std::ofstream out (tmp);
+      out << index.dump (2) << "\n";
+      return static_cast<bool> (out);
+    }, error);
+  }
+};
+} // namespace
+
+int
+main (int argc, char **argv)
+{
+  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
+    return status;
+  if (argv[1][0] == '-')
+    return pcl_sq_tools::fail (kTool, "the first argument is the output directory (see -h)");
+  Generator g;
+  g.out_dir = argv[1];
+  g.models_dir = PCL_SQ_SOURCE_DIR "/data/models";
+  if (!fs::exists (g.models_dir))
+    g.models_dir = "data/models";
+  parse_argument (argc, argv, "-models", g.models_dir);
+  g.realism = "realistic";
+  parse_argument (argc, argv, "-realism", g.realism);
+  if (g.realism != "realistic" && g.realism != "ideal")
+    return pcl_sq_tools::fail (kTool, "-realism must be 'ideal' or 'realistic'");
+  int seed = 2004;
+  parse_argument (argc, argv, "-seed", seed);
+  if (seed < 0)
+    return pcl_sq_tools::fail (kTool, "-seed must be non-negative");
+  g.seed = static_cast<std::uint64_t> (seed);
+  g.threads = 0;
+  parse_argument (argc, argv, "-threads", g.threads);
+  if (g.threads < 0 || g.threads > 1024)
+    return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
+  std::string sets_arg = "isolated,complex,negatives,simple";
+  parse_argument (argc, argv, "-sets", sets_arg);
+  std::vector<std::string> sets;
+  std::stringstream ss (sets_arg);
+  for (std::string s; std::getline (ss, s, ',');)
+  {
+    if (s != "isolated" && s != "complex" && s != "negatives" && s != "simple")
+      return pcl_sq_tools::fail (kTool, "unknown set '" + s + "' (isolated, complex, negatives, simple)");
+    sets.push_back (s);
+  }
+  std::string error;
+  if (!sq::loadObjectModel ((fs::path (g.models_dir) / "figurine.json").string (), g.figurine, error))
+    return pcl_sq_tools::fail (kTool, error);
+  g.models_dir = fs::absolute (g.models_dir).string ();
+  for (const std::string &set : sets)
+  {
+    std::error_code ec;
+    fs::create_directories (fs::path (g.out_dir) / set, ec);
+    if (ec)
+      return pcl_sq_tools::fail (kTool, "cannot create " + (fs::path (g.out_dir) / set).string () + ": " + ec.message ());
+    pcl_sq_tools::Stage stage ("Generating", set);
+    print_info ("\n");
+    bool ok = false;
+    if (set == "isolated")
+      ok = g.isolated (error);
+    else if (set == "complex")
+      ok = g.cluttered ("complex", 20, true, error);
+    else if (set == "negatives")
+      ok = g.cluttered ("negatives", 10, false, error);
+    else
+      ok = g.simple (error);
+    if (!ok)
+      return pcl_sq_tools::fail (kTool, set + ": " + error);
+    stage.done ();
+  }
+  return 0;
+}
