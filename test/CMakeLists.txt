@@ -3,7 +3,7 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data test_object_model
-        test_range_scanner test_part_model_contract test_segmentation_evaluation)
+        test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -49,6 +49,10 @@ if(TARGET pcl_superquadric_visualization)
                        RESOURCE_LOCK xvfb)
 
   if(TARGET pcl_sq_render)
+    add_test(NAME tools_render_focus
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_render_focus.sh $<TARGET_FILE_DIR:pcl_sq_render>
+                     ${PROJECT_SOURCE_DIR}/data/scans)
+    set_tests_properties(tools_render_focus PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
     set(_pcl_sq_render_check ${CMAKE_CURRENT_SOURCE_DIR}/render_tool_check.cmake)
     set(_pcl_sq_render_modes no_display no_xvfb bad_input)
     if(PCL_SQ_XVFB_RUN)

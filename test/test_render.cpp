@@ -35,6 +35,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -208,7 +209,7 @@ public:
     return true;
   }
 
-  /** Terminate the server (as xvfb-run does when its command ends) and reap it. */
+  /** Terminate the server (as xvfb-run does when its command ends) and reap it (it removes its socket). */
   void
   stop ()
   {
@@ -595,14 +596,26 @@ lostDisplayScenario ()
       problem ("rendering on the private Xvfb failed: " + error);
     server.stop ();
 
-    // The server is gone now: a prompt error, not a retry loop or a crash.
+    // The server is gone now: an error, not a retry loop or a crash. (Unless a concurrent process, e.g. another
+    // test_render run by hand, has started a server with the same display number meanwhile: then anything but a
+    // crash or an error without a message is fine.)
+    const std::string socket = "/tmp/.X11-unix/X" + server.display ().substr (1);
+    struct stat socket_status {};
+    bool reused = ::stat (socket.c_str (), &socket_status) == 0;
     const auto start = std::chrono::steady_clock::now ();
-    if (renderer.renderToImage (image, error))
-      problem ("rendered without a server");
-    else if (error.find ("display") == std::string::npos)
-      problem ("unexpected error without a server: " + error);
-    if (std::chrono::steady_clock::now () - start > std::chrono::seconds (3))
-      problem ("slow error without a server");
+    const bool rendered_again = renderer.renderToImage (image, error);
+    reused = reused || ::stat (socket.c_str (), &socket_status) == 0;
+    if (!rendered_again && error.empty ())
+      problem ("failed without an error message after the server ended");
+    if (!reused)
+    {
+      if (rendered_again)
+        problem ("rendered without a server");
+      else if (error.find ("display") == std::string::npos && error.find ("X server") == std::string::npos)
+        problem ("unexpected error without a server: " + error);
+      if (std::chrono::steady_clock::now () - start > std::chrono::seconds (3))
+        problem ("slow error without a server");
+    }
   }
   std::cerr << rendered << " render(s) finished before the server went away" << std::endl;
   std::exit (problems == 0 ? 0 : 1);

@@ -62,6 +62,9 @@ printHelp (const char *name)
   print_info ("                     -opacity O    = opacity of the part surfaces, in [0, 1] (default: ");
   print_value ("%g", defaults.surface_opacity);
   print_info (")\n");
+  print_info ("                     -focus F      = what the view frames: all (cloud and parts) or parts (the parts\n"
+              "                                     of sq.pcd, e.g. the objects of a scan rather than its table)\n"
+              "                                     (default: all)\n");
   print_info ("                     -h            = this help\n");
   print_info ("  View: from cloud.pcd's sensor origin (VIEWPOINT) towards the cloud, like the range image seen from\n"
               "  the sensor (identity orientation: looking along +z, x to the right, y down), moved back so that\n"
@@ -75,7 +78,7 @@ printHelp (const char *name)
 bool
 isOption (const std::string &arg, std::string &value_name)
 {
-  static const char *const options[] = {"-width", "-height", "-point_size", "-opacity"};
+  static const char *const options[] = {"-width", "-height", "-point_size", "-opacity", "-focus"};
   for (const char *o : options)
     if (arg == o)
     {
@@ -471,6 +474,28 @@ run (int argc, char **argv)
   }
   if (renderer.getPointCount () == 0 && renderer.getPartCount () == 0)
     print_warn ("Nothing to draw: the image will show only the background.\n");
+  std::string focus = "all";
+  parse_argument (argc, argv, "-focus", focus);
+  if (focus != "all" && focus != "parts")
+  {
+    print_error ("-focus must be 'all' or 'parts'.\n");
+    return 1;
+  }
+  if (focus == "parts")
+  {
+    if (sq_path.empty () || renderer.getPartCount () == 0)
+    {
+      print_error ("-focus parts needs an sq.pcd with drawable parts.\n");
+      return 1;
+    }
+    // Frame the parts alone (same viewing direction), then draw everything with that camera.
+    std::vector<sq::SuperquadricPart> parts;
+    sq::loadSuperquadricPCD (sq_path, parts, error);
+    sqv::SceneRenderer framing (options);
+    framing.addParts (parts);
+    options.camera = framing.getCamera ();
+    renderer.setOptions (options);
+  }
 
   // Display: render here, or re-run under xvfb-run (does not return), or explain and fail.
   if (!ensureDisplay (argc, argv))

@@ -268,6 +268,85 @@ selectDescriptions (const std::vector<Description> &descs, std::size_t grid_size
   return selected;
 }
 
+/** Merges adjacent selected descriptions of the same family when one model explains their union at least as
+  * compactly (two planes that grew on the same table, two superquadrics on one part). Pairs are tried in a
+  * deterministic order, largest first; returns the number of merges. */
+int
+mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
+               const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
+               const RecoverAndSelectParameters &p)
+{
+  const std::size_t n = grid.points.size ();
+  int merges = 0;
+  for (bool changed = true; changed;)
+  {
+    changed = false;
+    std::vector<int> owner (n, -1);
+    for (std::size_t i = 0; i < descs.size (); ++i)
+      for (int idx : descs[i].region)
+        if (owner[idx] < 0)
+          owner[idx] = static_cast<int> (i);
+    std::vector<std::pair<int, int>> pairs;
+    for (int v = 0; v < grid.height; ++v)
+      for (int u = 0; u < grid.width; ++u)
+      {
+        const int a = owner[v * grid.width + u];
+        if (a < 0)
+          continue;
+        const int right = u + 1 < grid.width ? owner[v * grid.width + u + 1] : -1;
+        const int down = v + 1 < grid.height ? owner[(v + 1) * grid.width + u] : -1;
+        for (int b : {right, down})
+          if (b >= 0 && b != a && descs[a].family == descs[b].family)
+            pairs.emplace_back (std::min (a, b), std::max (a, b));
+      }
+    std::sort (pairs.begin (), pairs.end ());
+    pairs.erase (std::unique (pairs.begin (), pairs.end ()), pairs.end ());
+    std::sort (pairs.begin (), pairs.end (), [&] (const auto &x, const auto &y) {
+      const std::size_t sx = descs[x.first].region.size () + descs[x.second].region.size ();
+      const std::size_t sy = descs[y.first].region.size () + descs[y.second].region.size ();
+      return sx != sy ? sx > sy : x < y;
+    });
+    for (const auto &pair : pairs)
+    {
+      Description &a = descs[pair.first];
+      Description &b = descs[pair.second];
+      std::vector<int> candidates;
+      std::set_union (a.region.begin (), a.region.end (), b.region.begin (), b.region.end (),
+                      std::back_inserter (candidates));
+      const Description &larger = a.region.size () >= b.region.size () ? a : b;
+      double value = 0.0;
+      Description merged = refit (grid, *families[a.family], a.family, larger.model.get (), candidates, tau, p, value);
+      // The two descriptions together explain the union (each point by the closer model) at the cost of both
+      // models' parameters.
+      std::vector<float> both;
+      both.reserve (candidates.size ());
+      std::size_t ia = 0, ib = 0;
+      while (ia < a.region.size () || ib < b.region.size ())
+      {
+        if (ib >= b.region.size () || (ia < a.region.size () && a.region[ia] < b.region[ib]))
+          both.push_back (a.sqr_distance[ia++]);
+        else if (ia >= a.region.size () || b.region[ib] < a.region[ia])
+          both.push_back (b.sqr_distance[ib++]);
+        else
+          both.push_back (std::min (a.sqr_distance[ia++], b.sqr_distance[ib++]));
+      }
+      const double separate =
+          descriptionValue (both, a.model->parameterCount () + b.model->parameterCount (), tau, p);
+      if (merged.model && merged.rms <= max_rms && value >= separate)
+      {
+        merged.growing = true;
+        merged.switch_tried = a.switch_tried && b.switch_tried;
+        a = std::move (merged);
+        descs.erase (descs.begin () + pair.second);
+        ++merges;
+        changed = true;
+        break; // owners changed: recompute the adjacency
+      }
+    }
+  }
+  return merges;
+}
+
 /** Median residual of plane fits to the seed windows, and the median spacing of neighbouring valid points. */
 void
 estimateScales (const OrganizedPoints &grid, const std::vector<Description> &seeds, double &residual,
@@ -442,6 +521,8 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     for (std::size_t i : keep)
       survivors.push_back (std::move (descs[i]));
     descs.swap (survivors);
+    if (mergeAdjacent (descs, grid, families, tau, max_rms, p) > 0)
+      any_growing = true;
     selected_once = true;
     report ("selection", stage);
     if (!any_growing)

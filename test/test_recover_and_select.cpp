@@ -1,0 +1,139 @@
+/*
+ * Recover-and-select core (work in progress: quality bars of the segmentation issue not reached yet). What is
+ * tested here holds already: bad input is refused with a reason, the table comes out as one plane, isolated
+ * box-like and cylindrical objects come out as superquadrics, and the result does not depend on the thread count.
+ */
+#include <pcl/superquadric/part_model_families.h>
+#include <pcl/superquadric/range_scanner.h>
+#include <pcl/superquadric/recover_and_select.h>
+#include <pcl/superquadric/scene_description.h>
+#include <pcl/superquadric/segmentation_evaluation.h>
+
+#include <gtest/gtest.h>
+
+#include <omp.h>
+
+using namespace pcl::superquadric;
+
+namespace
+{
+const std::vector<std::shared_ptr<const PartModelFamily>> kFamilies {std::make_shared<PlaneFamily> (),
+                                                                     std::make_shared<SuperquadricFamily> ()};
+
+/** A box and a standing cylinder on a table, ideal parts, light noise. */
+ScanResult
+twoObjectScan ()
+{
+  const std::string scene_json = R"({"format": "pcl_superquadric.scene", "version": 1, "units": "mm",
+    "boxes": [{"size": [20, 14, 12], "t": [-40, 0, 12], "euler_zyz_deg": [25, 0, 0]}],
+    "superquadrics": [{"a": [12, 12, 25], "e": [0.1, 1.0], "t": [45, 10, 25]}],
+    "planes": [{"point": [0, 0, 0], "normal": [0, 0, 1]}],
+    "noise": {"range_sigma": 0.1}, "seed": 3})";
+  SceneDescription scene;
+  std::string error;
+  EXPECT_TRUE (parseSceneDescription (scene_json, ".", scene, error)) << error;
+  ScanResult result;
+  EXPECT_TRUE (renderScene (scene, result, error)) << error;
+  return result;
+}
+
+OrganizedPoints
+toGrid (const pcl::PointCloud<pcl::PointXYZL> &cloud)
+{
+  OrganizedPoints g;
+  g.width = static_cast<int> (cloud.width);
+  g.height = static_cast<int> (cloud.height);
+  for (const auto &p : cloud)
+  {
+    g.points.emplace_back (p.x, p.y, p.z);
+    g.valid.push_back (std::isfinite (p.x) ? 1 : 0);
+  }
+  return g;
+}
+} // namespace
+
+TEST (RecoverAndSelect, RefusesBadInput)
+{
+  RecoverAndSelectResult result;
+  std::string error;
+  OrganizedPoints empty;
+  EXPECT_FALSE (recoverAndSelect (empty, kFamilies, {}, result, error));
+  EXPECT_FALSE (error.empty ());
+  OrganizedPoints nan_grid;
+  nan_grid.width = nan_grid.height = 20;
+  nan_grid.points.assign (400, Eigen::Vector3d::Zero ());
+  nan_grid.valid.assign (400, 0);
+  error.clear ();
+  EXPECT_FALSE (recoverAndSelect (nan_grid, kFamilies, {}, result, error));
+  EXPECT_NE (error.find ("no valid"), std::string::npos) << error;
+  nan_grid.valid.assign (400, 1);
+  RecoverAndSelectParameters bad;
+  bad.seed_window = 0;
+  EXPECT_FALSE (recoverAndSelect (nan_grid, kFamilies, bad, result, error));
+  EXPECT_FALSE (recoverAndSelect (nan_grid, {}, {}, result, error));
+  OrganizedPoints wrong = nan_grid;
+  wrong.points.pop_back ();
+  EXPECT_FALSE (recoverAndSelect (wrong, kFamilies, {}, result, error));
+}
+
+TEST (RecoverAndSelect, TableIsOnePlaneAndObjectsAreSuperquadrics)
+{
+  const ScanResult scan = twoObjectScan ();
+  RecoverAndSelectResult result;
+  std::string error;
+  ASSERT_TRUE (recoverAndSelect (toGrid (scan.cloud), kFamilies, {}, result, error)) << error;
+  std::vector<std::uint32_t> gt (scan.cloud.size ());
+  std::size_t table_pixels = 0;
+  for (std::size_t i = 0; i < scan.cloud.size (); ++i)
+  {
+    gt[i] = std::isfinite (scan.cloud[i].x) ? scan.cloud[i].label + 1 : 0; // table: label 0 -> region 1
+    table_pixels += gt[i] == 1;
+  }
+  // The table: one plane part holds at least 90% of its pixels.
+  std::size_t best_plane = 0;
+  int planes_on_table = 0;
+  for (const RecoveredPart &part : result.parts)
+  {
+    std::size_t on_table = 0;
+    for (int idx : part.indices)
+      on_table += gt[idx] == 1;
+    if (part.model->type () == PartModelType::PLANE && on_table > part.indices.size () / 2)
+    {
+      ++planes_on_table;
+      best_plane = std::max (best_plane, on_table);
+    }
+  }
+  EXPECT_EQ (planes_on_table, 1);
+  EXPECT_GE (best_plane, 0.9 * table_pixels);
+  // Each object is correctly detected (Hoover, T = 0.8) by a superquadric part.
+  HooverOptions options;
+  options.ignore_labels = {0, 1}; // background and table
+  HooverResult hoover;
+  ASSERT_TRUE (evaluateSegmentation (gt, result.labels, options, hoover, error)) << error;
+  std::cout << "  " << hoover.summary () << "\n";
+  EXPECT_EQ (hoover.correct, 2u);
+  for (const HooverRegion &r : hoover.machine)
+    if (r.classification == HooverClass::CORRECT)
+      EXPECT_EQ (result.parts[r.label - 1].model->type (), PartModelType::SUPERQUADRIC);
+}
+
+TEST (RecoverAndSelect, SameResultWhateverTheThreadCount)
+{
+  const ScanResult scan = twoObjectScan ();
+  const OrganizedPoints grid = toGrid (scan.cloud);
+  std::vector<std::uint32_t> labels[2];
+  std::vector<std::size_t> sizes[2];
+  for (int t = 0; t < 2; ++t)
+  {
+    omp_set_num_threads (t + 1);
+    RecoverAndSelectResult result;
+    std::string error;
+    ASSERT_TRUE (recoverAndSelect (grid, kFamilies, {}, result, error)) << error;
+    labels[t] = result.labels;
+    for (const auto &part : result.parts)
+      sizes[t].push_back (part.indices.size ());
+  }
+  omp_set_num_threads (omp_get_num_procs ());
+  EXPECT_EQ (labels[0], labels[1]);
+  EXPECT_EQ (sizes[0], sizes[1]);
+}
