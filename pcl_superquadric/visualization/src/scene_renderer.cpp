@@ -907,30 +907,24 @@ SceneRenderer::renderHere (Image &image, std::string &error) const
     error = "VTK has no OpenGL render window backend";
     return false;
   }
+  // After each step: did the X connection fail, or did VTK report an error?
+  auto step_failed = [&] (const char *x_message, const std::string &vtk_message) {
+    x->sync ();
+    if (x->failed ())
+      error = x_failure (x_message);
+    else if (observer->has_error)
+      error = vtk_message + observer->message;
+    else
+      return false;
+    return true;
+  };
   gl_window->Initialize ();
-  x->sync ();
-  if (x->failed ())
-  {
-    error = x_failure ("cannot render: the X display failed while setting up OpenGL");
+  if (step_failed ("cannot render: the X display failed while setting up OpenGL",
+                   "the X display does not provide a usable OpenGL (3.2 or newer) context: "))
     return false;
-  }
-  if (observer->has_error)
-  {
-    error = "the X display does not provide a usable OpenGL (3.2 or newer) context: " + observer->message;
-    return false;
-  }
   window->Render ();
-  x->sync ();
-  if (x->failed ())
-  {
-    error = x_failure ("VTK rendering failed");
+  if (step_failed ("VTK rendering failed", "VTK rendering failed: "))
     return false;
-  }
-  if (observer->has_error)
-  {
-    error = "VTK rendering failed: " + observer->message;
-    return false;
-  }
 
   vtkNew<vtkWindowToImageFilter> grab;
   grab->AddObserver (vtkCommand::ErrorEvent, observer);
