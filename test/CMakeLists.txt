@@ -17,6 +17,9 @@ add_test(NAME tools_bad_input
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_bad_input.sh $<TARGET_FILE_DIR:pcl_sq_fit>)
 add_test(NAME tools_fit_sample_roundtrip
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_roundtrip.sh $<TARGET_FILE_DIR:pcl_sq_fit>)
+add_test(NAME tools_segment
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_segment.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(tools_segment PROPERTIES TIMEOUT 600)
 add_test(NAME tools_make_sets
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
 add_test(NAME tools_evaluate_segmentation

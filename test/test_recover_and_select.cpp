@@ -9,6 +9,8 @@
 #include <pcl/superquadric/scene_description.h>
 #include <pcl/superquadric/segmentation_evaluation.h>
 
+#include <pcl/common/io.h>
+
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -136,4 +138,56 @@ TEST (RecoverAndSelect, SameResultWhateverTheThreadCount)
   omp_set_num_threads (omp_get_num_procs ());
   EXPECT_EQ (labels[0], labels[1]);
   EXPECT_EQ (sizes[0], sizes[1]);
+}
+
+#include <pcl/superquadric/superquadric_segmentation.h>
+
+TEST (SuperquadricSegmentation, RefusesMissingUnorganizedAndEmptyInput)
+{
+  SuperquadricSegmentation<pcl::PointXYZ> seg;
+  std::vector<pcl::PointIndices> clusters;
+  std::vector<SuperquadricPart> parts;
+  EXPECT_FALSE (seg.segment (clusters, parts)); // no input
+  pcl::PointCloud<pcl::PointXYZ>::Ptr flat (new pcl::PointCloud<pcl::PointXYZ>);
+  for (int i = 0; i < 500; ++i)
+    flat->push_back (pcl::PointXYZ (0.01f * i, 0.0f, 1.0f));
+  seg.setInputCloud (flat);
+  EXPECT_FALSE (seg.segment (clusters, parts)); // unorganized
+  pcl::PointCloud<pcl::PointXYZ>::Ptr nan_cloud (new pcl::PointCloud<pcl::PointXYZ> (40, 30));
+  for (auto &p : *nan_cloud)
+    p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN ();
+  seg.setInputCloud (nan_cloud);
+  EXPECT_FALSE (seg.segment (clusters, parts)); // all NaN
+  EXPECT_TRUE (clusters.empty ());
+  EXPECT_TRUE (parts.empty ());
+}
+
+TEST (SuperquadricSegmentation, ClustersPartsAndLabelsAgree)
+{
+  const ScanResult scan = twoObjectScan ();
+  pcl::PointCloud<pcl::PointXYZRGB>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZRGB>);
+  pcl::copyPointCloud (scan.cloud, *cloud);
+  SuperquadricSegmentation<pcl::PointXYZRGB> seg;
+  seg.setInputCloud (cloud);
+  int reports = 0;
+  seg.setProgressCallback ([&reports] (const RecoverAndSelectProgress &) { ++reports; });
+  std::vector<pcl::PointIndices> clusters;
+  std::vector<SuperquadricPart> parts;
+  ASSERT_TRUE (seg.segment (clusters, parts));
+  EXPECT_GT (reports, 2);
+  ASSERT_EQ (clusters.size (), parts.size ());
+  ASSERT_EQ (seg.getLabels ().size (), cloud->size ());
+  EXPECT_GT (seg.getUsedDistanceThreshold (), 0.0);
+  bool has_plane = false, has_superquadric = false;
+  for (std::size_t k = 0; k < parts.size (); ++k)
+  {
+    EXPECT_EQ (parts[k].label, k + 1);
+    EXPECT_EQ (parts[k].support, clusters[k].indices.size ());
+    for (const pcl::index_t i : clusters[k].indices)
+      EXPECT_EQ (seg.getLabels ()[i], parts[k].label);
+    has_plane = has_plane || parts[k].type == PartModelType::PLANE;
+    has_superquadric = has_superquadric || parts[k].type == PartModelType::SUPERQUADRIC;
+  }
+  EXPECT_TRUE (has_plane);
+  EXPECT_TRUE (has_superquadric);
 }

@@ -554,9 +554,27 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     RecoveredPart part;
     part.model = descs[i].model;
     part.indices = members[i];
+    // Final refit on the points the part was given (its description's region may have reached further along
+    // surfaces it does not own, e.g. a strip of the table next to a wall); kept when it explains them better.
+    std::shared_ptr<const PartModel> refitted =
+        families[descs[i].family]->fit (gather (grid, members[i], p.fit_subsample), descs[i].model.get ());
     double s = 0.0;
     for (int idx : members[i])
       s += best[idx];
+    if (refitted)
+    {
+      double s_refit = 0.0;
+      for (int idx : members[i])
+      {
+        const double d = refitted->distance (grid.points[idx]);
+        s_refit += d * d;
+      }
+      if (s_refit <= s)
+      {
+        part.model = refitted;
+        s = s_refit;
+      }
+    }
     part.rms_distance = std::sqrt (s / members[i].size ());
     const auto label = static_cast<std::uint32_t> (result.parts.size () + 1);
     for (int idx : members[i])

@@ -28,6 +28,8 @@ constexpr int kPoseFirst = 5; // index of tx in the parameter layout
 constexpr double kNegligibleWeight = 1e-4; // points weighted less are skipped by the least-squares passes
 constexpr Eigen::Index kRobustSubsample = 3000; // robust mode: EM runs on this many points, then polishes on all
 constexpr double kSigmaTolerance = 1e-2; // EM stops when the inlier scale changes less than this, relatively
+constexpr double kCoarseSigmaChange = 0.05; // EM M-steps use half the points while the scale changes more
+constexpr Eigen::Index kMinimumFitPoints = Superquadric::kParameterCount;
 
 /** Rotation exp([w]x). */
 Eigen::Matrix3d
@@ -39,50 +41,118 @@ expMap (const Eigen::Vector3d &w)
   return Eigen::AngleAxisd (angle, w / angle).toRotationMatrix ();
 }
 
-double
-residualAndGradient (const Eigen::Vector3d &point, const Superquadric &model, const Eigen::Vector3d &log_size,
-                     FitCost cost, Vec11 *gradient)
+/** \brief Per-model constants of the residual and distance computations, computed once per pass over the
+  * points instead of once per point (logs of the sizes, reciprocals of the exponents, the world-to-local
+  * transform). */
+struct ModelConstants
 {
-  const Eigen::Vector3d &a = model.getSize ();
-  const double e1 = model.getEpsilon1 ();
-  const double e2 = model.getEpsilon2 ();
-  const Eigen::Vector3d p = model.toLocal (point);
+  explicit ModelConstants (const Superquadric &model)
+    : rotation (model.getRotation ())
+    , world_to_local (model.getRotation ().transpose ())
+    , translation (model.getTranslation ())
+    , size (model.getSize ())
+    , log_size (model.getSize ().array ().log ())
+    , e1 (model.getEpsilon1 ())
+    , e2 (model.getEpsilon2 ())
+    , two_over_e1 (2.0 / e1)
+    , two_over_e2 (2.0 / e2)
+    , e2_over_e1 (e2 / e1)
+    , half_e1 (0.5 * e1)
+    , volume_factor (std::sqrt (size.prod ()))
+    , min_size (size.minCoeff ())
+    , inv_two_size (size.cwiseInverse () * 0.5)
+    , dlogf_dsize (-two_over_e2 / size[0], -two_over_e2 / size[1], -two_over_e1 / size[2])
+  {}
+
+  /** World point to the local frame. */
+  Eigen::Vector3d
+  toLocal (const Eigen::Vector3d &world) const
+  {
+    return world_to_local * (world - translation);
+  }
+
+  Eigen::Matrix3d rotation;
+  Eigen::Matrix3d world_to_local;
+  Eigen::Vector3d translation;
+  Eigen::Vector3d size;
+  Eigen::Vector3d log_size;
+  double e1, e2;
+  double two_over_e1, two_over_e2, e2_over_e1, half_e1;
+  double volume_factor; // sqrt (a1 a2 a3), the Solina-Bajcsy volume weight
+  double min_size;
+  Eigen::Vector3d inv_two_size; // 1 / (2 a_k): d sqrt (a1 a2 a3) / d a_k, relative
+  Eigen::Vector3d dlogf_dsize; // -2 / (e2 a1), -2 / (e2 a2), -2 / (e1 a3): factors of d log F / d a_k
+};
+
+/** \brief r F^(-e1/2) at a local point of norm r with log F = \a log_f: the distance from the centre to the
+  * surface along the ray through the point. Computed as r exp(-e1/2 log F) (one exponential), falling back to
+  * exp(log r - e1/2 log F) where the factor alone would overflow (points extremely close to the centre). */
+inline double
+surfaceRadius (double r, double log_f, double half_e1)
+{
+  const double exponent = -half_e1 * log_f;
+  return exponent < 700.0 ? r * std::exp (exponent) : std::exp (std::log (r) + exponent);
+}
+
+/** \brief Unsigned radial Euclidean distance |p - c| |1 - F^(-e1/2)| of a world point (as
+  * Superquadric::radialDistance, with the per-model constants precomputed). */
+inline double
+radialDistance (const ModelConstants &c, const Eigen::Vector3d &world)
+{
+  const Eigen::Vector3d p = c.toLocal (world);
+  const double r = p.norm ();
+  if (r == 0.0)
+    return c.min_size;
+  const double lx = safeLogAbs (p.x ()) - c.log_size[0];
+  const double ly = safeLogAbs (p.y ()) - c.log_size[1];
+  const double lz = safeLogAbs (p.z ()) - c.log_size[2];
+  const double log_s = logSumExp (c.two_over_e2 * lx, c.two_over_e2 * ly);
+  const double log_f = logSumExp (c.e2_over_e1 * log_s, c.two_over_e1 * lz);
+  return std::abs (r - surfaceRadius (r, log_f, c.half_e1));
+}
+
+/** \brief Residual of one point under \a cost and, when \a gradient is given, its derivatives with respect to
+  * [a1 a2 a3 e1 e2 tx ty tz wx wy wz] (rotation vector w in the local frame, at w = 0). */
+double
+residualAndGradient (const Eigen::Vector3d &point, const ModelConstants &c, FitCost cost, Vec11 *gradient)
+{
+  const double e1 = c.e1;
+  const Eigen::Vector3d p = c.toLocal (point);
 
   // Clamp coordinates away from zero, keeping their sign, so that logs and 1/x stay finite.
   Eigen::Vector3d pc;
   for (int k = 0; k < 3; ++k)
     pc[k] = std::abs (p[k]) < kTinyMagnitude ? (p[k] < 0.0 ? -kTinyMagnitude : kTinyMagnitude) : p[k];
 
-  const double lx = std::log (std::abs (pc.x ())) - log_size[0];
-  const double ly = std::log (std::abs (pc.y ())) - log_size[1];
-  const double lz = std::log (std::abs (pc.z ())) - log_size[2];
-  const double log_a = 2.0 * lx / e2;
-  const double log_b = 2.0 * ly / e2;
+  const double lx = std::log (std::abs (pc.x ())) - c.log_size[0];
+  const double ly = std::log (std::abs (pc.y ())) - c.log_size[1];
+  const double lz = std::log (std::abs (pc.z ())) - c.log_size[2];
+  const double log_a = c.two_over_e2 * lx;
+  const double log_b = c.two_over_e2 * ly;
   // log-sum-exp, keeping the softmax weights for the derivatives
   const double ratio_ab = std::exp (-std::abs (log_a - log_b));
   const double log_s = std::max (log_a, log_b) + std::log1p (ratio_ab);
-  const double log_t = (e2 / e1) * log_s;
-  const double log_c = 2.0 * lz / e1;
+  const double log_t = c.e2_over_e1 * log_s;
+  const double log_c = c.two_over_e1 * lz;
   const double ratio_tc = std::exp (-std::abs (log_t - log_c));
   const double log_f = std::max (log_t, log_c) + std::log1p (ratio_tc);
 
   double residual = 0.0;
   double d_res_d_logf = 0.0; // d residual / d log F
-  Vec11 direct = Vec11::Zero (); // explicit dependence of the residual, besides through log F
-  Eigen::Vector3d direct_p = Eigen::Vector3d::Zero (); // explicit dependence on the local point
+  double direct_e1 = 0.0; // explicit dependence of the residual on e1, besides through log F
+  double direct_size = 0.0; // explicit dependence on a_k is direct_size / (2 a_k)
+  double direct_p = 0.0; // explicit dependence on the local point is direct_p * p
 
   if (cost == FitCost::SOLINA_BAJCSY)
   {
-    const double vol = std::sqrt (a.prod ());
-    const double g = std::exp (e1 * log_f); // F^e1
-    residual = vol * (g - 1.0);
-    if (gradient)
-    {
-      d_res_d_logf = vol * g * e1;
-      direct[3] = vol * g * log_f; // d/d e1 of F^e1 at fixed F
-      for (int k = 0; k < 3; ++k)
-        direct[k] = residual / (2.0 * a[k]);
-    }
+    const double vol = c.volume_factor;
+    const double vol_g = vol * std::exp (e1 * log_f); // sqrt (a1 a2 a3) F^e1
+    residual = vol_g - vol;
+    if (!gradient)
+      return residual;
+    d_res_d_logf = vol_g * e1;
+    direct_e1 = vol_g * log_f; // d/d e1 of F^e1 at fixed F
+    direct_size = residual;
   }
   else
   {
@@ -90,51 +160,50 @@ residualAndGradient (const Eigen::Vector3d &point, const Superquadric &model, co
     if (r < kTinyMagnitude)
     {
       // At the centre the radial direction is undefined: distance to the nearest surface point along an axis.
-      residual = -a.minCoeff ();
+      residual = -c.min_size;
       if (gradient)
         gradient->setZero ();
       return residual;
     }
-    const double h = std::exp (std::log (r) - 0.5 * e1 * log_f); // r F^(-e1/2)
+    const double h = surfaceRadius (r, log_f, c.half_e1); // r F^(-e1/2)
     residual = r - h;
-    if (gradient)
-    {
-      d_res_d_logf = 0.5 * e1 * h;
-      direct[3] = 0.5 * h * log_f;
-      // d(r - h)/dp at fixed F: p/r - h p/r^2
-      direct_p = p * ((1.0 - h / r) / r);
-    }
+    if (!gradient)
+      return residual;
+    d_res_d_logf = c.half_e1 * h;
+    direct_e1 = 0.5 * h * log_f;
+    // d(r - h)/dp at fixed F: p/r - h p/r^2
+    direct_p = (1.0 - h / r) / r;
   }
-  if (!gradient)
-    return residual;
 
-  // Derivatives of log F.
+  // Derivatives of log F through the two softmax (log-sum-exp) weights.
   const double w_hi_ab = 1.0 / (1.0 + ratio_ab);
   const double w_a = log_a >= log_b ? w_hi_ab : 1.0 - w_hi_ab;
   const double w_b = 1.0 - w_a;
   const double w_hi_tc = 1.0 / (1.0 + ratio_tc);
   const double w_t = log_t >= log_c ? w_hi_tc : 1.0 - w_hi_tc;
   const double w_c = 1.0 - w_t;
-  const double k_t = w_t * (e2 / e1); // d log F / d log S
-
-  Vec11 dlogf = Vec11::Zero ();
-  dlogf[0] = k_t * w_a * (-2.0 / (e2 * a[0]));
-  dlogf[1] = k_t * w_b * (-2.0 / (e2 * a[1]));
-  dlogf[2] = w_c * (-2.0 / (e1 * a[2]));
+  const double k_t = w_t * c.e2_over_e1; // d log F / d log S
+  const double inv_e1 = 1.0 / e1;
   // e1: log T = (e2/e1) log S, log C = 2 lz / e1
-  dlogf[3] = w_t * (-(e2 / (e1 * e1)) * log_s) + w_c * (-log_c / e1);
+  const double dlogf_de1 = -(w_t * log_t + w_c * log_c) * inv_e1;
   // e2: d log S / d e2 = -(w_a log A + w_b log B) / e2 ; d log T / d e2 = (e2/e1) dlogS + log S / e1
-  const double dlogs_de2 = -(w_a * log_a + w_b * log_b) / e2;
-  dlogf[4] = w_t * ((e2 / e1) * dlogs_de2 + log_s / e1);
+  const double dlogf_de2 = w_t * (log_s - (w_a * log_a + w_b * log_b)) * inv_e1;
 
-  Eigen::Vector3d dlogf_dp (k_t * w_a * 2.0 / (e2 * pc.x ()), k_t * w_b * 2.0 / (e2 * pc.y ()),
-                            w_c * 2.0 / (e1 * pc.z ()));
-
+  const double kx = d_res_d_logf * k_t * w_a; // d residual / d log A
+  const double ky = d_res_d_logf * k_t * w_b;
+  const double kz = d_res_d_logf * w_c;
   Vec11 &g = *gradient;
-  g = direct + d_res_d_logf * dlogf;
-  const Eigen::Vector3d g_p = direct_p + d_res_d_logf * dlogf_dp; // d residual / d local point
+  g[0] = direct_size * c.inv_two_size[0] + kx * c.dlogf_dsize[0];
+  g[1] = direct_size * c.inv_two_size[1] + ky * c.dlogf_dsize[1];
+  g[2] = direct_size * c.inv_two_size[2] + kz * c.dlogf_dsize[2];
+  g[3] = direct_e1 + d_res_d_logf * dlogf_de1;
+  g[4] = d_res_d_logf * dlogf_de2;
+  // d residual / d local point
+  const Eigen::Vector3d g_p (direct_p * p.x () + kx * c.two_over_e2 / pc.x (),
+                             direct_p * p.y () + ky * c.two_over_e2 / pc.y (),
+                             direct_p * p.z () + kz * c.two_over_e1 / pc.z ());
   // p = R^T (x - t): d/dt = -R g_p ; rotation R = R0 exp([w]x): dp/dw = [p]x, so d/dw = g_p x p.
-  g.segment<3> (kPoseFirst) = -(model.getRotation () * g_p);
+  g.segment<3> (kPoseFirst) = -(c.rotation * g_p);
   g.segment<3> (kPoseFirst + 3) = g_p.cross (p);
   return residual;
 }
@@ -147,33 +216,82 @@ struct Evaluation
   Vec11 jtr {Vec11::Zero ()};
 };
 
+/** \brief Accumulates the weighted normal equations J^T W J and J^T W r block by block. The gradients of a
+  * block of points are stored parameter by parameter (contiguous over the points), so that each of the 66
+  * distinct entries of J^T W J is one vectorised dot product per block instead of a scalar update per point. */
+class NormalEquations
+{
+public:
+  /** Adds one point: gradient \a g, residual \a r, weight \a w. */
+  void
+  add (const Vec11 &g, double r, double w)
+  {
+    gradients_.row (fill_) = g.transpose ();
+    weighted_.row (fill_) = w * g.transpose ();
+    residuals_[fill_] = r;
+    if (++fill_ == kBlock)
+      flush ();
+  }
+
+  /** Adds the pending points and returns the full symmetric J^T W J and J^T W r. */
+  void
+  finish (Mat11 &jtj, Vec11 &jtr)
+  {
+    if (fill_ > 0)
+    {
+      gradients_.bottomRows (kBlock - fill_).setZero ();
+      weighted_.bottomRows (kBlock - fill_).setZero ();
+      residuals_.tail (kBlock - fill_).setZero ();
+      flush ();
+    }
+    jtj_.triangularView<Eigen::StrictlyUpper> () = jtj_.transpose ();
+    jtj = jtj_;
+    jtr = jtr_;
+  }
+
+private:
+  static constexpr int kBlock = 32;
+
+  void
+  flush ()
+  {
+    for (int col = 0; col < 11; ++col)
+    {
+      for (int row = col; row < 11; ++row)
+        jtj_ (row, col) += gradients_.col (row).dot (weighted_.col (col));
+      jtr_[col] += weighted_.col (col).dot (residuals_);
+    }
+    fill_ = 0;
+  }
+
+  Eigen::Matrix<double, kBlock, 11> gradients_;
+  Eigen::Matrix<double, kBlock, 11> weighted_; // gradients times the point weights
+  Eigen::Matrix<double, kBlock, 1> residuals_;
+  Mat11 jtj_ {Mat11::Zero ()}; // lower triangle until finish ()
+  Vec11 jtr_ {Vec11::Zero ()};
+  int fill_ {0};
+};
+
 Evaluation
 evaluate (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, const Superquadric &model,
           FitCost cost, bool with_jacobian)
 {
   Evaluation ev;
   Vec11 g;
-  const Eigen::Vector3d log_size = model.getSize ().array ().log ();
+  const ModelConstants constants (model);
+  NormalEquations normal;
   for (Eigen::Index i = 0; i < points.cols (); ++i)
   {
     const double w = weights ? (*weights)[i] : 1.0;
     if (w <= kNegligibleWeight)
       continue;
-    const double r = residualAndGradient (points.col (i), model, log_size, cost, with_jacobian ? &g : nullptr);
+    const double r = residualAndGradient (points.col (i), constants, cost, with_jacobian ? &g : nullptr);
     ev.cost += w * r * r;
     if (with_jacobian)
-    {
-      for (int c = 0; c < 11; ++c)
-      {
-        const double wg = w * g[c];
-        for (int row = c; row < 11; ++row)
-          ev.jtj (row, c) += wg * g[row];
-      }
-      ev.jtr += (w * r) * g;
-    }
+      normal.add (g, r, w);
   }
   if (with_jacobian)
-    ev.jtj.triangularView<Eigen::StrictlyUpper> () = ev.jtj.transpose ();
+    normal.finish (ev.jtj, ev.jtr);
   return ev;
 }
 
@@ -293,19 +411,36 @@ subsample (const Eigen::Matrix3Xd &points, Eigen::Index count)
   return out;
 }
 
+/** \brief Weighted root-mean-square of precomputed distances (unit weights when \a weights is null). */
 double
-weightedRmsDistance (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, const Superquadric &model)
+weightedRms (const std::vector<double> &distance, const std::vector<double> *weights)
 {
   double sum = 0.0;
   double wsum = 0.0;
-  for (Eigen::Index i = 0; i < points.cols (); ++i)
+  for (std::size_t i = 0; i < distance.size (); ++i)
   {
     const double w = weights ? (*weights)[i] : 1.0;
-    const double d = model.radialDistance (points.col (i));
-    sum += w * d * d;
+    sum += w * distance[i] * distance[i];
     wsum += w;
   }
   return wsum > 0.0 ? std::sqrt (sum / wsum) : 0.0;
+}
+
+/** \brief Radial distances of all points to a model. */
+std::vector<double>
+radialDistances (const Eigen::Matrix3Xd &points, const Superquadric &model)
+{
+  const ModelConstants constants (model);
+  std::vector<double> distance (points.cols ());
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+    distance[i] = radialDistance (constants, points.col (i));
+  return distance;
+}
+
+double
+weightedRmsDistance (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, const Superquadric &model)
+{
+  return weightedRms (radialDistances (points, model), weights);
 }
 
 Superquadric
@@ -360,7 +495,8 @@ public:
   /** Point indices sorted by cell. */
   const std::vector<int> &order () const { return order_; }
 
-  /** Occupied cells among the 27 around (and including) the cell of point i, as ranges into order(). */
+  /** Occupied cells among the 27 around (and including) the cell of point p, as ranges into order(). The
+    * three cells along z of each (x, y) column have consecutive keys: one binary search per column. */
   void
   neighbourRanges (const Eigen::Vector3d &p, std::vector<std::pair<int, int>> &ranges) const
   {
@@ -368,18 +504,20 @@ public:
     const Eigen::Vector3i c = cellOf (p);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz)
+      {
+        const int x = c[0] + dx;
+        const int y = c[1] + dy;
+        if (x < 0 || y < 0)
+          continue;
+        const std::uint64_t first = key (Eigen::Vector3i (x, y, std::max (c[2] - 1, 0)));
+        const std::uint64_t last = key (Eigen::Vector3i (x, y, c[2] + 1));
+        for (auto it = std::lower_bound (cell_keys_.begin (), cell_keys_.end (), first);
+             it != cell_keys_.end () && *it <= last; ++it)
         {
-          const Eigen::Vector3i q = c + Eigen::Vector3i (dx, dy, dz);
-          if ((q.array () < 0).any ())
-            continue;
-          const auto it = std::lower_bound (cell_keys_.begin (), cell_keys_.end (), key (q));
-          if (it != cell_keys_.end () && *it == key (q))
-          {
-            const std::size_t idx = static_cast<std::size_t> (it - cell_keys_.begin ());
-            ranges.emplace_back (cell_begin_[idx], cell_begin_[idx + 1]);
-          }
+          const std::size_t idx = static_cast<std::size_t> (it - cell_keys_.begin ());
+          ranges.emplace_back (cell_begin_[idx], cell_begin_[idx + 1]);
         }
+      }
   }
 
   /** Calls visit(j, squared distance) for every other point within \a radius (<= cell) of point i. */
@@ -472,11 +610,13 @@ densityWeights (const Eigen::Matrix3Xd &points)
   const double radius = radius_factor * kth[kth.size () / 4];
   if (!(radius > 0.0) || !std::isfinite (radius))
     return weights;
-  // Neighbour lists within the radius, cell by cell (the 27 surrounding cells are looked up once per cell),
-  // stored flat: neighbours of point i are adjacency[start[i] .. start[i + 1]).
+  // Neighbour lists within the radius, cell by cell (the 27 surrounding cells are looked up once per cell).
+  // Each pair is tested once: order() is sorted by cell, so the later cells are the ranges that start after
+  // the own cell, and within the own cell the later points.
   const UniformGrid grid (points, radius);
   const double r2 = radius * radius;
-  std::vector<std::vector<int>> per_point (n);
+  std::vector<std::pair<int, int>> pairs;
+  pairs.reserve (static_cast<std::size_t> (16 * n));
   std::vector<std::pair<int, int>> ranges;
   const std::vector<int> &order = grid.order ();
   for (std::size_t c = 0; c < grid.cellCount (); ++c)
@@ -486,14 +626,35 @@ densityWeights (const Eigen::Matrix3Xd &points)
     for (int a = own.first; a < own.second; ++a)
     {
       const int i = order[a];
-      std::vector<int> &list = per_point[i];
+      const Eigen::Vector3d p = points.col (i);
       for (const auto &range : ranges)
-        for (int b = range.first; b < range.second; ++b)
+      {
+        if (range.first < own.first)
+          continue;
+        for (int b = range.first == own.first ? a + 1 : range.first; b < range.second; ++b)
         {
           const int j = order[b];
-          if (j != i && (points.col (j) - points.col (i)).squaredNorm () <= r2)
-            list.push_back (j);
+          if ((points.col (j) - p).squaredNorm () <= r2)
+            pairs.emplace_back (i, j);
         }
+      }
+    }
+  }
+  // Flat (compressed) neighbour lists: neighbours of point i are adjacency[start[i] .. start[i + 1]).
+  std::vector<int> start (n + 1, 0);
+  for (const auto &pair : pairs)
+  {
+    ++start[pair.first + 1];
+    ++start[pair.second + 1];
+  }
+  std::partial_sum (start.begin (), start.end (), start.begin ());
+  std::vector<int> adjacency (start[n]);
+  {
+    std::vector<int> fill (start.begin (), start.end () - 1);
+    for (const auto &pair : pairs)
+    {
+      adjacency[fill[pair.first]++] = pair.second;
+      adjacency[fill[pair.second]++] = pair.first;
     }
   }
   for (int pass = 0; pass < passes; ++pass)
@@ -504,8 +665,8 @@ densityWeights (const Eigen::Matrix3Xd &points)
       if (weights[i] <= 0.0)
         continue;
       int alive = 0;
-      for (int j : per_point[i])
-        alive += weights[j] > 0.0;
+      for (int e = start[i]; e < start[i + 1]; ++e)
+        alive += weights[adjacency[e]] > 0.0;
       next[i] = alive >= k ? 1.0 : 0.0;
     }
     weights.swap (next);
@@ -538,10 +699,11 @@ struct EmOutcome
   double outlier_density {1.0};
 };
 
-/** E-step from precomputed radial distances: posterior inlier probabilities; returns the log-likelihood. */
+/** \brief E-step from precomputed radial distances: posterior inlier probabilities; returns the
+  * log-likelihood (0 when \a with_likelihood is false, which saves a logarithm per point). */
 double
 expectationFromDistances (const std::vector<double> &distance, double sigma, double inlier_ratio,
-                          double outlier_density, std::vector<double> &weights)
+                          double outlier_density, std::vector<double> &weights, bool with_likelihood = true)
 {
   weights.resize (distance.size ());
   double log_likelihood = 0.0;
@@ -552,28 +714,10 @@ expectationFromDistances (const std::vector<double> &distance, double sigma, dou
     const double z = distance[i] / sigma;
     const double inlier = norm * std::exp (-0.5 * z * z);
     weights[i] = inlier / (inlier + outlier);
-    log_likelihood += std::log (inlier + outlier);
+    if (with_likelihood)
+      log_likelihood += std::log (inlier + outlier);
   }
   return log_likelihood;
-}
-
-/** Radial distances of all points to a model. */
-std::vector<double>
-radialDistances (const Eigen::Matrix3Xd &points, const Superquadric &model)
-{
-  std::vector<double> distance (points.cols ());
-  for (Eigen::Index i = 0; i < points.cols (); ++i)
-    distance[i] = model.radialDistance (points.col (i));
-  return distance;
-}
-
-/** E-step: posterior inlier probabilities of every point under the mixture; returns the log-likelihood. */
-double
-expectation (const Eigen::Matrix3Xd &points, const Superquadric &model, double sigma, double inlier_ratio,
-             double outlier_density, std::vector<double> &weights)
-{
-  return expectationFromDistances (radialDistances (points, model), sigma, inlier_ratio, outlier_density,
-                                   weights);
 }
 
 /** Expectation-maximisation over a mixture of the radial distances: inliers ~ N(0, sigma^2), outliers uniform
@@ -592,29 +736,46 @@ robustRefine (const Eigen::Matrix3Xd &points, std::vector<double> weights, const
   // Start from a robust scale of the initial model's distances over the initially weighted points (median
   // absolute distance), not from a least-squares fit to them: those may still hold many outliers.
   {
+    const std::vector<double> distance = radialDistances (points, initial);
     std::vector<double> kept;
     double wsum = 0.0;
     for (Eigen::Index i = 0; i < n; ++i)
       if (weights[i] > kNegligibleWeight)
       {
-        kept.push_back (initial.radialDistance (points.col (i)));
+        kept.push_back (distance[i]);
         wsum += weights[i];
       }
     if (kept.empty ())
-      for (Eigen::Index i = 0; i < n; ++i)
-        kept.push_back (initial.radialDistance (points.col (i)));
+      kept = distance;
     std::nth_element (kept.begin (), kept.begin () + kept.size () / 2, kept.end ());
     out.sigma = std::max (1.4826 * kept[kept.size () / 2], 1e-6);
     out.inlier_ratio = std::clamp (wsum / n, 0.05, 0.99);
-    expectation (points, initial, out.sigma, out.inlier_ratio, out.outlier_density, weights);
+    expectationFromDistances (distance, out.sigma, out.inlier_ratio, out.outlier_density, weights);
   }
   double previous_sigma = 0.0;
   // The inlier scale never grows: from the density-filtered start, the mixture may only sharpen. (Letting it
   // grow lets a superquadric bloated by outliers "explain" everything as noise.)
   double sigma_cap = out.sigma;
+  // Coarse to fine: while the inlier scale is still moving fast (and always in the first round), the M-step
+  // runs on every other point; once it settles, on all of them. The E-step always covers all points.
+  const Eigen::Index half = n / 2;
+  const bool coarse_possible = half >= 4 * kMinimumFitPoints;
+  Eigen::Matrix3Xd coarse_points;
+  if (coarse_possible)
+    coarse_points = points (Eigen::all, Eigen::seqN (0, half, 2));
+  std::vector<double> coarse_weights (coarse_possible ? half : 0);
+  bool coarse = coarse_possible;
   for (int round = 0; round < std::max (rounds, 1); ++round)
   {
-    out.lm = levenbergMarquardt (points, &weights, out.lm.model, cost, mode, bounds, lm_iterations, tolerance);
+    if (coarse)
+    {
+      for (Eigen::Index i = 0; i < half; ++i)
+        coarse_weights[i] = weights[2 * i];
+      out.lm = levenbergMarquardt (coarse_points, &coarse_weights, out.lm.model, cost, mode, bounds,
+                                   lm_iterations, tolerance);
+    }
+    else
+      out.lm = levenbergMarquardt (points, &weights, out.lm.model, cost, mode, bounds, lm_iterations, tolerance);
     iterations += out.lm.iterations;
     const std::vector<double> distance = radialDistances (points, out.lm.model);
     double num = 0.0, den = 0.0;
@@ -625,14 +786,21 @@ robustRefine (const Eigen::Matrix3Xd &points, std::vector<double> weights, const
     }
     out.sigma = std::min (sigma_cap, std::max (std::sqrt (num / std::max (den, 1e-12)), 1e-6));
     sigma_cap = out.sigma;
-    out.log_likelihood =
-        expectationFromDistances (distance, out.sigma, out.inlier_ratio, out.outlier_density, weights);
+    const double change = std::abs (out.sigma - previous_sigma);
+    const bool last = round + 1 >= std::max (rounds, 1) || (change <= kSigmaTolerance * out.sigma && !coarse);
+    // Only the final log-likelihood is reported: skip its per-point logarithm in the other rounds.
+    const double log_likelihood = expectationFromDistances (distance, out.sigma, out.inlier_ratio,
+                                                            out.outlier_density, weights, last);
     double wsum = 0.0;
     for (double w : weights)
       wsum += w;
     out.inlier_ratio = std::clamp (wsum / n, 0.05, 0.99);
-    if (std::abs (out.sigma - previous_sigma) <= kSigmaTolerance * out.sigma)
+    if (last)
+    {
+      out.log_likelihood = log_likelihood;
       break;
+    }
+    coarse = coarse && (round == 0 || change > kCoarseSigmaChange * out.sigma);
     previous_sigma = out.sigma;
   }
   out.lm.iterations = iterations;
@@ -645,7 +813,7 @@ robustRefine (const Eigen::Matrix3Xd &points, std::vector<double> weights, const
 double
 pointResidual (const Eigen::Vector3d &point, const Superquadric &model, FitCost cost, Vec11 &gradient)
 {
-  return residualAndGradient (point, model, model.getSize ().array ().log (), cost, &gradient);
+  return residualAndGradient (point, ModelConstants (model), cost, &gradient);
 }
 
 Superquadric
@@ -799,17 +967,20 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
 
   LmOutcome lm;
   std::vector<double> weights;
+  std::vector<double> final_distance; // robust mode: radial distances of all points to the final model
   if (options_.robust)
   {
     // EM on a deterministic subsample, then one E-step and a weighted polish on all points.
     const Eigen::Matrix3Xd sample = subsample (normalised, kRobustSubsample);
     EmOutcome em = robustRefine (sample, density ? *density : densityWeights (sample), model, options_.cost,
                                  options_.mode, fit_bounds, options_.robust_rounds, 5, options_.tolerance);
-    expectation (normalised, em.lm.model, em.sigma, em.inlier_ratio, em.outlier_density, weights);
+    expectationFromDistances (radialDistances (normalised, em.lm.model), em.sigma, em.inlier_ratio,
+                              em.outlier_density, weights);
     lm = levenbergMarquardt (normalised, &weights, em.lm.model, options_.cost, options_.mode, fit_bounds, 10,
                              options_.tolerance);
     lm.iterations += em.lm.iterations;
-    expectation (normalised, lm.model, em.sigma, em.inlier_ratio, em.outlier_density, weights);
+    final_distance = radialDistances (normalised, lm.model);
+    expectationFromDistances (final_distance, em.sigma, em.inlier_ratio, em.outlier_density, weights);
     result.inlier_probability = weights;
   }
   else
@@ -822,7 +993,8 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
   result.success = result.model.isValid ();
   const double unit = options_.cost == FitCost::SOLINA_BAJCSY ? scale * scale * scale : scale * scale;
   result.cost = lm.cost * unit;
-  result.rms_distance = weightedRmsDistance (normalised, options_.robust ? &weights : nullptr, lm.model) * scale;
+  result.rms_distance = (options_.robust ? weightedRms (final_distance, &weights)
+                                         : weightedRmsDistance (normalised, nullptr, lm.model)) * scale;
   return result;
 }
 

@@ -1,0 +1,206 @@
+/*
+ * pcl_sq_segment: recover-and-select segmentation of an organized range image into superquadric parts and planes.
+ */
+#include "tool_common.h"
+
+#include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/superquadric_segmentation.h>
+
+#include <pcl/common/io.h>
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+#include <pcl/point_types.h>
+
+#include <omp.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <climits>
+#include <cmath>
+
+using namespace pcl::console;
+namespace sq = pcl::superquadric;
+
+namespace
+{
+const char *const kTool = "pcl_sq_segment";
+
+void
+printHelp (const char *name)
+{
+  const sq::RecoverAndSelectParameters d;
+  print_info ("Segment an organized range image into superquadric parts and planes (recover-and-select).\n\n"
+              "Usage: %s in.pcd labels.pcd parts.pcd [options]\n\n", name);
+  print_info ("  labels.pcd: the input cloud with every field and its sensor pose, plus a uint32 'label' field\n"
+              "              (0 = unassigned, else the part's label); an existing 'label' field is kept, renamed\n"
+              "              'input_label'.\n"
+              "  parts.pcd:  one PointSuperquadric per part, 'label' matching labels.pcd; model_type 0 is a\n"
+              "              superquadric, 1 a plane patch (normal = the rotation's local z, half extents a1 a2).\n\n");
+  print_info ("Options:\n");
+  print_info ("  -threshold D     largest point-to-model distance, cloud units; 0 = estimate from the data (3 x\n"
+              "                   the seed planes' median residual, at least 1.5 x the point spacing) (default: 0)\n");
+  print_info ("  -seed_spacing P  distance between seed windows, pixels                      (default: %d)\n", d.seed_spacing);
+  print_info ("  -seed_window P   side of a seed window, pixels                              (default: %d)\n", d.seed_window);
+  print_info ("  -min_size N      smallest part kept, points                                 (default: %d)\n", d.min_region_size);
+  print_info ("  -stages N        largest number of growing stages                           (default: %d)\n", d.max_stages);
+  print_info ("  -families F      plane,superquadric or superquadric (the seeds' family first) (default: plane,superquadric)\n");
+  print_info ("  -threads N       OpenMP threads, 0 = all cores (the result does not depend on it) (default: 0)\n");
+  print_info ("  -render F.png    also write a snapshot with pcl_sq_render (needs an X display or Xvfb)\n");
+  print_info ("  -h               this help\n\n");
+  print_info ("Units: thresholds are in the cloud's units (mm for the simulated scans, m for Kinect clouds); the\n"
+              "default estimate adapts to both.\n");
+}
+
+bool
+parsePositive (int argc, char **argv, const char *option, int &value, int lo, int hi)
+{
+  double v = value;
+  if (parse_argument (argc, argv, option, v) < 0)
+    return true;
+  if (!(v >= lo && v <= hi) || std::floor (v) != v)
+  {
+    print_error ("[%s] Error: %s must be an integer in [%d, %d].\n", kTool, option, lo, hi);
+    return false;
+  }
+  value = static_cast<int> (v);
+  return true;
+}
+
+/** Runs the sibling pcl_sq_render; returns its exit status. */
+int
+runRenderer (const std::string &labels, const std::string &parts, const std::string &png)
+{
+  char self[PATH_MAX];
+  const ssize_t len = ::readlink ("/proc/self/exe", self, sizeof (self) - 1);
+  if (len <= 0)
+    return 1;
+  self[len] = '\0';
+  std::string dir (self);
+  dir = dir.substr (0, dir.find_last_of ('/'));
+  const std::string renderer = dir + "/pcl_sq_render";
+  const pid_t pid = ::fork ();
+  if (pid < 0)
+    return 1;
+  if (pid == 0)
+  {
+    ::execl (renderer.c_str (), renderer.c_str (), labels.c_str (), parts.c_str (), png.c_str (), "-focus", "all",
+             static_cast<char *> (nullptr));
+    ::_exit (127);
+  }
+  int status = 0;
+  if (::waitpid (pid, &status, 0) < 0 || !WIFEXITED (status))
+    return 1;
+  return WEXITSTATUS (status);
+}
+} // namespace
+
+int
+main (int argc, char **argv)
+{
+  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
+    return status;
+  std::string render_path;
+  parse_argument (argc, argv, "-render", render_path);
+  const std::vector<std::string> files = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
+  if (files.size () != 3)
+    return pcl_sq_tools::fail (kTool, "expected three .pcd files: in.pcd labels.pcd parts.pcd (see -h)");
+  const std::string &in_path = files[0];
+  const std::string &labels_path = files[1];
+  const std::string &parts_path = files[2];
+  if (labels_path == parts_path)
+    return pcl_sq_tools::fail (kTool, "labels.pcd and parts.pcd must be different files");
+  if (!pcl_sq_tools::checkNotOverwritingInputs (labels_path, {in_path}) ||
+      !pcl_sq_tools::checkNotOverwritingInputs (parts_path, {in_path}))
+    return 1;
+
+  sq::RecoverAndSelectParameters parameters;
+  double threshold = 0.0;
+  parse_argument (argc, argv, "-threshold", threshold);
+  if (!(threshold >= 0.0) || !std::isfinite (threshold))
+    return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
+  parameters.distance_threshold = threshold;
+  int threads = 0;
+  if (!parsePositive (argc, argv, "-seed_spacing", parameters.seed_spacing, 1, 1000) ||
+      !parsePositive (argc, argv, "-seed_window", parameters.seed_window, 2, 100) ||
+      !parsePositive (argc, argv, "-min_size", parameters.min_region_size, 1, 100000000) ||
+      !parsePositive (argc, argv, "-stages", parameters.max_stages, 1, 10000) ||
+      !parsePositive (argc, argv, "-threads", threads, 0, 1024))
+    return 1;
+  std::string families_arg = "plane,superquadric";
+  parse_argument (argc, argv, "-families", families_arg);
+  sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
+  if (families_arg == "superquadric")
+    segmentation.setFamilies ({std::make_shared<sq::SuperquadricFamily> ()});
+  else if (families_arg != "plane,superquadric")
+    return pcl_sq_tools::fail (kTool, "-families must be 'plane,superquadric' or 'superquadric'");
+  if (threads > 0)
+    omp_set_num_threads (threads);
+
+  pcl_sq_tools::Stage loading ("Loading", in_path);
+  pcl_sq_tools::LoadedCloud loaded;
+  if (!pcl_sq_tools::loadCloud (in_path, loaded))
+    return 1;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
+  pcl::fromPCLPointCloud2 (loaded.blob, *cloud);
+  loading.done (std::to_string (loaded.blob.width) + "x" + std::to_string (loaded.blob.height) + " points");
+  if (cloud->empty ())
+    return pcl_sq_tools::fail (kTool, "'" + in_path + "' has no points");
+  if (!cloud->isOrganized ())
+    return pcl_sq_tools::fail (kTool, "'" + in_path + "' is not organized (HEIGHT = 1): recover-and-select needs a "
+                                      "range image (an organized cloud, WIDTH x HEIGHT, NaN where nothing was seen)");
+
+  pcl_sq_tools::Stage segmenting ("Segmenting");
+  print_info ("\n");
+  segmentation.setInputCloud (cloud);
+  segmentation.setParameters (parameters);
+  segmentation.setProgressCallback ([] (const sq::RecoverAndSelectProgress &p) {
+    std::fprintf (stderr, "  %-10s stage %3d: %6zu descriptions, %8zu points explained\n", p.stage.c_str (),
+                  p.iteration, p.descriptions, p.points_explained);
+  });
+  std::vector<pcl::PointIndices> clusters;
+  std::vector<sq::SuperquadricPart> parts;
+  if (!segmentation.segment (clusters, parts))
+    return pcl_sq_tools::fail (kTool, "segmentation failed (see the message above)");
+  std::size_t superquadrics = 0;
+  for (const auto &part : parts)
+    superquadrics += part.type == sq::PartModelType::SUPERQUADRIC;
+  segmenting.done (std::to_string (parts.size ()) + " parts (" + std::to_string (superquadrics) +
+                   " superquadrics, " + std::to_string (parts.size () - superquadrics) + " planes), threshold " +
+                   std::to_string (segmentation.getUsedDistanceThreshold ()));
+
+  pcl_sq_tools::Stage saving ("Saving", labels_path + " " + parts_path);
+  // labels.pcd: every input field, an existing 'label' renamed, plus the new 'label'.
+  pcl::PCLPointCloud2 input = loaded.blob;
+  for (auto &field : input.fields)
+    if (field.name == "label")
+      field.name = "input_label";
+  pcl::PointCloud<pcl::Label> label_cloud;
+  label_cloud.width = cloud->width;
+  label_cloud.height = cloud->height;
+  label_cloud.resize (cloud->size ());
+  const std::vector<std::uint32_t> &labels = segmentation.getLabels ();
+  for (std::size_t i = 0; i < labels.size (); ++i)
+    label_cloud[i].label = labels[i];
+  pcl::PCLPointCloud2 label_blob, output;
+  pcl::toPCLPointCloud2 (label_cloud, label_blob);
+  if (!pcl::concatenateFields (input, label_blob, output))
+    return pcl_sq_tools::fail (kTool, "cannot add the label field to the input's fields");
+  std::string error;
+  if (!sq::savePCDFileAtomic (labels_path, output, loaded.origin, loaded.orientation, error) ||
+      !sq::saveSuperquadricPCD (parts_path, parts, error))
+    return pcl_sq_tools::fail (kTool, error);
+  saving.done ();
+
+  if (!render_path.empty ())
+  {
+    pcl_sq_tools::Stage rendering ("Rendering", render_path);
+    print_info ("\n");
+    if (runRenderer (labels_path, parts_path, render_path) != 0)
+      return pcl_sq_tools::fail (kTool, "pcl_sq_render could not write " + render_path +
+                                            " (labels and parts are written)");
+    rendering.done ();
+  }
+  return 0;
+}
