@@ -1,5 +1,5 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
-foreach(name fit_superquadric ransac_superquadric)
+foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -10,4 +10,9 @@ if(PCL_SQ_BUILD_TESTS)
   add_test(NAME example_ransac_superquadric
            COMMAND example_ransac_superquadric ${PROJECT_SOURCE_DIR}/data/clouds/superellipsoid_one_sided.pcd 0.003)
   set_tests_properties(example_ransac_superquadric PROPERTIES PASS_REGULAR_EXPRESSION "inliers [0-9]+")
+  add_test(NAME example_object_model_kinematics
+           COMMAND example_object_model_kinematics ${PROJECT_SOURCE_DIR}/data/models/figurine.json)
+  set_tests_properties(example_object_model_kinematics PROPERTIES PASS_REGULAR_EXPRESSION "head: centre")
+  add_test(NAME example_simulate_scan COMMAND example_simulate_scan ${PROJECT_SOURCE_DIR}/data/scenes/table_primitives.json)
+  set_tests_properties(example_simulate_scan PROPERTIES PASS_REGULAR_EXPRESSION "450x450 scan: [0-9]+ hits")
 endif()
