@@ -73,3 +73,41 @@ TEST_P (RealScan, RobustFitDescribesEachObjectWithinSensorAccuracy)
 INSTANTIATE_TEST_SUITE_P (MOSD, RealScan,
                           ::testing::Values ("learn0.pcd", "learn17.pcd", "learn25.pcd", "learn33.pcd",
                                              "learn40.pcd"));
+
+#include <pcl/superquadric/segmentation_evaluation.h>
+#include <pcl/superquadric/superquadric_segmentation.h>
+
+class RealScanSegmentation : public ::testing::TestWithParam<std::string>
+{};
+
+// Work in progress (segmentation issue): with a hand-set 1 cm threshold (the automatic estimate is too small for
+// Kinect's quantised depth), every object of these two scans is correctly detected by one part (Hoover,
+// T = 0.8, objects = mOSD label / 10, table ignored). learn17, learn25 and learn33 do not pass yet (1/2, 1/2, 4/5).
+TEST_P (RealScanSegmentation, EveryObjectCorrectlyDetectedWithOneCentimetreThreshold)
+{
+  const std::string path = scanPath (GetParam ());
+  if (!std::ifstream (path).good ())
+    GTEST_SKIP () << "shared data not available: " << path;
+  pcl::PointCloud<pcl::PointXYZL>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZL>);
+  ASSERT_EQ (pcl::io::loadPCDFile (path, *cloud), 0);
+  SuperquadricSegmentation<pcl::PointXYZL> seg;
+  seg.setInputCloud (cloud);
+  seg.setDistanceThreshold (0.01);
+  std::vector<pcl::PointIndices> clusters;
+  std::vector<SuperquadricPart> parts;
+  ASSERT_TRUE (seg.segment (clusters, parts));
+  std::vector<std::uint32_t> gt (cloud->size ());
+  for (std::size_t i = 0; i < cloud->size (); ++i)
+    gt[i] = (*cloud)[i].label;
+  HooverOptions options;
+  options.ignore_labels = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  options.gt_label_map = [] (std::uint32_t l) { return l / 10; };
+  HooverResult hoover;
+  std::string error;
+  ASSERT_TRUE (evaluateSegmentation (gt, seg.getLabels (), options, hoover, error)) << error;
+  std::cout << "  " << GetParam () << ": " << parts.size () << " parts; " << hoover.summary () << "\n";
+  EXPECT_GT (hoover.gt_regions, 0u);
+  EXPECT_EQ (hoover.correct, hoover.gt_regions);
+}
+
+INSTANTIATE_TEST_SUITE_P (MOSD, RealScanSegmentation, ::testing::Values ("learn0.pcd", "learn40.pcd"));

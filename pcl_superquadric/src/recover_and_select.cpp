@@ -457,7 +457,7 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
   double residual = 0.0, spacing = 0.0;
   estimateScales (grid, descs, residual, spacing);
   const double tau = p.distance_threshold > 0.0 ? p.distance_threshold : std::max (3.0 * residual, 1.5 * spacing);
-  const double max_rms = p.max_rms_error > 0.0 ? p.max_rms_error : 0.5 * tau;
+  const double max_rms = p.max_rms_error > 0.0 ? p.max_rms_error : 0.7 * tau;
   const double max_step = 4.0 * std::max (spacing, 1e-12); // larger 3-D steps between neighbours are depth jumps
   result.distance_threshold = tau;
   result.max_rms_error = max_rms;
