@@ -18,24 +18,9 @@
 #include <random>
 #include <string>
 
-#ifndef PCL_SQ_SOURCE_DIR
-// The test file lives in <root>/test/: derive the source root from __FILE__.
-static std::string
-sourceDir ()
-{
-  std::string file = __FILE__;
-  const auto slash = file.find_last_of ('/');
-  std::string dir = slash == std::string::npos ? std::string (".") : file.substr (0, slash); // <root>/test
-  const auto up = dir.find_last_of ('/');
-  return up == std::string::npos ? std::string ("..") : dir.substr (0, up);
-}
-#else
-static std::string
-sourceDir ()
-{
-  return PCL_SQ_SOURCE_DIR;
-}
-#endif
+#include "test_paths.h"
+
+using pcl::superquadric::test::sourceDir;
 
 using namespace pcl::superquadric;
 using nlohmann::json;

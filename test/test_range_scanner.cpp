@@ -8,6 +8,10 @@
 #include <pcl/superquadric/scene_description.h>
 
 #include <gtest/gtest.h>
+
+#include "test_paths.h"
+
+using pcl::superquadric::test::sourceDir;
 #include <nlohmann/json.hpp>
 #include <omp.h>
 
@@ -35,15 +39,6 @@ tempDir ()
     dir = d ? d : "/tmp";
   }
   return dir;
-}
-
-/** The project's source directory, from this file's path. */
-std::string
-sourceDir ()
-{
-  const std::string file = __FILE__;
-  const std::size_t slash = file.find_last_of ('/');
-  return (slash == std::string::npos ? std::string (".") : file.substr (0, slash)) + "/..";
 }
 
 void

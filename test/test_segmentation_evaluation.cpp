@@ -10,6 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include "test_paths.h"
+
+using pcl::superquadric::test::sourceDir;
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -22,15 +26,6 @@ namespace sq = pcl::superquadric;
 
 namespace
 {
-std::string
-sourceDir ()
-{
-  std::string file = __FILE__;
-  const auto slash = file.find_last_of ('/');
-  std::string dir = slash == std::string::npos ? std::string (".") : file.substr (0, slash); // <root>/test
-  const auto up = dir.find_last_of ('/');
-  return up == std::string::npos ? std::string ("..") : dir.substr (0, up);
-}
 
 /** A label image built from runs: append (gt label, machine label, count). */
 struct Images

@@ -31,6 +31,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <type_traits>
 #include <csignal>
 #include <cmath>
 #include <cstdio>
@@ -543,13 +544,15 @@ threadCount ()
   return threads;
 }
 
+/** Moves all \a size bytes through \a io (::read or ::write), retrying after signals; false on EOF or error. */
+template <typename Buffer, typename Io>
 bool
-writeAll (int fd, const void *data, std::size_t size)
+transferAll (int fd, Buffer *data, std::size_t size, Io io)
 {
-  const auto *p = static_cast<const char *> (data);
+  auto *p = reinterpret_cast<std::conditional_t<std::is_const_v<Buffer>, const char, char> *> (data);
   while (size > 0)
   {
-    const ssize_t n = ::write (fd, p, size);
+    const ssize_t n = io (fd, p, size);
     if (n < 0 && errno == EINTR)
       continue;
     if (n <= 0)
@@ -561,20 +564,15 @@ writeAll (int fd, const void *data, std::size_t size)
 }
 
 bool
+writeAll (int fd, const void *data, std::size_t size)
+{
+  return transferAll (fd, data, size, ::write);
+}
+
+bool
 readAll (int fd, void *data, std::size_t size)
 {
-  auto *p = static_cast<char *> (data);
-  while (size > 0)
-  {
-    const ssize_t n = ::read (fd, p, size);
-    if (n < 0 && errno == EINTR)
-      continue;
-    if (n <= 0)
-      return false;
-    p += n;
-    size -= static_cast<std::size_t> (n);
-  }
-  return true;
+  return transferAll (fd, data, size, ::read);
 }
 
 /** What the rendering child process sends back, followed by the error text and the pixels. */
