@@ -21,6 +21,11 @@ add_test(NAME tools_fit_sample_roundtrip
 add_test(NAME tools_segment
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_segment.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(tools_segment PROPERTIES TIMEOUT 600)
+# The benchmark-set evaluation script, on one bundled scan (its own ground-truth labels).
+add_test(NAME segmentation_set_script
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/segmentation_set_script.sh ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE_DIR:pcl_sq_fit>/..)
+set_tests_properties(segmentation_set_script PROPERTIES TIMEOUT 600)
 add_test(NAME tools_make_sets
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
 add_test(NAME tools_evaluate_segmentation

@@ -34,6 +34,23 @@ struct FamilyTraits<SuperquadricFamily>
                            test::randomRotation (rng));
     return test::toMatrix (sampleSurfaceUniform (sq, 800, rng ()));
   }
+
+  /** Points of the parametric surface at random angles, and the true unit normals there. */
+  static std::pair<Eigen::Matrix3Xd, Eigen::Matrix3Xd>
+  sampleWithNormals (std::mt19937 &rng)
+  {
+    const Superquadric sq (Eigen::Vector3d (1.0, 0.6, 1.5), 0.5, 1.2, Eigen::Vector3d (0.2, -0.4, 3.0),
+                           test::randomRotation (rng));
+    std::uniform_real_distribution<double> eta (-1.55, 1.55), omega (-3.14, 3.14);
+    Eigen::Matrix3Xd points (3, 800), normals (3, 800);
+    for (Eigen::Index i = 0; i < points.cols (); ++i)
+    {
+      const double a = eta (rng), b = omega (rng);
+      points.col (i) = sq.surfacePoint (a, b);
+      normals.col (i) = sq.surfaceNormal (a, b);
+    }
+    return {points, normals};
+  }
 };
 
 template <>
@@ -48,6 +65,19 @@ struct FamilyTraits<PlaneFamily>
     for (Eigen::Index i = 0; i < m.cols (); ++i)
       m.col (i) = Eigen::Vector3d (0.5, 1.0, 2.0) + r * Eigen::Vector3d (1.5 * u (rng), 0.7 * u (rng), 0.0);
     return m;
+  }
+
+  static std::pair<Eigen::Matrix3Xd, Eigen::Matrix3Xd>
+  sampleWithNormals (std::mt19937 &rng)
+  {
+    const Eigen::Matrix3d r = test::randomRotation (rng);
+    std::uniform_real_distribution<double> u (-1.0, 1.0);
+    Eigen::Matrix3Xd m (3, 500);
+    for (Eigen::Index i = 0; i < m.cols (); ++i)
+      m.col (i) = Eigen::Vector3d (0.5, 1.0, 2.0) + r * Eigen::Vector3d (1.5 * u (rng), 0.7 * u (rng), 0.0);
+    Eigen::Matrix3Xd normals (3, m.cols ());
+    normals.colwise () = r.col (2);
+    return {m, normals};
   }
 };
 
@@ -127,6 +157,27 @@ TYPED_TEST (PartModelContract, DistanceIsFiniteAndNonNegativeEverywhere)
     EXPECT_GE (d, 0.0);
   }
   EXPECT_TRUE (std::isfinite (model->distance (Eigen::Vector3d (1e12, -1e12, 1e12))));
+}
+
+TYPED_TEST (PartModelContract, NormalIsTheSurfaceNormalAtItsPoints)
+{
+  const auto sample = FamilyTraits<typename TypeParam::Family>::sampleWithNormals (this->rng);
+  const auto model = this->family.fit (throughCloud<typename TypeParam::Point> (sample.first), nullptr);
+  ASSERT_TRUE (model);
+  for (Eigen::Index i = 0; i < sample.first.cols (); ++i)
+  {
+    const Eigen::Vector3d n = model->normal (sample.first.col (i));
+    ASSERT_NEAR (n.norm (), 1.0, 1e-9);
+    ASSERT_GT (std::abs (n.dot (sample.second.col (i))), 0.99) << "point " << i;
+  }
+  // Finite and unit far from the surface too.
+  std::uniform_real_distribution<double> u (-10.0, 10.0);
+  for (int k = 0; k < 200; ++k)
+  {
+    const Eigen::Vector3d n = model->normal (Eigen::Vector3d (u (this->rng), u (this->rng), u (this->rng)));
+    ASSERT_TRUE (n.allFinite ());
+    ASSERT_NEAR (n.norm (), 1.0, 1e-9);
+  }
 }
 
 TYPED_TEST (PartModelContract, TooFewOrDegeneratePointsGiveNoModel)

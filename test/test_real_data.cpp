@@ -77,37 +77,71 @@ INSTANTIATE_TEST_SUITE_P (MOSD, RealScan,
 #include <pcl/superquadric/segmentation_evaluation.h>
 #include <pcl/superquadric/superquadric_segmentation.h>
 
-class RealScanSegmentation : public ::testing::TestWithParam<std::string>
-{};
-
-// Work in progress (segmentation issue): with a hand-set 1 cm threshold (the automatic estimate is too small for
-// Kinect's quantised depth), every object of these two scans is correctly detected by one part (Hoover,
-// T = 0.8, objects = mOSD label / 10, table ignored). learn17, learn25 and learn33 do not pass yet (1/2, 1/2, 4/5).
-TEST_P (RealScanSegmentation, EveryObjectCorrectlyDetectedWithOneCentimetreThreshold)
+/** Segments an mOSD scan with a 1 cm threshold (Kinect-class clouds in metres; see the README) and scores it:
+  * objects = mOSD label / 10, table (labels 1-9) ignored; also the fraction of table pixels given to plane parts. */
+struct MOSDOutcome
 {
-  const std::string path = scanPath (GetParam ());
+  bool loaded {false};
+  HooverResult hoover;
+  double table_on_planes {0.0};
+  std::size_t parts {0};
+};
+
+MOSDOutcome
+segmentMOSD (const std::string &name)
+{
+  MOSDOutcome outcome;
+  const std::string path = scanPath (name);
   if (!std::ifstream (path).good ())
-    GTEST_SKIP () << "shared data not available: " << path;
+    return outcome;
   pcl::PointCloud<pcl::PointXYZL>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZL>);
-  ASSERT_EQ (pcl::io::loadPCDFile (path, *cloud), 0);
+  EXPECT_EQ (pcl::io::loadPCDFile (path, *cloud), 0);
   SuperquadricSegmentation<pcl::PointXYZL> seg;
   seg.setInputCloud (cloud);
   seg.setDistanceThreshold (0.01);
   std::vector<pcl::PointIndices> clusters;
   std::vector<SuperquadricPart> parts;
-  ASSERT_TRUE (seg.segment (clusters, parts));
+  EXPECT_TRUE (seg.segment (clusters, parts));
+  outcome.loaded = true;
+  outcome.parts = parts.size ();
   std::vector<std::uint32_t> gt (cloud->size ());
+  std::size_t table = 0, table_on_planes = 0;
   for (std::size_t i = 0; i < cloud->size (); ++i)
+  {
     gt[i] = (*cloud)[i].label;
+    if (gt[i] >= 1 && gt[i] <= 9)
+    {
+      ++table;
+      const std::uint32_t l = seg.getLabels ()[i];
+      table_on_planes += l > 0 && parts[l - 1].type == PartModelType::PLANE;
+    }
+  }
+  outcome.table_on_planes = table > 0 ? static_cast<double> (table_on_planes) / table : 0.0;
   HooverOptions options;
   options.ignore_labels = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
   options.gt_label_map = [] (std::uint32_t l) { return l / 10; };
-  HooverResult hoover;
   std::string error;
-  ASSERT_TRUE (evaluateSegmentation (gt, seg.getLabels (), options, hoover, error)) << error;
-  std::cout << "  " << GetParam () << ": " << parts.size () << " parts; " << hoover.summary () << "\n";
-  EXPECT_GT (hoover.gt_regions, 0u);
-  EXPECT_EQ (hoover.correct, hoover.gt_regions);
+  EXPECT_TRUE (evaluateSegmentation (gt, seg.getLabels (), options, outcome.hoover, error)) << error;
+  std::cout << "  " << name << ": " << parts.size () << " parts; " << outcome.hoover.summary () << "; table on planes "
+            << outcome.table_on_planes << "\n";
+  return outcome;
 }
 
-INSTANTIATE_TEST_SUITE_P (MOSD, RealScanSegmentation, ::testing::Values ("learn0.pcd", "learn40.pcd"));
+// The issue's bar: at least 80% of the objects of the five mOSD scans correctly detected (Hoover, T = 0.8, one
+// part covering the object), and the table comes out as planes (at least 90% of its pixels on plane parts).
+TEST (RealScanSegmentation, MOSDObjectsDetectedAndTableIsPlanes)
+{
+  std::size_t objects = 0, correct = 0;
+  for (const char *name : {"learn0.pcd", "learn17.pcd", "learn25.pcd", "learn33.pcd", "learn40.pcd"})
+  {
+    const MOSDOutcome outcome = segmentMOSD (name);
+    if (!outcome.loaded)
+      GTEST_SKIP () << "shared data not available: " << scanPath (name);
+    objects += outcome.hoover.gt_regions;
+    correct += outcome.hoover.correct;
+    EXPECT_GE (outcome.table_on_planes, 0.9) << name;
+  }
+  std::cout << "  mOSD: " << correct << " of " << objects << " objects correctly detected\n";
+  ASSERT_GT (objects, 0u);
+  EXPECT_GE (static_cast<double> (correct), 0.8 * static_cast<double> (objects));
+}

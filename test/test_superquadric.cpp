@@ -177,6 +177,32 @@ TEST (Superquadric, NormalsAreOutwardAndUnit)
   }
 }
 
+TEST (Superquadric, NormalAtMatchesTheParametricNormalAlongTheRay)
+{
+  std::mt19937 rng (11);
+  std::uniform_real_distribution<double> eta (-1.5, 1.5), omega (-3.1, 3.1);
+  for (const auto &e : std::vector<std::pair<double, double>> {{0.1, 0.1}, {0.5, 1.2}, {1.0, 1.0}, {1.9, 0.3}})
+  {
+    const Superquadric sq (Eigen::Vector3d (2.0, 1.0, 3.0), e.first, e.second, Eigen::Vector3d (1.0, -2.0, 0.5),
+                           rotationFromEulerZYZ (0.3, 1.1, -0.7));
+    for (int k = 0; k < 300; ++k)
+    {
+      const double a = eta (rng), b = omega (rng);
+      const Eigen::Vector3d on = sq.surfacePoint (a, b);
+      const Eigen::Vector3d expected = sq.surfaceNormal (a, b);
+      for (double scale : {0.5, 1.0, 2.0}) // the direction is the same all along the ray from the centre
+      {
+        const Eigen::Vector3d p = sq.getTranslation () + scale * (on - sq.getTranslation ());
+        const Eigen::Vector3d n = sq.normalAt (p);
+        ASSERT_NEAR (n.norm (), 1.0, 1e-9);
+        ASSERT_GT (n.dot (expected), 0.999) << "e " << e.first << "," << e.second << " eta " << a << " omega " << b;
+      }
+    }
+  }
+  const Superquadric sphere (Eigen::Vector3d::Ones (), 1.0, 1.0, Eigen::Vector3d::Zero (), Eigen::Matrix3d::Identity ());
+  EXPECT_TRUE (sphere.normalAt (Eigen::Vector3d::Zero ()).allFinite ());
+}
+
 TEST (Superquadric, EqualDistanceSamplingIsEven)
 {
   const Superquadric sq = posed (Eigen::Vector3d (1.0, 0.6, 1.5), 0.5, 1.2, 8);

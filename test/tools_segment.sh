@@ -15,6 +15,11 @@ for f in x y z input_label label; do echo " $fields " | grep -q " $f " || { echo
 head -c 600 "$work/labels.pcd" | grep -a -q "^WIDTH 450"
 [ "$(head -c 600 "$work/labels.pcd" | grep -a '^VIEWPOINT')" = "$(head -c 600 "$scan" | grep -a '^VIEWPOINT')" ]
 head -c 600 "$work/parts.pcd" | grep -a -q "model_type"
+# The label image: a PNG of the scan's size, written without a display.
+"$bin/pcl_sq_segment" "$scan" "$work/labels_i.pcd" "$work/parts_i.pcd" -label_image "$work/labels.png" > /dev/null 2>&1
+[ "$(head -c 8 "$work/labels.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "not a PNG"; exit 1; }
+[ "$(od -An -j16 -N8 -tx1 "$work/labels.png" | tr -d ' \n')" = "000001c2000001c2" ] || { echo "PNG not 450x450"; exit 1; }
+cmp "$work/labels.pcd" "$work/labels_i.pcd"
 # Same result with one thread.
 "$bin/pcl_sq_segment" "$scan" "$work/labels1.pcd" "$work/parts1.pcd" -threads 1 > /dev/null 2>&1
 cmp "$work/labels.pcd" "$work/labels1.pcd"
@@ -38,4 +43,5 @@ expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -thresh
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -seed_window 0
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -families boxes
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd"
+expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -label_image "$scan"
 echo "tools_segment: 1 passed, 0 failed"

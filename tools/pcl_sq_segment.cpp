@@ -11,6 +11,7 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
+#include <pcl/io/png_io.h>
 #include <pcl/point_types.h>
 
 #include <omp.h>
@@ -39,8 +40,10 @@ printHelp (const char *name)
               "  parts.pcd:  one PointSuperquadric per part, 'label' matching labels.pcd; model_type 0 is a\n"
               "              superquadric, 1 a plane patch (normal = the rotation's local z, half extents a1 a2).\n\n");
   print_info ("Options:\n");
-  print_info ("  -threshold D     largest point-to-model distance, cloud units; 0 = estimate from the data (3 x\n"
-              "                   the seed planes' median residual, at least 1.5 x the point spacing) (default: 0)\n");
+  print_info ("  -threshold D     largest point-to-model distance, cloud units; 0 = %g x the image's noise\n"
+              "                   (median RMS residual of local quadric fits to 9x9 windows); Kinect-class\n"
+              "                   clouds in metres need about 0.01 (see the README)            (default: 0)\n",
+              d.threshold_noise_factor);
   print_info ("  -seed_spacing P  distance between seed windows, pixels                      (default: %d)\n", d.seed_spacing);
   print_info ("  -seed_window P   side of a seed window, pixels                              (default: %d)\n", d.seed_window);
   print_info ("  -min_size N      smallest part kept, points                                 (default: %d)\n", d.min_region_size);
@@ -48,6 +51,8 @@ printHelp (const char *name)
   print_info ("  -families F      plane,superquadric or superquadric (the seeds' family first) (default: plane,superquadric)\n");
   print_info ("  -threads N       OpenMP threads, 0 = all cores (the result does not depend on it) (default: 0)\n");
   print_info ("  -render F.png    also write a snapshot with pcl_sq_render (needs an X display or Xvfb)\n");
+  print_info ("  -label_image F.png  also write the label image (a colour per part, grey = unassigned,\n"
+              "                   black = no point); needs no display\n");
   print_info ("  -h               this help\n\n");
   print_info ("Units: thresholds are in the cloud's units (mm for the simulated scans, m for Kinect clouds); the\n"
               "default estimate adapts to both.\n");
@@ -66,6 +71,41 @@ parsePositive (int argc, char **argv, const char *option, int &value, int lo, in
   }
   value = static_cast<int> (v);
   return true;
+}
+
+/** The label image: one colour per label (hues spread by the golden ratio), grey for unassigned valid points,
+  * black where the cloud has no point. */
+bool
+writeLabelImage (const std::string &path, const pcl::PointCloud<pcl::PointXYZ> &cloud,
+                 const std::vector<std::uint32_t> &labels, std::string &error)
+{
+  std::vector<unsigned char> rgb (3 * cloud.size (), 0);
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+  {
+    if (!std::isfinite (cloud[i].x) || !std::isfinite (cloud[i].y) || !std::isfinite (cloud[i].z))
+      continue;
+    unsigned char *c = &rgb[3 * i];
+    if (labels[i] == 0)
+    {
+      c[0] = c[1] = c[2] = 128;
+      continue;
+    }
+    const double h = std::fmod (labels[i] * 0.618033988749895, 1.0) * 6.0;
+    const double x = 1.0 - std::abs (std::fmod (h, 2.0) - 1.0);
+    const double r[6] = {1, x, 0, 0, x, 1}, g[6] = {x, 1, 1, x, 0, 0}, b[6] = {0, 0, x, 1, 1, x};
+    const int k = static_cast<int> (h) % 6;
+    const double value = 0.55 + 0.45 * ((labels[i] / 7) % 2); // neighbours in hue differ in brightness
+    c[0] = static_cast<unsigned char> (255.0 * value * r[k]);
+    c[1] = static_cast<unsigned char> (255.0 * value * g[k]);
+    c[2] = static_cast<unsigned char> (255.0 * value * b[k]);
+  }
+  return sq::writeFileAtomically (
+      path,
+      [&] (const std::string &tmp) {
+        pcl::io::saveRgbPNGFile (tmp, rgb.data (), static_cast<int> (cloud.width), static_cast<int> (cloud.height));
+        return true;
+      },
+      error);
 }
 
 /** Runs the sibling pcl_sq_render; returns its exit status. */
@@ -101,8 +141,9 @@ main (int argc, char **argv)
 {
   if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
     return status;
-  std::string render_path;
+  std::string render_path, label_image_path;
   parse_argument (argc, argv, "-render", render_path);
+  parse_argument (argc, argv, "-label_image", label_image_path);
   const std::vector<std::string> files = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
   if (files.size () != 3)
     return pcl_sq_tools::fail (kTool, "expected three .pcd files: in.pcd labels.pcd parts.pcd (see -h)");
@@ -112,7 +153,8 @@ main (int argc, char **argv)
   if (labels_path == parts_path)
     return pcl_sq_tools::fail (kTool, "labels.pcd and parts.pcd must be different files");
   if (!pcl_sq_tools::checkNotOverwritingInputs (labels_path, {in_path}) ||
-      !pcl_sq_tools::checkNotOverwritingInputs (parts_path, {in_path}))
+      !pcl_sq_tools::checkNotOverwritingInputs (parts_path, {in_path}) ||
+      (!label_image_path.empty () && !pcl_sq_tools::checkNotOverwritingInputs (label_image_path, {in_path})))
     return 1;
 
   sq::RecoverAndSelectParameters parameters;
@@ -168,7 +210,8 @@ main (int argc, char **argv)
     superquadrics += part.type == sq::PartModelType::SUPERQUADRIC;
   segmenting.done (std::to_string (parts.size ()) + " parts (" + std::to_string (superquadrics) +
                    " superquadrics, " + std::to_string (parts.size () - superquadrics) + " planes), threshold " +
-                   std::to_string (segmentation.getUsedDistanceThreshold ()));
+                   std::to_string (segmentation.getUsedDistanceThreshold ()) + ", noise " +
+                   std::to_string (segmentation.getNoiseEstimate ()));
 
   pcl_sq_tools::Stage saving ("Saving", labels_path + " " + parts_path);
   // labels.pcd: every input field, an existing 'label' renamed, plus the new 'label'.
@@ -190,6 +233,8 @@ main (int argc, char **argv)
   std::string error;
   if (!sq::savePCDFileAtomic (labels_path, output, loaded.origin, loaded.orientation, error) ||
       !sq::saveSuperquadricPCD (parts_path, parts, error))
+    return pcl_sq_tools::fail (kTool, error);
+  if (!label_image_path.empty () && !writeLabelImage (label_image_path, *cloud, labels, error))
     return pcl_sq_tools::fail (kTool, error);
   saving.done ();
 

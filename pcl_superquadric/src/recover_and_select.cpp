@@ -8,6 +8,9 @@
 #include <cmath>
 #include <numeric>
 #include <queue>
+#include <cstdlib>
+
+#include <Eigen/Eigenvalues>
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -237,6 +240,8 @@ selectDescriptions (const std::vector<Description> &descs, std::size_t grid_size
     for (std::size_t k = 0; k < d.region.size (); ++k)
       if (!covered[d.region[k]])
         g += p.point_weight - p.error_weight * d.sqr_distance[k] / (tau * tau);
+      else
+        g -= p.overlap_weight;
     return g;
   };
   using Entry = std::pair<double, std::size_t>; // gain, index (smaller index wins ties)
@@ -268,6 +273,60 @@ selectDescriptions (const std::vector<Description> &descs, std::size_t grid_size
   return selected;
 }
 
+/** Drops selected descriptions whose points are mostly explained by the others as well (a face plane inside the
+  * superquadric of its box): among those with less than \a min_fraction of their points their own, repeatedly the
+  * one whose own points are worth least (minimum description length: own points less the parameters' cost).
+  * Otherwise the final assignment would split their common points between two models by noise. */
+void
+dropRedundant (std::vector<Description> &descs, std::size_t grid_size, const RecoverAndSelectParameters &p)
+{
+  if (!(p.min_exclusive_fraction > 0.0))
+    return;
+  std::vector<std::uint16_t> multiplicity (grid_size, 0);
+  for (const Description &d : descs)
+    for (int idx : d.region)
+      if (multiplicity[idx] < 65535)
+        ++multiplicity[idx];
+  while (descs.size () > 1)
+  {
+    double worst = std::numeric_limits<double>::infinity ();
+    std::size_t drop = descs.size ();
+    for (std::size_t i = 0; i < descs.size (); ++i)
+    {
+      std::size_t own = 0;
+      for (int idx : descs[i].region)
+        own += multiplicity[idx] == 1;
+      if (static_cast<double> (own) >= p.min_exclusive_fraction * static_cast<double> (descs[i].region.size ()))
+        continue;
+      const double worth = p.point_weight * static_cast<double> (own) -
+                           p.parameter_weight * static_cast<double> (descs[i].model->parameterCount ());
+      if (worth < worst)
+      {
+        worst = worth;
+        drop = i;
+      }
+    }
+    if (drop == descs.size ())
+      return;
+    for (int idx : descs[drop].region)
+      --multiplicity[idx];
+    descs.erase (descs.begin () + static_cast<std::ptrdiff_t> (drop));
+  }
+}
+
+/** Whether two adjacent descriptions are worth a merge trial: the same family, or different families where the
+  * description of the family with fewer parameters is at most twice as large as the other (a box face next to
+  * the box's superquadric, not the table under an object). */
+bool
+mergeable (const Description &a, const Description &b)
+{
+  if (a.family == b.family)
+    return true;
+  const Description &poor = a.model->parameterCount () < b.model->parameterCount () ? a : b;
+  const Description &rich = &poor == &a ? b : a;
+  return poor.region.size () <= 2 * rich.region.size ();
+}
+
 /** Merges adjacent selected descriptions of the same family when one model explains their union at least as
   * compactly (two planes that grew on the same table, two superquadrics on one part). Pairs are tried in a
   * deterministic order, largest first; returns the number of merges. */
@@ -296,7 +355,7 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
         const int right = u + 1 < grid.width ? owner[v * grid.width + u + 1] : -1;
         const int down = v + 1 < grid.height ? owner[(v + 1) * grid.width + u] : -1;
         for (int b : {right, down})
-          if (b >= 0 && b != a && descs[a].family == descs[b].family)
+          if (b >= 0 && b != a && mergeable (descs[a], descs[b]))
             pairs.emplace_back (std::min (a, b), std::max (a, b));
       }
     std::sort (pairs.begin (), pairs.end ());
@@ -313,9 +372,23 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
       std::vector<int> candidates;
       std::set_union (a.region.begin (), a.region.end (), b.region.begin (), b.region.end (),
                       std::back_inserter (candidates));
-      const Description &larger = a.region.size () >= b.region.size () ? a : b;
+      // Same family: warm start from the larger; across families: the richer family, from its own model.
+      const Description &base = a.family == b.family
+                                    ? (a.region.size () >= b.region.size () ? a : b)
+                                    : (a.model->parameterCount () >= b.model->parameterCount () ? a : b);
       double value = 0.0;
-      Description merged = refit (grid, *families[a.family], a.family, larger.model.get (), candidates, tau, p, value);
+      Description merged = refit (grid, *families[base.family], base.family, base.model.get (), candidates, tau, p, value);
+      if (a.family != b.family)
+      {
+        // A model grown on one face is a poor start for the whole object: a fresh fit as well, the better kept.
+        double cold_value = 0.0;
+        Description cold = refit (grid, *families[base.family], base.family, nullptr, candidates, tau, p, cold_value);
+        if (cold.model && (!merged.model || cold_value > value))
+        {
+          merged = std::move (cold);
+          value = cold_value;
+        }
+      }
       // The two descriptions together explain the union (each point by the closer model) at the cost of both
       // models' parameters.
       std::vector<float> both;
@@ -345,6 +418,59 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
     }
   }
   return merges;
+}
+
+/** Noise of the range image: the RMS residual of quadric height fields z = f(x, y) (in each window's principal
+  * frame, so that curvature is not counted as noise) fitted to (2r+1)^2 windows of valid points without depth
+  * jumps, every \a step pixels; returns the residuals, sorted. */
+std::vector<double>
+windowNoise (const OrganizedPoints &grid, int radius, int step, double max_step)
+{
+  std::vector<std::pair<int, int>> origins;
+  for (int v = radius; v + radius < grid.height; v += step)
+    for (int u = radius; u + radius < grid.width; u += step)
+      origins.emplace_back (u, v);
+  std::vector<double> residual (origins.size (), -1.0);
+#pragma omp parallel for schedule(static)
+  for (std::size_t w = 0; w < origins.size (); ++w)
+  {
+    const int u0 = origins[w].first, v0 = origins[w].second;
+    const int side = 2 * radius + 1;
+    Eigen::Matrix3Xd pts (3, side * side);
+    int count = 0;
+    bool ok = true;
+    for (int dv = -radius; dv <= radius && ok; ++dv)
+      for (int du = -radius; du <= radius && ok; ++du)
+      {
+        const int j = (v0 + dv) * grid.width + (u0 + du);
+        ok = grid.valid[j] != 0;
+        if (ok && du > -radius && (grid.points[j] - grid.points[j - 1]).norm () > max_step)
+          ok = false;
+        if (ok && dv > -radius && (grid.points[j] - grid.points[j - grid.width]).norm () > max_step)
+          ok = false;
+        if (ok)
+          pts.col (count++) = grid.points[j];
+      }
+    if (!ok)
+      continue;
+    const Eigen::Vector3d centre = pts.rowwise ().mean ();
+    const Eigen::Matrix3Xd c = pts.colwise () - centre;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (c * c.transpose ());
+    const Eigen::Matrix3Xd local = eig.eigenvectors ().transpose () * c; // row 0: along the normal
+    Eigen::MatrixXd a (count, 6);
+    for (int i = 0; i < count; ++i)
+    {
+      const double x = local (2, i), y = local (1, i);
+      a.row (i) << 1.0, x, y, x * x, x * y, y * y;
+    }
+    const Eigen::VectorXd z = local.row (0).transpose ();
+    const Eigen::VectorXd coef = a.colPivHouseholderQr ().solve (z);
+    residual[w] = std::sqrt ((a * coef - z).squaredNorm () / std::max (1, count - 6));
+  }
+  residual.erase (std::remove_if (residual.begin (), residual.end (), [] (double r) { return !(r >= 0.0); }),
+                  residual.end ());
+  std::sort (residual.begin (), residual.end ());
+  return residual;
 }
 
 /** Median residual of plane fits to the seed windows, and the median spacing of neighbouring valid points. */
@@ -393,8 +519,10 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     return false;
   }
   if (p.seed_spacing < 1 || p.seed_window < 2 || p.stages_per_selection < 1 || p.max_stages < 1 ||
-      p.min_region_size < 1 || p.fit_subsample < 16 || !(p.distance_threshold >= 0.0) ||
-      !(p.max_rms_error >= 0.0) || p.growth_depth < 0 || !(p.point_weight > 0.0) || !(p.error_weight >= 0.0) ||
+      p.min_region_size < 1 || p.fit_subsample < 16 || !(p.threshold_noise_factor > 0.0) ||
+      !(p.rms_noise_factor > 0.0) || !(p.seed_refit_ratio >= 0.0) || p.seed_refit_margin < 0 || !(p.distance_threshold >= 0.0) ||
+      !(p.max_rms_error >= 0.0) || p.growth_depth < 0 || !(p.point_weight > 0.0) || !(p.error_weight >= 0.0) || !(p.overlap_weight >= 0.0) ||
+      !(p.min_exclusive_fraction >= 0.0 && p.min_exclusive_fraction <= 1.0) ||
       !(p.parameter_weight >= 0.0))
   {
     error = "invalid segmentation parameters (non-positive window, spacing, stage counts or weights)";
@@ -456,15 +584,76 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
   }
   double residual = 0.0, spacing = 0.0;
   estimateScales (grid, descs, residual, spacing);
-  const double tau = p.distance_threshold > 0.0 ? p.distance_threshold : std::max (3.0 * residual, 1.5 * spacing);
-  const double max_rms = p.max_rms_error > 0.0 ? p.max_rms_error : 0.7 * tau;
   const double max_step = 4.0 * std::max (spacing, 1e-12); // larger 3-D steps between neighbours are depth jumps
+  const std::vector<double> window_noise = windowNoise (grid, 4, 8, max_step);
+  const double sigma = window_noise.empty () ? residual : window_noise[window_noise.size () / 2];
+  result.noise = sigma;
+  double tau = p.distance_threshold, max_rms = p.max_rms_error;
+  if (tau <= 0.0)
+  {
+    tau = p.threshold_noise_factor * sigma;
+    if (max_rms <= 0.0)
+      max_rms = p.rms_noise_factor * sigma;
+  }
+  if (max_rms <= 0.0)
+    max_rms = 0.7 * tau;
   result.distance_threshold = tau;
   result.max_rms_error = max_rms;
   if (!(tau > 0.0) || !std::isfinite (tau))
   {
     error = "cannot estimate a distance threshold (all points coincide?); set it explicitly";
     return false;
+  }
+  // Seeds on curved surfaces: where the first family fits a seed window poorly, the other families are fitted to
+  // a larger window around it (points connected without a depth jump) and the most compact description is kept.
+  if (p.seed_refit_ratio > 0.0 && families.size () > 1)
+  {
+    const int grow = p.seed_refit_margin;
+    std::vector<std::size_t> weak;
+    for (std::size_t s = 0; s < descs.size (); ++s)
+      if (descs[s].rms > p.seed_refit_ratio * max_rms)
+        weak.push_back (s);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t w = 0; w < weak.size (); ++w)
+    {
+      Description &d = descs[weak[w]];
+      const int first = d.region.front ();
+      const int u0 = first % grid.width - grow, v0 = first / grid.width - grow;
+      const int side = p.seed_window + 2 * grow;
+      const int centre = d.region[d.region.size () / 2];
+      std::vector<int> window;
+      for (int dv = 0; dv < side; ++dv)
+        for (int du = 0; du < side; ++du)
+        {
+          const int u = u0 + du, v = v0 + dv;
+          if (u < 0 || v < 0 || u >= grid.width || v >= grid.height)
+            continue;
+          const int j = v * grid.width + u;
+          const int ring = std::max (std::abs (u - centre % grid.width), std::abs (v - centre / grid.width));
+          if (grid.valid[j] && (grid.points[j] - grid.points[centre]).norm () <= max_step * std::max (1, ring))
+            window.push_back (j);
+        }
+      std::sort (window.begin (), window.end ());
+      double best_value = -std::numeric_limits<double>::infinity ();
+      Description best;
+      for (std::size_t f = 0; f < families.size (); ++f)
+      {
+        double value = 0.0;
+        Description trial = refit (grid, *families[f], f, nullptr, window, tau, p, value);
+        if (trial.model && trial.rms <= max_rms && value > best_value &&
+            static_cast<int> (trial.region.size ()) >= p.seed_window * p.seed_window)
+        {
+          best_value = value;
+          best = std::move (trial);
+        }
+      }
+      if (best.model)
+      {
+        best.growing = true;
+        best.switch_tried = best.family != 0;
+        d = std::move (best);
+      }
+    }
   }
   // Seeds that already fit badly (across an edge) are dropped.
   descs.erase (std::remove_if (descs.begin (), descs.end (), [&] (const Description &d) { return d.rms > max_rms; }),
@@ -523,6 +712,7 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     descs.swap (survivors);
     if (mergeAdjacent (descs, grid, families, tau, max_rms, p) > 0)
       any_growing = true;
+    dropRedundant (descs, n, p);
     selected_once = true;
     report ("selection", stage);
     if (!any_growing)

@@ -105,6 +105,30 @@ Superquadric::radialDistance (const Eigen::Vector3d &world) const
 }
 
 Eigen::Vector3d
+Superquadric::normalAt (const Eigen::Vector3d &world) const
+{
+  const Eigen::Vector3d local = toLocal (world);
+  if (local.x () == 0.0 && local.y () == 0.0)
+    return rotation_.col (2) * (local.z () < 0.0 ? -1.0 : 1.0);
+  // dF/dx is proportional to S^(e2/e1 - 1) |x/a1|^(2/e2 - 1) sign(x) / a1 with S = |x/a1|^(2/e2) + |y/a2|^(2/e2),
+  // and dF/dz to |z/a3|^(2/e1 - 1) sign(z) / a3: logarithms first, then scaled by the largest.
+  const double lx = safeLogAbs (local.x ()) - std::log (size_[0]);
+  const double ly = safeLogAbs (local.y ()) - std::log (size_[1]);
+  const double lz = safeLogAbs (local.z ()) - std::log (size_[2]);
+  const double log_s = logSumExp (2.0 * lx / e2_, 2.0 * ly / e2_);
+  const double gx = (e2_ / e1_ - 1.0) * log_s + (2.0 / e2_ - 1.0) * lx - std::log (size_[0]);
+  const double gy = (e2_ / e1_ - 1.0) * log_s + (2.0 / e2_ - 1.0) * ly - std::log (size_[1]);
+  const double gz = (2.0 / e1_ - 1.0) * lz - std::log (size_[2]);
+  const double top = std::max ({gx, gy, gz});
+  Eigen::Vector3d n (std::copysign (std::exp (gx - top), local.x ()), std::copysign (std::exp (gy - top), local.y ()),
+                     std::copysign (std::exp (gz - top), local.z ()));
+  const double norm = n.norm ();
+  if (!(norm > 0.0) || !std::isfinite (norm))
+    return (rotation_ * local).normalized ();
+  return rotation_ * (n / norm);
+}
+
+Eigen::Vector3d
 Superquadric::surfacePoint (double eta, double omega) const
 {
   const double ce = signedPow (std::cos (eta), e1_);

@@ -32,6 +32,11 @@ public:
   virtual double
   distance (const Eigen::Vector3d &point) const = 0;
 
+  /** \brief Unit normal of the model's surface near a point (its sign is not part of the contract); used to
+    * check that a point's own surface orientation agrees with the model's. */
+  virtual Eigen::Vector3d
+  normal (const Eigen::Vector3d &point) const = 0;
+
   /** \brief Number of free parameters (the model's cost in minimum-description-length selection). */
   virtual std::size_t
   parameterCount () const = 0;

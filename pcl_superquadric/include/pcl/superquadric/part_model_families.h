@@ -20,6 +20,7 @@ public:
 
   PartModelType type () const override { return PartModelType::SUPERQUADRIC; }
   double distance (const Eigen::Vector3d &point) const override { return model_.radialDistance (point); }
+  Eigen::Vector3d normal (const Eigen::Vector3d &point) const override { return model_.normalAt (point); }
   std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
   SuperquadricPart toPart () const override;
   std::unique_ptr<PartModel> clone () const override { return std::make_unique<SuperquadricPartModel> (*this); }
@@ -70,6 +71,7 @@ public:
   {
     return std::abs (axes_.col (2).dot (point - centre_));
   }
+  Eigen::Vector3d normal (const Eigen::Vector3d &) const override { return axes_.col (2); }
   std::size_t parameterCount () const override { return 3; }
   SuperquadricPart toPart () const override;
   std::unique_ptr<PartModel> clone () const override { return std::make_unique<PlanePartModel> (*this); }

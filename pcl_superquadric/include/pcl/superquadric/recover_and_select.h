@@ -34,11 +34,22 @@ struct RecoverAndSelectParameters
   int seed_spacing {10};
   /** Side of a seed window, pixels (all its points must be valid). */
   int seed_window {5};
-  /** Largest point-to-model distance for a point to join a description (tau). 0: 3 x the median residual of the
-    * seed planes, and at least 1.5 x the median spacing of neighbouring points. */
+  /** Largest point-to-model distance for a point to join a description (tau). 0: threshold_noise_factor x the
+    * image's noise (the median RMS residual of local quadric surfaces fitted to 9 x 9 pixel windows). */
   double distance_threshold {0.0};
-  /** Largest RMS distance of a description's points for it to keep growing. 0: 0.5 x distance_threshold. */
+  /** Largest RMS distance of a description's points for it to keep growing. 0: rms_noise_factor x the noise when
+    * the threshold is estimated, 0.7 x distance_threshold when it is set. */
   double max_rms_error {0.0};
+  /** The estimated threshold in units of the noise. */
+  double threshold_noise_factor {5.0};
+  /** The estimated RMS bar in units of the noise. */
+  double rms_noise_factor {2.0};
+  /** Seeds on curved surfaces: a seed whose first-family RMS exceeds this fraction of the RMS bar is refitted with
+    * every family on its window widened by seed_refit_margin pixels a side, and the most compact description
+    * kept (a plane seed on a thin cylinder becomes a superquadric seed). 0: off. */
+  double seed_refit_ratio {0.5};
+  /** Pixels added on each side of a seed window for that refit. */
+  int seed_refit_margin {3};
   /** How far (pixels) a description may grow in one stage. 0: seed_spacing. */
   int growth_depth {0};
   /** Growing stages between selections (growing and selection interleaved). */
@@ -48,7 +59,7 @@ struct RecoverAndSelectParameters
   /** Smallest region kept in the result. */
   int min_region_size {50};
   /** A description tries the other families once its region has this many points. */
-  int family_switch_points {150};
+  int family_switch_points {40};
   /** Fits use at most this many points of a region (a deterministic strided subsample). */
   int fit_subsample {800};
   /** MDL weights: benefit of an explained point, cost of its squared error (in units of tau^2), cost of a
@@ -56,6 +67,12 @@ struct RecoverAndSelectParameters
   double point_weight {1.0};
   double error_weight {0.5};
   double parameter_weight {4.0};
+  /** MDL cost of a point a description shares with one selected before it (the overlap term of recover-and-select:
+    * a description that mostly re-explains explained points is not selected). */
+  double overlap_weight {0.0};
+  /** After each selection, a selected description with fewer than this fraction of its points not explained by
+    * another selected one is dropped (the most redundant first). 0: off. */
+  double min_exclusive_fraction {0.25};
 };
 
 /** \brief One selected part: its model, the indices (into the organized grid) of the points it explains, and
@@ -84,6 +101,8 @@ struct RecoverAndSelectResult
   std::vector<RecoveredPart> parts;
   double distance_threshold {0.0};
   double max_rms_error {0.0};
+  /** The noise estimate of the image (cloud units). */
+  double noise {0.0};
   int stages {0};
 };
 

@@ -122,6 +122,11 @@ public:
   /** \brief Unsigned radial Euclidean distance of a world point to the surface. */
   double radialDistance (const Eigen::Vector3d &world) const;
 
+  /** \brief Outward unit normal of the surface where the ray from the centre through \a world meets it (the
+    * direction of the gradient of F, which is the same all along the ray); world coordinates. Computed in log
+    * space (finite for exponents down to 0.1); the local z axis for the centre itself. */
+  Eigen::Vector3d normalAt (const Eigen::Vector3d &world) const;
+
   /** \brief Point of the parametric surface (Eq. 1, signed powers) in world coordinates.
     * \param[in] eta latitude in [-pi/2, pi/2]
     * \param[in] omega longitude in [-pi, pi)

@@ -87,6 +87,10 @@ public:
   /** \brief After segment (): the distance threshold used (estimated or set). */
   double getUsedDistanceThreshold () const { return used_threshold_; }
 
+  /** \brief After segment (): the image's noise estimate (cloud units; the median RMS residual of local quadric
+    * surfaces fitted to 9 x 9 pixel windows). */
+  double getNoiseEstimate () const { return noise_; }
+
 protected:
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
@@ -100,6 +104,7 @@ private:
   ProgressCallback progress_;
   std::vector<std::uint32_t> labels_;
   double used_threshold_ {0.0};
+  double noise_ {0.0};
 };
 
 } // namespace superquadric

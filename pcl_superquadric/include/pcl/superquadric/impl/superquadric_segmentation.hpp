@@ -69,6 +69,7 @@ SuperquadricSegmentation<PointT>::segment (std::vector<pcl::PointIndices> &clust
     return false;
   }
   used_threshold_ = result.distance_threshold;
+  noise_ = result.noise;
   labels_ = std::move (result.labels);
   for (std::size_t k = 0; k < result.parts.size (); ++k)
   {

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# Segments every scan of a benchmark set (pcl_sq_make_sets output, or any folder of X.pcd + X.gt.pcd... pairs:
+# the ground-truth labels are the scan's own 'label' field) and scores it with Hoover's metrics.
+# Usage: scripts/evaluate_segmentation_set.sh SET_DIR OUT_DIR [pcl_sq_segment options...]
+# Environment: MIN_SIZE (ground-truth regions under it are ignored, default 200), T (default 0.8),
+#              LIMIT (at most this many scans), STRIDE (every STRIDE-th scan).
+# Prints one line per scan and a total: ground-truth regions, correct detections, over, under, missed, seconds.
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${PCL_SQ_BUILD_DIR:-$root/build}/tools"
+set_dir="$1"; out="$2"; shift 2
+mkdir -p "$out"
+min_size="${MIN_SIZE:-200}"; tol="${T:-0.8}"; limit="${LIMIT:-100000}"; stride="${STRIDE:-1}"
+printf '%-28s %5s %7s %5s %5s %6s %6s %7s\n' scan gt correct over under missed noise seconds
+tg=0; tc=0; to=0; tu=0; tm=0; tn=0; ts=0; count=0; k=0
+for scan in "$set_dir"/*.pcd; do
+  case "$scan" in *.gt.pcd) continue ;; esac
+  k=$((k + 1))
+  [ $(( (k - 1) % stride )) -eq 0 ] || continue
+  [ "$count" -lt "$limit" ] || break
+  name="$(basename "$scan" .pcd)"
+  start=$(date +%s.%N)
+  "$bin/pcl_sq_segment" "$scan" "$out/$name.labels.pcd" "$out/$name.parts.pcd" "$@" > "$out/$name.segment.log" 2>&1
+  end=$(date +%s.%N)
+  line=$("$bin/pcl_sq_evaluate_segmentation" "$scan" "$out/$name.labels.pcd" -T "$tol" -min_size "$min_size" \
+         2> "$out/$name.evaluate.log" | tail -1)
+  read -r g c o u m n <<< "$(echo "$line" | sed -E 's/.*gt ([0-9]+), machine [0-9]+, correct ([0-9]+), over ([0-9]+), under ([0-9]+), missed ([0-9]+), noise ([0-9]+).*/\1 \2 \3 \4 \5 \6/')"
+  secs=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", b - a }')
+  printf '%-28s %5d %7d %5d %5d %6d %6d %7.2f\n' "$name" "$g" "$c" "$o" "$u" "$m" "$n" "$secs"
+  tg=$((tg + g)); tc=$((tc + c)); to=$((to + o)); tu=$((tu + u)); tm=$((tm + m)); tn=$((tn + n))
+  ts=$(awk -v a="$ts" -v b="$secs" 'BEGIN { printf "%.3f", a + b }'); count=$((count + 1))
+done
+awk -v n="$count" -v g="$tg" -v c="$tc" -v o="$to" -v u="$tu" -v m="$tm" -v x="$tn" -v s="$ts" 'BEGIN {
+  printf "total %d scans: gt %d, correct %d (%.1f%%), over %d, under %d, missed %d, noise %d, %.2f s per scan\n",
+         n, g, c, (g > 0 ? 100 * c / g : 0), o, u, m, x, (n > 0 ? s / n : 0) }'
