@@ -21,6 +21,12 @@ add_library(pcl_superquadric
   src/part_deformation.cpp
   src/range_scanner.cpp
   src/segmentation_evaluation.cpp
+  # part-level recognition: interpretation trees with verification
+  src/part_match_constraints.cpp
+  src/interpretation_verification.cpp
+  src/interpretation_tree_search.cpp
+  src/interpretation_tree_recognition.cpp
+  src/recognition_io.cpp
 )
 target_include_directories(pcl_superquadric PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -1,0 +1,139 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/superquadric/interpretation_tree_search.h>
+#include <pcl/superquadric/interpretation_verification.h>
+#include <pcl/superquadric/object_model.h>
+#include <pcl/superquadric/superquadric_io.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace superquadric
+{
+/** \brief One match of an accepted interpretation: a model part and the scene part's label, or none (wildcard). */
+struct PartMatch
+{
+  std::string model_part;
+  /** Scene part label; empty for a wildcard match. */
+  std::optional<std::uint32_t> scene_label;
+};
+
+/** \brief An accepted (verified) interpretation. */
+struct RecognitionHypothesis
+{
+  /** The model's name and its index in setObjectModels(). */
+  std::string model_name;
+  int model_index {0};
+  /** Real matches minus the mean normalised refit error (see VerificationResult::score). */
+  double score {0.0};
+  int real_matches {0};
+  /** One per model part, in the model's part order. */
+  std::vector<PartMatch> matches;
+  /** Object pose: local-to-world transform of the (refitted) central part. */
+  Eigen::Matrix4d pose {Eigen::Matrix4d::Identity ()};
+  /** The refitted model parts in world coordinates, in the model's part order (wildcards: as configured). */
+  std::vector<Superquadric> parts;
+  /** Per part: refit error (RMS radial distance or pole displacement, see VerificationResult); -1 = wildcard. */
+  std::vector<double> part_errors;
+};
+
+/** \brief Part-level recognition of articulated objects with interpretation trees (Krivic & Solina, CVIU 2004).
+  *
+  * Usage, in the spirit of PCL's recognition classes:
+  * \code
+  * InterpretationTreeRecognition recognition;
+  * recognition.setObjectModels ({figurine});
+  * recognition.setSceneParts (parts);             // e.g. loadSuperquadricPCD (...)
+  * recognition.setInputCloud (labelled_scan);     // optional: labelled range image for the refit
+  * std::vector<RecognitionHypothesis> detections;
+  * recognition.recognize (detections);
+  * \endcode
+  *
+  * Several models and several instances: one interpretation-tree search per model (each with its own pruning
+  * bound), sharing the arbitration: the best verified interpretation over all models is accepted, its scene
+  * parts are taken out of the scene, and the searches whose best interpretation used any of those parts are
+  * run again; until no search finds anything or setMaxDetections() is reached. So two accepted hypotheses
+  * never share a scene part, and a better one always wins. Deterministic.
+  *
+  * Units: the scene parts (and range image) must be in the models' units (the simulator and the bundled models
+  * use mm).
+  */
+class InterpretationTreeRecognition
+{
+public:
+  using LabelledCloud = pcl::PointCloud<pcl::PointXYZL>;
+
+  /** \brief Set the object models (validated, see loadObjectModel()). */
+  void setObjectModels (const std::vector<ObjectModel> &models) { models_ = models; }
+  /** \brief Get the object models. */
+  const std::vector<ObjectModel> &getObjectModels () const { return models_; }
+
+  /** \brief Set the scene parts; each part's label must be unique (and match the range image's labels). */
+  void setSceneParts (const std::vector<SuperquadricPart> &parts) { scene_ = parts; }
+  /** \brief Get the scene parts. */
+  const std::vector<SuperquadricPart> &getSceneParts () const { return scene_; }
+
+  /** \brief Set the labelled range image used by verification: each point's label names its scene part (NaN
+    * points are skipped). Without it verification samples each scene superquadric's surface. */
+  void setInputCloud (const LabelledCloud::ConstPtr &cloud) { cloud_ = cloud; }
+  /** \brief Get the labelled range image (may be null). */
+  const LabelledCloud::ConstPtr &getInputCloud () const { return cloud_; }
+
+  /** \brief Set the search options (best-first, object-size bound, limits). */
+  void setSearchOptions (const SearchOptions &options) { search_options_ = options; }
+  /** \brief Get the search options. */
+  const SearchOptions &getSearchOptions () const { return search_options_; }
+
+  /** \brief Set the verification options. */
+  void setVerificationOptions (const VerificationOptions &options) { verification_options_ = options; }
+  /** \brief Get the verification options. */
+  const VerificationOptions &getVerificationOptions () const { return verification_options_; }
+
+  /** \brief Set the largest number of accepted hypotheses (default 16). */
+  void setMaxDetections (int max_detections) { max_detections_ = max_detections; }
+  /** \brief Get the largest number of accepted hypotheses. */
+  int getMaxDetections () const { return max_detections_; }
+
+  /** \brief Set a callback that receives the search trace (interpretations tried, verified, rejected with the
+    * reason; with SearchOptions::trace_inconsistent also every inconsistent match). */
+  void setTraceCallback (const SearchTraceCallback &callback) { trace_ = callback; }
+
+  /** \brief Recognise the models in the scene.
+    * \param[out] hypotheses accepted hypotheses, best first
+    * \return false (with PCL_ERROR) on unusable input: no models, duplicate scene labels; an empty scene or
+    * one without usable parts gives true and no hypotheses (with a warning)
+    */
+  bool
+  recognize (std::vector<RecognitionHypothesis> &hypotheses);
+
+  /** \brief After recognize (): nodes expanded and interpretations verified over all searches. */
+  std::uint64_t getNodesExpanded () const { return nodes_; }
+  std::uint64_t getVerifications () const { return verifications_; }
+
+private:
+  std::vector<ObjectModel> models_;
+  std::vector<SuperquadricPart> scene_;
+  LabelledCloud::ConstPtr cloud_;
+  SearchOptions search_options_;
+  VerificationOptions verification_options_;
+  int max_detections_ {16};
+  SearchTraceCallback trace_;
+  std::uint64_t nodes_ {0};
+  std::uint64_t verifications_ {0};
+};
+
+} // namespace superquadric
+} // namespace pcl

@@ -1,0 +1,162 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/superquadric/object_model.h>
+#include <pcl/superquadric/superquadric.h>
+#include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/superquadric_io.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace pcl
+{
+namespace superquadric
+{
+/** \brief Which verification step rejected an interpretation (Sec. 2.6), in the order they are applied. */
+enum class VerificationStage
+{
+  ACCEPTED,
+  SIZE,           ///< fewer than P real matches
+  CENTRAL_PART,   ///< the central part is a wildcard (the object pose cannot be configured)
+  CONFIGURATION,  ///< a matched scene part is too far from where the configured model puts its part
+  RIGID_JOINT,    ///< the angle between the main axes of rigidly joined parts differs from the model's
+  JOINT_LIMITS,   ///< a flexible joint's configured angles are outside the model's limits
+  FIT_ERROR,      ///< pose-only refit error above E (reliable parts)
+  POLE_DISPLACEMENT, ///< pose-only refit moved a pole more than D_i (unreliable parts)
+  NO_POINTS       ///< a matched part has too few points to refit
+};
+
+/** \brief Short name of a stage ("accepted", "size", "configuration", ...). */
+const char *
+toString (VerificationStage stage);
+
+/** \brief Tunables of the verification that the paper leaves open (defaults documented per member). */
+struct VerificationOptions
+{
+  /** Configuration check: a matched scene part's centre may lie at most this factor times the model part's
+    * largest semi-axis away from the centre the configured model gives that part. */
+  double centre_tolerance_factor {1.0};
+  /** Refit: at most this many points of a region are used (an evenly strided subset, deterministic). */
+  int max_region_points {200};
+  /** Without a range image: about this many points on a regular (eta, omega) grid of the scene superquadric. */
+  int surface_samples {300};
+  /** Refit: fewer points than this and the matched part fails with NO_POINTS. */
+  int min_region_points {12};
+  /** Levenberg-Marquardt iterations of each pose-only refit. */
+  int refit_iterations {20};
+};
+
+/** \brief Outcome of verifying one interpretation. */
+struct VerificationResult
+{
+  VerificationStage stage {VerificationStage::ACCEPTED};
+  /** Why it was rejected (empty when accepted). */
+  std::string reason;
+  /** Real (non-wildcard) matches. */
+  int real_matches {0};
+  /** Score: real matches minus the mean normalised refit error of the matched parts (error / E or pole
+    * displacement / D_i, each in [0, 1]); in (real - 1, real]. */
+  double score {0.0};
+  /** The configured model (Eq. 3), index-aligned with model.parts. */
+  std::vector<Superquadric> configured;
+  /** The refitted model parts (world), index-aligned with model.parts; wildcard parts keep the configured pose. */
+  std::vector<Superquadric> refitted;
+  /** Per model part: refit RMS radial distance (reliable parts) or pole displacement (unreliable); -1 for
+    * wildcards. */
+  std::vector<double> part_error;
+  /** The object pose: the refitted central part's pose. */
+  Eigen::Isometry3d pose {Eigen::Isometry3d::Identity ()};
+
+  bool accepted () const { return stage == VerificationStage::ACCEPTED; }
+};
+
+/** \brief Interpretation verification (Krivic & Solina 2004, Sec. 2.6) for one object model over one scene.
+  *
+  * Steps, cheapest first: the size threshold P; the configuration of the model from the matched parts' main
+  * axes (Eq. 3), joint by joint from the central part, with each matched part's centre checked against the
+  * configured one; the angle between the main axes of rigidly joined matched parts against the model's
+  * (max_rigid_angle); the model's flexible-joint limits where given; a pose-only refit (size and shape fixed,
+  * Eq. 4) of each matched model part to the points of its region, rejected when the RMS radial distance exceeds
+  * E for reliable parts, or when a pole moves more than D_i for parts listed in max_pole_displacement.
+  *
+  * Regions are the labelled range points of the matched scene part (setRegions()); without them the points are
+  * taken on a regular parameter grid of the scene superquadric's own surface (the whole closed surface, not
+  * what a sensor would see).
+  */
+class InterpretationVerifier
+{
+  // verify () is const but remembers refits and sampled surfaces: not for concurrent use of one object.
+public:
+  /** \brief Set the object model (validated, see loadObjectModel()). */
+  void setModel (const ObjectModel &model);
+  /** \brief Get the object model. */
+  const ObjectModel &getModel () const { return model_; }
+
+  /** \brief Set the scene parts (the same vector the search matches against). */
+  void setSceneParts (const std::vector<SuperquadricPart> &parts);
+
+  /** \brief Set per scene part (index-aligned) the range points of its region; an empty vector (the default)
+    * means "sample the scene superquadric's surface" for every part. */
+  void setRegions (const std::vector<Eigen::Matrix3Xd> &regions);
+
+  /** \brief Set the options. */
+  void setOptions (const VerificationOptions &options) { options_ = options; }
+  /** \brief Get the options. */
+  const VerificationOptions &getOptions () const { return options_; }
+
+  /** \brief Verify an interpretation.
+    * \param[in] assignment per model part (index-aligned with model.parts): the matched scene part index or -1
+    * (wildcard)
+    */
+  VerificationResult
+  verify (const std::vector<int> &assignment) const;
+
+  /** \brief Only the structural steps (configuration, rigid joints, joint limits) for a partial or complete
+    * interpretation; accepted when the central part is a wildcard (nothing can be configured). Used by the search
+    * to verify while it descends. */
+  VerificationResult
+  checkStructure (const std::vector<int> &assignment) const;
+
+  /** \brief The configured model (Eq. 3) for an interpretation, without any check; the central part must be
+    * matched (otherwise the model is placed at the origin). */
+  std::vector<Superquadric>
+  configure (const std::vector<int> &assignment) const;
+
+private:
+  FitResult refit (int part, int scene_index, const Eigen::Matrix3Xd &points, const Superquadric &initial,
+                   const SuperquadricFitter &fitter) const;
+  bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
+  const Eigen::Matrix3Xd &regionPoints (int scene_index) const;
+
+  ObjectModel model_;
+  std::vector<SuperquadricPart> scene_;
+  std::vector<Eigen::Matrix3Xd> regions_;
+  mutable std::vector<Eigen::Matrix3Xd> sampled_;
+  mutable std::vector<bool> sampled_ready_;
+  VerificationOptions options_;
+  struct RefitCacheEntry
+  {
+    Eigen::Vector3d translation;
+    Eigen::Matrix3d rotation;
+    FitResult result;
+  };
+  mutable std::map<std::pair<int, int>, std::vector<RefitCacheEntry>> refit_cache_;
+  // Derived from the model.
+  int central_ {-1};
+  std::vector<int> parent_joint_;             // per part: index into model_.joints, -1 for the central part
+  std::vector<std::vector<int>> child_joints_; // per part: joints whose parent it is
+  std::vector<int> main_axis_;
+  std::vector<int> joint_parent_, joint_child_; // per joint: part indices                // per part: local index of the minimal-inertia axis
+};
+
+} // namespace superquadric
+} // namespace pcl

@@ -1,0 +1,197 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl/superquadric/interpretation_tree_recognition.h>
+
+#include <pcl/console/print.h>
+
+#include <cmath>
+#include <map>
+#include <memory>
+#include <set>
+
+namespace pcl
+{
+namespace superquadric
+{
+namespace
+{
+/** Range points per scene part (index-aligned), from the labelled cloud. */
+std::vector<Eigen::Matrix3Xd>
+regionsFromCloud (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vector<SuperquadricPart> &scene)
+{
+  std::map<std::uint32_t, std::size_t> index;
+  for (std::size_t i = 0; i < scene.size (); ++i)
+    index.emplace (scene[i].label, i);
+  std::vector<Eigen::Index> counts (scene.size (), 0);
+  std::size_t unknown = 0;
+  for (const auto &p : cloud)
+  {
+    if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z) || p.label == 0)
+      continue;
+    const auto it = index.find (p.label);
+    if (it == index.end ())
+      ++unknown;
+    else
+      ++counts[it->second];
+  }
+  std::vector<Eigen::Matrix3Xd> regions (scene.size ());
+  for (std::size_t i = 0; i < scene.size (); ++i)
+    regions[i].resize (3, counts[i]);
+  std::vector<Eigen::Index> filled (scene.size (), 0);
+  for (const auto &p : cloud)
+  {
+    if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z) || p.label == 0)
+      continue;
+    const auto it = index.find (p.label);
+    if (it != index.end ())
+      regions[it->second].col (filled[it->second]++) = Eigen::Vector3d (p.x, p.y, p.z);
+  }
+  if (unknown > 0)
+    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition] %zu labelled points have labels of no scene "
+              "part (ignored)\n",
+              unknown);
+  std::size_t empty = 0;
+  for (std::size_t i = 0; i < scene.size (); ++i)
+    empty += counts[i] == 0 && scene[i].type == PartModelType::SUPERQUADRIC;
+  if (empty > 0)
+    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition] %zu scene parts have no points in the labelled "
+              "cloud (they cannot be verified)\n",
+              empty);
+  return regions;
+}
+} // namespace
+
+bool
+InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hypotheses)
+{
+  hypotheses.clear ();
+  nodes_ = verifications_ = 0;
+  if (models_.empty ())
+  {
+    PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] no object models set\n");
+    return false;
+  }
+  for (const ObjectModel &model : models_)
+    if (model.parts.empty () || model.search_order.size () != model.parts.size () ||
+        model.partIndex (model.central_part) < 0)
+    {
+      PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] model '%s' is not valid (no "
+                 "parts, incomplete search order or unknown central part)\n",
+                 model.name.c_str ());
+      return false;
+    }
+  std::set<std::uint32_t> labels;
+  std::size_t usable = 0;
+  for (const SuperquadricPart &part : scene_)
+  {
+    if (!labels.insert (part.label).second)
+    {
+      PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] scene label %u is used by more "
+                 "than one part\n",
+                 part.label);
+      return false;
+    }
+    usable += part.type == PartModelType::SUPERQUADRIC && part.model.isValid ();
+  }
+  if (usable < scene_.size ())
+    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] %zu of %zu scene parts are planes or "
+              "not valid superquadrics (not matched)\n",
+              scene_.size () - usable, scene_.size ());
+  if (usable == 0)
+  {
+    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] the scene has no usable "
+              "superquadric parts: nothing to recognise\n");
+    return true;
+  }
+
+  std::vector<Eigen::Matrix3Xd> regions;
+  if (cloud_)
+    regions = regionsFromCloud (*cloud_, scene_);
+
+  const std::size_t m = models_.size ();
+  std::vector<std::unique_ptr<InterpretationVerifier>> verifiers;
+  std::vector<std::unique_ptr<InterpretationTreeSearch>> searches;
+  for (const ObjectModel &model : models_)
+  {
+    auto verifier = std::make_unique<InterpretationVerifier> ();
+    verifier->setModel (model);
+    verifier->setSceneParts (scene_);
+    verifier->setRegions (regions);
+    verifier->setOptions (verification_options_);
+    auto search = std::make_unique<InterpretationTreeSearch> ();
+    search->setModel (model);
+    search->setSceneParts (scene_);
+    search->setVerifier (verifier.get ());
+    search->setOptions (search_options_);
+    search->setTraceCallback (trace_);
+    verifiers.push_back (std::move (verifier));
+    searches.push_back (std::move (search));
+  }
+
+  std::vector<bool> excluded (scene_.size (), false);
+  std::vector<std::optional<SearchResult>> cached (m);
+  while (static_cast<int> (hypotheses.size ()) < max_detections_)
+  {
+    int best = -1;
+    for (std::size_t k = 0; k < m; ++k)
+    {
+      if (!cached[k])
+      {
+        cached[k] = searches[k]->search (excluded);
+        nodes_ += cached[k]->nodes;
+        verifications_ += cached[k]->verifications;
+        if (cached[k]->truncated)
+          PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] search for '%s' stopped at its "
+                    "limit (%llu nodes, %llu verifications): the result may not be the best\n",
+                    models_[k].name.c_str (), static_cast<unsigned long long> (cached[k]->nodes),
+                    static_cast<unsigned long long> (cached[k]->verifications));
+      }
+      if (cached[k]->found &&
+          (best < 0 || cached[k]->verification.score > cached[best]->verification.score + 1e-12))
+        best = static_cast<int> (k);
+    }
+    if (best < 0)
+      break;
+    const SearchResult &r = *cached[best];
+    const ObjectModel &model = models_[best];
+    RecognitionHypothesis h;
+    h.model_name = model.name;
+    h.model_index = best;
+    h.score = r.verification.score;
+    h.real_matches = r.verification.real_matches;
+    h.pose = r.verification.pose.matrix ();
+    h.parts = r.verification.refitted;
+    h.part_errors = r.verification.part_error;
+    for (std::size_t i = 0; i < model.parts.size (); ++i)
+    {
+      PartMatch match;
+      match.model_part = model.parts[i].name;
+      if (r.assignment[i] >= 0)
+      {
+        match.scene_label = scene_[r.assignment[i]].label;
+        excluded[r.assignment[i]] = true;
+      }
+      h.matches.push_back (match);
+    }
+    hypotheses.push_back (std::move (h));
+    // Searches whose best interpretation used a part now taken must run again; the others stay the best
+    // (taking parts away cannot create a better interpretation).
+    for (std::size_t k = 0; k < m; ++k)
+    {
+      if (!cached[k] || !cached[k]->found)
+        continue;
+      for (const int s : cached[k]->assignment)
+        if (s >= 0 && excluded[s])
+        {
+          cached[k].reset ();
+          break;
+        }
+    }
+  }
+  return true;
+}
+
+} // namespace superquadric
+} // namespace pcl

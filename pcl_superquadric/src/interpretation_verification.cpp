@@ -1,0 +1,515 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl/superquadric/euler_zyz.h>
+#include <pcl/superquadric/interpretation_verification.h>
+#include <pcl/superquadric/superquadric_fitting.h>
+
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace pcl
+{
+namespace superquadric
+{
+namespace
+{
+/** Sign-insensitive angle between two axes, in [0, pi/2]. */
+double
+axisAngle (const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+{
+  const double c = std::abs (a.normalized ().dot (b.normalized ()));
+  return std::acos (std::min (1.0, c));
+}
+
+/** Rotation taking the unit local axis \a k to the unit direction \a s: for the z axis the paper's Eq. 3
+  * (phi = atan2 (s_y, s_x), theta = atan2 (sqrt (s_x^2 + s_y^2), s_z), psi = 0); for x and y the minimal
+  * rotation (identity when s is the axis itself). */
+Eigen::Matrix3d
+alignAxis (int k, const Eigen::Vector3d &s)
+{
+  if (k == 2)
+  {
+    const double rxy = std::hypot (s.x (), s.y ());
+    const double phi = rxy > 1e-12 ? std::atan2 (s.y (), s.x ()) : 0.0;
+    return rotationFromEulerZYZ (phi, std::atan2 (rxy, s.z ()), 0.0);
+  }
+  return Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (k), s).toRotationMatrix ();
+}
+
+double
+wrapAngle (double a)
+{
+  a = std::fmod (a + M_PI, 2.0 * M_PI);
+  if (a < 0.0)
+    a += 2.0 * M_PI;
+  return a - M_PI;
+}
+
+bool
+withinLimits (const Eigen::Vector3d &zyz, const std::array<Interval, 3> &limits)
+{
+  // ZYZ angles have two equivalent forms: (phi, theta, psi) and (phi + pi, -theta, psi + pi).
+  const Eigen::Vector3d alt (wrapAngle (zyz[0] + M_PI), -zyz[1], wrapAngle (zyz[2] + M_PI));
+  for (const Eigen::Vector3d &a : {zyz, alt})
+    if (limits[0].contains (a[0]) && limits[1].contains (a[1]) && limits[2].contains (a[2]))
+      return true;
+  return false;
+}
+
+/** Both poles moved: the larger displacement under the better pairing of the two pole pairs. */
+double
+poleDisplacement (const Superquadric &before, const Superquadric &after)
+{
+  const auto p = before.poles ();
+  const auto q = after.poles ();
+  const double same = std::max ((p[0] - q[0]).norm (), (p[1] - q[1]).norm ());
+  const double swapped = std::max ((p[0] - q[1]).norm (), (p[1] - q[0]).norm ());
+  return std::min (same, swapped);
+}
+
+std::string
+fmt (double v)
+{
+  std::ostringstream s;
+  s.precision (3);
+  s << v;
+  return s.str ();
+}
+} // namespace
+
+const char *
+toString (VerificationStage stage)
+{
+  switch (stage)
+  {
+  case VerificationStage::ACCEPTED: return "accepted";
+  case VerificationStage::SIZE: return "size";
+  case VerificationStage::CENTRAL_PART: return "central_part";
+  case VerificationStage::CONFIGURATION: return "configuration";
+  case VerificationStage::RIGID_JOINT: return "rigid_joint";
+  case VerificationStage::JOINT_LIMITS: return "joint_limits";
+  case VerificationStage::FIT_ERROR: return "fit_error";
+  case VerificationStage::POLE_DISPLACEMENT: return "pole_displacement";
+  case VerificationStage::NO_POINTS: return "no_points";
+  }
+  return "unknown";
+}
+
+void
+InterpretationVerifier::setModel (const ObjectModel &model)
+{
+  model_ = model;
+  refit_cache_.clear ();
+  const std::size_t n = model_.parts.size ();
+  central_ = model_.partIndex (model_.central_part);
+  parent_joint_.assign (n, -1);
+  child_joints_.assign (n, {});
+  main_axis_.assign (n, 2);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    const ModelPart &p = model_.parts[i];
+    main_axis_[i] = Superquadric (p.size, p.e1, p.e2).minimalInertiaAxisIndex ();
+  }
+  joint_parent_.assign (model_.joints.size (), -1);
+  joint_child_.assign (model_.joints.size (), -1);
+  for (std::size_t k = 0; k < model_.joints.size (); ++k)
+  {
+    const int parent = model_.partIndex (model_.joints[k].parent);
+    const int child = model_.partIndex (model_.joints[k].child);
+    joint_parent_[k] = parent;
+    joint_child_[k] = child;
+    if (parent < 0 || child < 0)
+      continue;
+    parent_joint_[child] = static_cast<int> (k);
+    child_joints_[parent].push_back (static_cast<int> (k));
+  }
+}
+
+void
+InterpretationVerifier::setSceneParts (const std::vector<SuperquadricPart> &parts)
+{
+  scene_ = parts;
+  refit_cache_.clear ();
+  sampled_.assign (parts.size (), Eigen::Matrix3Xd ());
+  sampled_ready_.assign (parts.size (), false);
+}
+
+void
+InterpretationVerifier::setRegions (const std::vector<Eigen::Matrix3Xd> &regions)
+{
+  regions_ = regions;
+  refit_cache_.clear ();
+}
+
+const Eigen::Matrix3Xd &
+InterpretationVerifier::regionPoints (int scene_index) const
+{
+  if (!regions_.empty ())
+    return regions_[scene_index];
+  if (!sampled_ready_[scene_index])
+  {
+    // A regular (eta, omega) grid of the parametric surface: cheap and deterministic (the refit needs points
+    // all over the part, not an exactly area-uniform sample).
+    const Superquadric &model = scene_[scene_index].model;
+    const int rings = std::max (3, static_cast<int> (std::sqrt (options_.surface_samples / 2.0)));
+    const int per_ring = std::max (3, options_.surface_samples / rings);
+    Eigen::Matrix3Xd points (3, rings * per_ring);
+    int c = 0;
+    for (int i = 0; i < rings; ++i)
+    {
+      const double eta = -M_PI / 2.0 + M_PI * (i + 0.5) / rings;
+      for (int k = 0; k < per_ring; ++k)
+      {
+        const double omega = -M_PI + 2.0 * M_PI * (k + 0.5 * (i % 2)) / per_ring;
+        points.col (c++) = model.surfacePoint (eta, omega);
+      }
+    }
+    sampled_[scene_index] = points;
+    sampled_ready_[scene_index] = true;
+  }
+  return sampled_[scene_index];
+}
+
+std::vector<Superquadric>
+InterpretationVerifier::configure (const std::vector<int> &assignment) const
+{
+  const std::size_t n = model_.parts.size ();
+  std::vector<Superquadric> world (n);
+  for (std::size_t i = 0; i < n; ++i)
+    world[i] = Superquadric (model_.parts[i].size, model_.parts[i].e1, model_.parts[i].e2);
+  if (central_ < 0 || assignment.size () != n || assignment[central_] < 0)
+    return world;
+
+  // --- The central part: its centre is the matched scene part's; its main axis goes along one of the scene
+  // part's axes (the scene part's main axis when nothing else is known) and the roll about it is solved in
+  // closed form so that the joints of the matched children come out nearest to where the scene says.
+  const Superquadric &central_scene = scene_[assignment[central_]].model;
+  const Eigen::Vector3d c0 = central_scene.getTranslation ();
+  const int kc = main_axis_[central_];
+  std::vector<Eigen::Vector3d> v, w; // R v ~ w for each matched child
+  for (const int k : child_joints_[central_])
+  {
+    const Joint &joint = model_.joints[k];
+    const int j = joint_child_[k];
+    if (assignment[j] < 0)
+      continue;
+    const Superquadric &child_scene = scene_[assignment[j]].model;
+    const Eigen::Vector3d t = child_scene.getTranslation () - c0;
+    if (joint.type == JointType::RIGID)
+    {
+      v.push_back (joint.parent_offset - rotationFromEulerZYZ (joint.rotation_zyz) * joint.child_offset);
+      w.push_back (t);
+    }
+    else
+    {
+      // R_j r_ji ~ (r_ji . e_k) * (+-u_j): the joint lies along the child's main axis, at the end nearer the
+      // parent.
+      const Eigen::Vector3d uj = child_scene.minimalInertiaAxis ();
+      const double along = joint.child_offset[main_axis_[j]];
+      const Eigen::Vector3d plus = child_scene.getTranslation () + along * uj;
+      const Eigen::Vector3d minus = child_scene.getTranslation () - along * uj;
+      const double sigma = (plus - c0).norm () <= (minus - c0).norm () ? 1.0 : -1.0;
+      v.push_back (joint.parent_offset);
+      w.push_back (t + sigma * along * uj);
+    }
+  }
+  Eigen::Matrix3d best_rotation = central_scene.getRotation () *
+                                  Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (kc),
+                                                                      Eigen::Vector3d::Unit (
+                                                                          central_scene.minimalInertiaAxisIndex ()))
+                                      .toRotationMatrix ();
+  if (!v.empty ())
+  {
+    double best_residual = std::numeric_limits<double>::infinity ();
+    for (int m = 0; m < 3; ++m)
+      for (const double sign : {1.0, -1.0})
+      {
+        Eigen::Matrix3d q;
+        if (m == kc && sign > 0.0)
+          q.setIdentity ();
+        else if (m == kc)
+          q = Eigen::AngleAxisd (M_PI, Eigen::Vector3d::Unit ((kc + 1) % 3)).toRotationMatrix ();
+        else
+          q = Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (kc), sign * Eigen::Vector3d::Unit (m))
+                  .toRotationMatrix ();
+        const Eigen::Matrix3d r0 = central_scene.getRotation () * q;
+        const Eigen::Vector3d u = r0.col (kc);
+        double a = 0.0, b = 0.0;
+        for (std::size_t i = 0; i < v.size (); ++i)
+        {
+          const Eigen::Vector3d qv = r0 * v[i];
+          const Eigen::Vector3d perp = qv - u * u.dot (qv);
+          a += w[i].dot (perp);
+          b += w[i].dot (u.cross (qv));
+        }
+        const double alpha = (std::abs (a) + std::abs (b) > 1e-12) ? std::atan2 (b, a) : 0.0;
+        const Eigen::Matrix3d r = Eigen::AngleAxisd (alpha, u).toRotationMatrix () * r0;
+        double residual = 0.0;
+        for (std::size_t i = 0; i < v.size (); ++i)
+          residual += (r * v[i] - w[i]).squaredNorm ();
+        if (residual < best_residual - 1e-9)
+        {
+          best_residual = residual;
+          best_rotation = r;
+        }
+      }
+  }
+  world[central_].setRotation (best_rotation);
+  world[central_].setTranslation (c0);
+
+  // --- Joint by joint outwards (breadth first from the central part).
+  std::vector<int> queue {central_};
+  for (std::size_t head = 0; head < queue.size (); ++head)
+  {
+    const int i = queue[head];
+    const Eigen::Matrix3d r_i = world[i].getRotation ();
+    const Eigen::Vector3d c_i = world[i].getTranslation ();
+    for (const int k : child_joints_[i])
+    {
+      const Joint &joint = model_.joints[k];
+      const int j = joint_child_[k];
+      const Eigen::Vector3d p = c_i + r_i * joint.parent_offset;
+      Eigen::Matrix3d r_j = r_i;
+      if (joint.type == JointType::RIGID)
+        r_j = r_i * rotationFromEulerZYZ (joint.rotation_zyz);
+      else
+      {
+        // Direction of the part's main axis: the matched scene part's main axis (Eq. 3), or, for a wildcard
+        // with a matched child, the direction from the joint towards that child; else the neutral pose.
+        Eigen::Vector3d axis = Eigen::Vector3d::Zero ();
+        Eigen::Vector3d target = Eigen::Vector3d::Zero ();
+        const Joint *grandchild_joint = nullptr;
+        if (assignment[j] >= 0)
+        {
+          axis = scene_[assignment[j]].model.minimalInertiaAxis ();
+          target = scene_[assignment[j]].model.getTranslation ();
+        }
+        else
+          for (const int g : child_joints_[j])
+          {
+            const int gi = joint_child_[g];
+            if (assignment[gi] >= 0)
+            {
+              target = scene_[assignment[gi]].model.getTranslation ();
+              if ((target - p).norm () > 1e-9)
+              {
+                axis = (target - p).normalized ();
+                grandchild_joint = &model_.joints[g];
+              }
+              break;
+            }
+          }
+        if (axis.squaredNorm () > 0.0)
+        {
+          double best = std::numeric_limits<double>::infinity ();
+          for (const double sigma : {1.0, -1.0})
+          {
+            const Eigen::Matrix3d candidate = r_i * alignAxis (main_axis_[j], r_i.transpose () * (sigma * axis));
+            const Eigen::Vector3d c_j = p - candidate * joint.child_offset;
+            const Eigen::Vector3d reached =
+                grandchild_joint ? Eigen::Vector3d (c_j + candidate * grandchild_joint->parent_offset) : c_j;
+            const double miss = (reached - target).norm ();
+            if (miss < best - 1e-12)
+            {
+              best = miss;
+              r_j = candidate;
+            }
+          }
+        }
+      }
+      world[j].setRotation (r_j);
+      world[j].setTranslation (p - r_j * joint.child_offset);
+      queue.push_back (j);
+    }
+  }
+  return world;
+}
+
+bool
+InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const
+{
+  const std::size_t n = model_.parts.size ();
+  const auto reject = [&result] (VerificationStage stage, const std::string &reason) {
+    result.stage = stage;
+    result.reason = reason;
+    return false;
+  };
+  const auto label = [this, &assignment] (int part) {
+    return std::to_string (scene_[assignment[part]].label);
+  };
+  result.configured = configure (assignment);
+  // Configuration: each matched part near where the configured model puts it.
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    if (assignment[j] < 0)
+      continue;
+    const double offset =
+        (result.configured[j].getTranslation () - scene_[assignment[j]].model.getTranslation ()).norm ();
+    const double tolerance = options_.centre_tolerance_factor * model_.parts[j].size.maxCoeff ();
+    if (offset > tolerance)
+      return reject (VerificationStage::CONFIGURATION,
+                     "part '" + model_.parts[j].name + "' (scene " + label (j) + ") lies " + fmt (offset) +
+                         " from its configured position (tolerance " + fmt (tolerance) + ")");
+  }
+  // Rigid joints: angle between the main axes of the matched parts against the model's.
+  for (std::size_t k = 0; k < model_.joints.size (); ++k)
+  {
+    const Joint &joint = model_.joints[k];
+    const int i = joint_parent_[k];
+    const int j = joint_child_[k];
+    if (assignment[i] < 0 || assignment[j] < 0)
+      continue;
+    if (joint.type == JointType::RIGID)
+    {
+      const double model_angle =
+          axisAngle (Eigen::Vector3d::Unit (main_axis_[i]),
+                     rotationFromEulerZYZ (joint.rotation_zyz) * Eigen::Vector3d::Unit (main_axis_[j]));
+      const double scene_angle = axisAngle (scene_[assignment[i]].model.minimalInertiaAxis (),
+                                            scene_[assignment[j]].model.minimalInertiaAxis ());
+      if (std::abs (scene_angle - model_angle) > model_.verification.max_rigid_angle)
+        return reject (VerificationStage::RIGID_JOINT,
+                       "rigid joint " + joint.parent + "-" + joint.child + ": main axes at " +
+                           fmt (scene_angle * 180.0 / M_PI) + " deg, model " + fmt (model_angle * 180.0 / M_PI) +
+                           " deg (tolerance " + fmt (model_.verification.max_rigid_angle * 180.0 / M_PI) + ")");
+    }
+    else if (joint.limits)
+    {
+      const Eigen::Matrix3d r_joint =
+          result.configured[i].getRotation ().transpose () * result.configured[j].getRotation ();
+      const Eigen::Vector3d zyz = eulerZYZFromRotation (r_joint);
+      if (!withinLimits (zyz, *joint.limits))
+        return reject (VerificationStage::JOINT_LIMITS,
+                       "joint " + joint.parent + "-" + joint.child + ": angles (" + fmt (zyz[0] * 180 / M_PI) +
+                           ", " + fmt (zyz[1] * 180 / M_PI) + ", " + fmt (zyz[2] * 180 / M_PI) +
+                           ") deg outside the limits");
+    }
+  }
+
+  return true;
+}
+
+VerificationResult
+InterpretationVerifier::checkStructure (const std::vector<int> &assignment) const
+{
+  VerificationResult result;
+  if (assignment.size () != model_.parts.size () || central_ < 0 || assignment[central_] < 0)
+    return result;
+  checkStructureInto (assignment, result);
+  return result;
+}
+
+FitResult
+InterpretationVerifier::refit (int part, int scene_index, const Eigen::Matrix3Xd &points, const Superquadric &initial,
+                               const SuperquadricFitter &fitter) const
+{
+  // Interpretations that differ elsewhere often configure a part identically: the refit is a pure function of
+  // (part, scene part, initial pose), so it is remembered.
+  const Eigen::Vector3d t = initial.getTranslation ();
+  const Eigen::Matrix3d r = initial.getRotation ();
+  auto &entries = refit_cache_[{part, scene_index}];
+  for (const RefitCacheEntry &entry : entries)
+    if (entry.translation == t && entry.rotation == r)
+      return entry.result;
+  RefitCacheEntry entry {t, r, fitter.fit (points, initial)};
+  if (entries.size () < 64)
+    entries.push_back (entry);
+  return entry.result;
+}
+
+VerificationResult
+InterpretationVerifier::verify (const std::vector<int> &assignment) const
+{
+  VerificationResult result;
+  const std::size_t n = model_.parts.size ();
+  if (assignment.size () != n)
+  {
+    result.stage = VerificationStage::SIZE;
+    result.reason = "assignment does not cover the model's parts";
+    return result;
+  }
+  for (const int s : assignment)
+    result.real_matches += s >= 0;
+  const auto reject = [&result] (VerificationStage stage, const std::string &reason) -> VerificationResult & {
+    result.stage = stage;
+    result.reason = reason;
+    return result;
+  };
+  const auto label = [this, &assignment] (int part) {
+    return std::to_string (scene_[assignment[part]].label);
+  };
+  if (result.real_matches < model_.verification.min_real_matches)
+    return reject (VerificationStage::SIZE, std::to_string (result.real_matches) + " real matches < P = " +
+                                                std::to_string (model_.verification.min_real_matches));
+  if (central_ < 0 || assignment[central_] < 0)
+    return reject (VerificationStage::CENTRAL_PART, "the central part '" + model_.central_part + "' is a wildcard");
+
+  if (!checkStructureInto (assignment, result))
+    return result;
+
+  // Pose-only refit of every matched model part to its region (Eq. 4).
+  FitOptions fit_options;
+  fit_options.mode = FitMode::POSE_ONLY;
+  fit_options.cost = FitCost::SOLINA_BAJCSY;
+  fit_options.restarts = false;
+  fit_options.max_iterations = options_.refit_iterations;
+  const SuperquadricFitter fitter (fit_options);
+  result.refitted = result.configured;
+  result.part_error.assign (n, -1.0);
+  double normalised_sum = 0.0;
+  for (std::size_t j = 0; j < n; ++j)
+  {
+    if (assignment[j] < 0)
+      continue;
+    const Eigen::Matrix3Xd &all = regionPoints (assignment[j]);
+    if (all.cols () < options_.min_region_points)
+      return reject (VerificationStage::NO_POINTS, "part '" + model_.parts[j].name + "' (scene " + label (j) +
+                                                       "): " + std::to_string (all.cols ()) + " points");
+    Eigen::Matrix3Xd points;
+    if (all.cols () > options_.max_region_points)
+    {
+      const Eigen::Index m = options_.max_region_points;
+      points.resize (3, m);
+      for (Eigen::Index c = 0; c < m; ++c)
+        points.col (c) = all.col (c * all.cols () / m);
+    }
+    else
+      points = all;
+    const FitResult fit = refit (j, assignment[j], points, result.configured[j], fitter);
+    if (!fit.success)
+      return reject (VerificationStage::NO_POINTS,
+                     "part '" + model_.parts[j].name + "' (scene " + label (j) + "): refit failed: " + fit.message);
+    result.refitted[j] = fit.model;
+    const auto d = model_.verification.max_pole_displacement.find (model_.parts[j].name);
+    if (d != model_.verification.max_pole_displacement.end ())
+    {
+      const double moved = poleDisplacement (result.configured[j], fit.model);
+      result.part_error[j] = moved;
+      if (moved > d->second)
+        return reject (VerificationStage::POLE_DISPLACEMENT,
+                       "part '" + model_.parts[j].name + "' (scene " + label (j) + "): poles moved " + fmt (moved) +
+                           " > D = " + fmt (d->second));
+      normalised_sum += d->second > 0.0 ? moved / d->second : 0.0;
+    }
+    else
+    {
+      result.part_error[j] = fit.rms_distance;
+      if (fit.rms_distance > model_.verification.max_fit_error)
+        return reject (VerificationStage::FIT_ERROR, "part '" + model_.parts[j].name + "' (scene " + label (j) +
+                                                         "): refit error " + fmt (fit.rms_distance) +
+                                                         " > E = " + fmt (model_.verification.max_fit_error));
+      normalised_sum += fit.rms_distance / model_.verification.max_fit_error;
+    }
+  }
+  result.score = result.real_matches - normalised_sum / result.real_matches;
+  result.pose = result.refitted[central_].getPose ();
+  return result;
+}
+
+} // namespace superquadric
+} // namespace pcl
