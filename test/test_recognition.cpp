@@ -1,0 +1,579 @@
+/*
+ * Part-level recognition with interpretation trees (Krivic & Solina 2004): match constraints, the worked example
+ * of Section 2.7 replayed on an H-object scene, the figurine in simulated scans, negatives, determinism.
+ */
+#include "test_paths.h"
+
+#include <pcl/superquadric/euler_zyz.h>
+#include <pcl/superquadric/interpretation_tree_recognition.h>
+#include <pcl/superquadric/part_match_constraints.h>
+#include <pcl/superquadric/range_scanner.h>
+#include <pcl/superquadric/recognition_io.h>
+#include <pcl/superquadric/superquadric_io.h>
+
+#include <pcl/io/pcd_io.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+#include <sstream>
+
+namespace sq = pcl::superquadric;
+using Eigen::Vector3d;
+using sq::test::sourceDir;
+
+namespace
+{
+sq::ObjectModel
+loadModel (const std::string &name)
+{
+  sq::ObjectModel model;
+  std::string error;
+  EXPECT_TRUE (sq::loadObjectModel (sourceDir () + "/data/models/" + name, model, error)) << error;
+  return model;
+}
+
+std::vector<sq::SuperquadricPart>
+loadParts (const std::string &path)
+{
+  std::vector<sq::SuperquadricPart> parts;
+  std::string error;
+  EXPECT_TRUE (sq::loadSuperquadricPCD (path, parts, error)) << error;
+  return parts;
+}
+
+sq::SuperquadricPart
+part (std::uint32_t label, const Vector3d &a, double e1, double e2, const Vector3d &t,
+      const Eigen::Matrix3d &r = Eigen::Matrix3d::Identity ())
+{
+  sq::SuperquadricPart p;
+  p.label = label;
+  p.model = sq::Superquadric (a, e1, e2, t, r);
+  return p;
+}
+
+/** The figurine's left/right counterpart of a part index (upper_arm_1 <-> upper_arm_2, ...): the model is
+  * symmetric under a half turn of the torso, so swapping every pair is an equally valid interpretation. */
+int
+mirrorPart (const sq::ObjectModel &model, int index)
+{
+  std::string name = model.parts[index].name;
+  if (name.size () > 2 && name[name.size () - 2] == '_')
+  {
+    name.back () = name.back () == '1' ? '2' : '1';
+    return model.partIndex (name);
+  }
+  return index;
+}
+
+/** Real matches of a detection that name the right part of simulated object \a object (label 100 o + p + 1),
+  * taking the mirror symmetry into account (the better of the direct and the mirrored reading). */
+int
+correctMatches (const sq::ObjectModel &model, const sq::RecognitionHypothesis &h, int object)
+{
+  int direct = 0, mirrored = 0;
+  for (std::size_t i = 0; i < h.matches.size (); ++i)
+  {
+    if (!h.matches[i].scene_label)
+      continue;
+    const std::int64_t label = *h.matches[i].scene_label;
+    direct += label == 100 * object + static_cast<std::int64_t> (i) + 1;
+    mirrored += label == 100 * object + mirrorPart (model, static_cast<int> (i)) + 1;
+  }
+  return std::max (direct, mirrored);
+}
+
+int
+objectOf (const sq::RecognitionHypothesis &h)
+{
+  std::map<int, int> votes;
+  for (const auto &m : h.matches)
+    if (m.scene_label)
+      ++votes[static_cast<int> (*m.scene_label / 100)];
+  int best = -1, count = 0;
+  for (const auto &v : votes)
+    if (v.second > count)
+    {
+      best = v.first;
+      count = v.second;
+    }
+  return best;
+}
+
+std::string
+labelsText (const std::vector<std::int64_t> &labels)
+{
+  std::ostringstream s;
+  s << "(";
+  for (std::size_t i = 0; i < labels.size (); ++i)
+    s << (i ? "," : "") << (labels[i] < 0 ? std::string ("#") : std::to_string (labels[i]));
+  s << ")";
+  return s.str ();
+}
+} // namespace
+
+// ---------------------------------------------------------------------------------------------------------------
+// Match constraints (Section 2.5)
+
+TEST (MatchConstraints, InertiaOrderingIsOrientationIndependent)
+{
+  // The head (8, 8, 10), e = (0.7, 1.0): lowest moment about z, so a' = (10, 8, 8) and e'_1 = e2.
+  const sq::InertiaOrderedDescriptor head = sq::inertiaOrderedDescriptor (sq::Superquadric ({8, 8, 10}, 0.7, 1.0));
+  EXPECT_EQ (head.axis[0], 2);
+  EXPECT_DOUBLE_EQ (head.size[0], 10.0);
+  EXPECT_DOUBLE_EQ (head.size[1], 8.0);
+  EXPECT_DOUBLE_EQ (head.shape[0], 1.0);
+  EXPECT_DOUBLE_EQ (head.shape[1], 0.7);
+  // The same solid described with its long axis along x (a fitter may do that): a' and e' follow the axis.
+  const sq::InertiaOrderedDescriptor bar = sq::inertiaOrderedDescriptor (sq::Superquadric ({20, 5, 4}, 0.1, 0.3));
+  EXPECT_EQ (bar.axis[0], 0);
+  EXPECT_DOUBLE_EQ (bar.size[0], 20.0);
+  EXPECT_DOUBLE_EQ (bar.size[1], 5.0);
+  EXPECT_DOUBLE_EQ (bar.size[2], 4.0);
+  EXPECT_DOUBLE_EQ (bar.shape[0], 0.1); // lowest moment about x: e'_1 = e1
+  EXPECT_DOUBLE_EQ (bar.shape[1], 0.3);
+  // A pose does not change it.
+  const sq::InertiaOrderedDescriptor turned = sq::inertiaOrderedDescriptor (
+      sq::Superquadric ({20, 5, 4}, 0.1, 0.3, {1, 2, 3}, sq::rotationFromEulerZYZ (0.3, 1.1, -0.4)));
+  EXPECT_EQ (turned.size, bar.size);
+  EXPECT_EQ (turned.shape, bar.shape);
+}
+
+TEST (MatchConstraints, FigurineHeadAndTorsoConstraints)
+{
+  const sq::ObjectModel figurine = loadModel ("figurine.json");
+  const sq::PartConstraints &head = figurine.constraints.at ("head");
+  const auto features = [] (const sq::Superquadric &s) {
+    sq::ScenePartFeatures f;
+    f.descriptor = sq::inertiaOrderedDescriptor (s);
+    f.volume = s.volume ();
+    return f;
+  };
+  // The model head passes its own constraints.
+  EXPECT_TRUE (sq::checkUnaryConstraints (head, features ({{8, 8, 10}, 0.7, 1.0}), 0.0, 0, false).ok ());
+  // A box-like head fails on shape, with the reason.
+  const sq::ConstraintCheck box = sq::checkUnaryConstraints (head, features ({{8, 8, 10}, 0.1, 0.1}), 0, 0, true);
+  EXPECT_EQ (box.failure, sq::ConstraintFailure::SHAPE);
+  EXPECT_NE (box.reason.find ("e'_1"), std::string::npos) << box.reason;
+  // Too big a head: volume.
+  EXPECT_EQ (sq::checkUnaryConstraints (head, features ({{12, 12, 14}, 0.7, 1.0}), 0, 0, false).failure,
+             sq::ConstraintFailure::VOLUME);
+  // Right volume, wrong proportions: a'_3 = 9.5 > 9 (size).
+  EXPECT_EQ (sq::checkUnaryConstraints (head, features ({{9.5, 9.5, 9.6}, 0.7, 1.0}), 0, 0, false).failure,
+             sq::ConstraintFailure::SIZE);
+
+  // Torso: V' applies when other parts lie within S = 12 of the candidate, else V.
+  const sq::PartConstraints &torso = figurine.constraints.at ("torso");
+  const sq::Superquadric half_torso ({8, 6, 10}, 0.3, 0.9); // volume about 3000: below V_min = 3500
+  ASSERT_LT (half_torso.volume (), 3500.0);
+  ASSERT_GT (half_torso.volume (), 2750.0);
+  std::vector<Vector3d> centres {{0, 0, 0}, {0, 0, 8}, {0, 0, 30}};
+  std::vector<double> volumes {half_torso.volume (), half_torso.volume (), 99999.0};
+  int neighbours = -1;
+  const double sum = sq::extendedVolume (centres, volumes, 0, 12.0, {}, neighbours);
+  EXPECT_EQ (neighbours, 1); // the part at 30 is too far
+  EXPECT_DOUBLE_EQ (sum, 2.0 * half_torso.volume ());
+  EXPECT_EQ (sq::checkUnaryConstraints (torso, features (half_torso), sum, 0, false).failure,
+             sq::ConstraintFailure::VOLUME); // alone: plain volume, too small
+  EXPECT_TRUE (sq::checkUnaryConstraints (torso, features (half_torso), sum, neighbours, false).ok ()); // V'
+  EXPECT_EQ (sq::checkUnaryConstraints (torso, features (half_torso), 30000.0, 2, false).failure,
+             sq::ConstraintFailure::EXTENDED_VOLUME);
+  // The usable mask drops parts (e.g. planes).
+  sq::extendedVolume (centres, volumes, 0, 12.0, {true, false, true}, neighbours);
+  EXPECT_EQ (neighbours, 0);
+
+  // Distance to the head: [16, 27].
+  const sq::DistanceConstraint &d = torso.distances.at (0);
+  EXPECT_TRUE (sq::checkDistanceConstraint (d, 20.0, false).ok ());
+  EXPECT_EQ (sq::checkDistanceConstraint (d, 30.0, true).failure, sq::ConstraintFailure::DISTANCE);
+  EXPECT_FALSE (sq::checkDistanceConstraint (d, 15.9, false).ok ());
+}
+
+TEST (MatchConstraints, AbsentConstraintsAreNotChecked)
+{
+  sq::PartConstraints none;
+  sq::ScenePartFeatures f;
+  f.volume = 1e9;
+  f.descriptor.size = Vector3d (1e5, 1e-5, 3);
+  EXPECT_TRUE (sq::checkUnaryConstraints (none, f, 0, 0, false).ok ());
+  none.size[1] = sq::Interval {1, 2}; // only a'_2
+  EXPECT_EQ (sq::checkUnaryConstraints (none, f, 0, 0, false).failure, sq::ConstraintFailure::SIZE);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The worked example of Section 2.7 on an H-object scene (Figs. 5-7).
+//
+// h_object.json: A an upright cylinder (central), B a crossbar block joined rigidly to A with an 8 degree tilt,
+// C an upright block joined rigidly to B; P = 2, rigid-angle tolerance 4 degrees. The scene has six parts,
+// labelled 0-5 like Fig. 6A: 2 is A; 0 is a crossbar block on the other side of A, perpendicular to it (not
+// tilted); 1 and 3 are upright blocks near 0; 4 and 5 are the true B and C. With the model's distance
+// constraints a scene part cannot be B and C at once (the paper's labels (2, 0, 3) and (2, 3, 0) both being
+// consistent needs that), so the true parts carry labels 4 and 5; the rejections come in the paper's order and
+// for the paper's reasons: (2, 0, 1) because part 1 is too far from where the configured model puts C, (2, 0, 3)
+// because the rigid joint A-B is perpendicular in the scene but tilted in the model, (2, 0, #) for the same
+// joint, then the correct interpretation.
+
+namespace
+{
+struct HScene
+{
+  sq::ObjectModel model;
+  std::vector<sq::SuperquadricPart> parts;
+};
+
+HScene
+makeHScene (bool with_true_c = true)
+{
+  HScene scene;
+  scene.model = loadModel ("h_object.json");
+  // The true object: neutral pose, A at the origin.
+  const std::vector<sq::Superquadric> truth = sq::forwardKinematics (scene.model, Eigen::Isometry3d::Identity ());
+  const sq::Superquadric &a = truth[scene.model.partIndex ("A")];
+  const sq::Superquadric &b = truth[scene.model.partIndex ("B")];
+  const sq::Superquadric &c = truth[scene.model.partIndex ("C")];
+  const Vector3d ac = c.getTranslation () - a.getTranslation ();
+  // 0: a crossbar on the far side of A, 26 from it, horizontal (perpendicular to A).
+  scene.parts.push_back (part (0, {20, 5, 5}, 0.1, 0.1, {-26, 0, 0}));
+  // 1: an upright block 27 from 0 and 46 from A (distances as for C), but 60 degrees off the line A-0.
+  scene.parts.push_back (part (1, {5, 5, 30}, 0.1, 0.1, {-26 - 13.5, 23.4, 0}));
+  scene.parts.push_back (part (2, a.getSize (), a.getEpsilon1 (), a.getEpsilon2 (), a.getTranslation (),
+                               a.getRotation ()));
+  // 3: an upright block where C would be if 0 were B.
+  scene.parts.push_back (part (3, {5, 5, 30}, 0.1, 0.1, {-ac.x (), 0, ac.z ()}));
+  scene.parts.push_back (part (4, b.getSize (), b.getEpsilon1 (), b.getEpsilon2 (), b.getTranslation (),
+                               b.getRotation ()));
+  if (with_true_c)
+    scene.parts.push_back (part (5, c.getSize (), c.getEpsilon1 (), c.getEpsilon2 (), c.getTranslation (),
+                                 c.getRotation ()));
+  return scene;
+}
+
+struct Trace
+{
+  std::vector<sq::SearchTraceEntry> entries;
+  std::vector<sq::SearchTraceEntry>
+  leaves () const
+  {
+    std::vector<sq::SearchTraceEntry> out;
+    for (const auto &e : entries)
+      if (e.event == sq::SearchEvent::REJECTED || e.event == sq::SearchEvent::VERIFIED ||
+          e.event == sq::SearchEvent::NOT_BETTER)
+        out.push_back (e);
+    return out;
+  }
+};
+
+sq::SearchOptions
+paperOptions ()
+{
+  sq::SearchOptions options;
+  options.best_first = false;              // scene order, as Fig. 7
+  options.interleave_verification = false; // verify at the leaves, as Algorithm 1
+  options.bound_by_object_size = false;
+  options.trace_inconsistent = true;
+  return options;
+}
+
+std::vector<sq::RecognitionHypothesis>
+recognizeH (const HScene &scene, const sq::SearchOptions &options, Trace &trace)
+{
+  sq::InterpretationTreeRecognition recognition;
+  recognition.setObjectModels ({scene.model});
+  recognition.setSceneParts (scene.parts);
+  recognition.setSearchOptions (options);
+  sq::VerificationOptions verification;
+  verification.centre_tolerance_factor = 0.5; // the H-object is small: half a part's length
+  recognition.setVerificationOptions (verification);
+  recognition.setTraceCallback ([&trace] (const sq::SearchTraceEntry &e) { trace.entries.push_back (e); });
+  std::vector<sq::RecognitionHypothesis> detections;
+  EXPECT_TRUE (recognition.recognize (detections));
+  return detections;
+}
+} // namespace
+
+TEST (PaperExample, InterpretationsAreRejectedInThePapersOrder)
+{
+  const HScene scene = makeHScene ();
+  Trace trace;
+  const auto detections = recognizeH (scene, paperOptions (), trace);
+
+  // The first nodes: A against 0 and 1 is inconsistent (shape: blocks, not a cylinder), A against 2 is
+  // consistent and the search goes deeper.
+  ASSERT_GE (trace.entries.size (), 3u);
+  EXPECT_EQ (trace.entries[0].event, sq::SearchEvent::INCONSISTENT);
+  EXPECT_EQ (labelsText (trace.entries[0].labels), "(0)");
+  // (The crossbar's volume, 3955, is already below A's V_min = 4500.)
+  EXPECT_NE (trace.entries[0].reason.find ("volume"), std::string::npos) << trace.entries[0].reason;
+  EXPECT_EQ (trace.entries[1].event, sq::SearchEvent::INCONSISTENT);
+  EXPECT_EQ (labelsText (trace.entries[1].labels), "(1)");
+  EXPECT_NE (trace.entries[1].reason.find ("shape e'_1"), std::string::npos) << trace.entries[1].reason;
+  EXPECT_EQ (trace.entries[2].labels.front (), 2); // next event is already below A = 2
+
+  const auto leaves = trace.leaves ();
+  std::string order;
+  for (const auto &leaf : leaves)
+    order += labelsText (leaf.labels) + ":" + sq::toString (leaf.stage) + " ";
+  ASSERT_GE (leaves.size (), 4u) << order;
+  EXPECT_EQ (labelsText (leaves[0].labels), "(2,0,1)") << order;
+  EXPECT_EQ (leaves[0].event, sq::SearchEvent::REJECTED);
+  EXPECT_EQ (leaves[0].stage, sq::VerificationStage::CONFIGURATION) << leaves[0].reason;
+  EXPECT_NE (leaves[0].reason.find ("'C' (scene 1)"), std::string::npos) << leaves[0].reason;
+  EXPECT_EQ (labelsText (leaves[1].labels), "(2,0,3)") << order;
+  EXPECT_EQ (leaves[1].stage, sq::VerificationStage::RIGID_JOINT) << leaves[1].reason;
+  EXPECT_NE (leaves[1].reason.find ("A-B"), std::string::npos) << leaves[1].reason;
+  EXPECT_EQ (labelsText (leaves[2].labels), "(2,0,#)") << order;
+  EXPECT_EQ (leaves[2].stage, sq::VerificationStage::RIGID_JOINT);
+  EXPECT_EQ (labelsText (leaves[3].labels), "(2,4,5)") << order;
+  EXPECT_EQ (leaves[3].event, sq::SearchEvent::VERIFIED);
+  // Nothing after the correct one can beat it: (2, 4, #) and (2, #, x) are pruned by the bound.
+  EXPECT_EQ (leaves.size (), 4u) << order;
+
+  ASSERT_EQ (detections.size (), 1u);
+  const sq::RecognitionHypothesis &h = detections[0];
+  EXPECT_EQ (h.model_name, "h_object");
+  EXPECT_EQ (h.real_matches, 3);
+  ASSERT_EQ (h.matches.size (), 3u);
+  EXPECT_EQ (*h.matches[0].scene_label, 2u);
+  EXPECT_EQ (*h.matches[1].scene_label, 4u);
+  EXPECT_EQ (*h.matches[2].scene_label, 5u);
+  EXPECT_GT (h.score, 2.9); // exact parts: the refit hardly moves them
+  EXPECT_LE (h.score, 3.0);
+  // The pose is the true one (identity) and the refitted parts sit on the true parts.
+  EXPECT_LT ((h.pose.block<3, 1> (0, 3)).norm (), 0.5);
+  for (int i = 0; i < 3; ++i)
+    EXPECT_LT ((h.parts[i].getTranslation () - scene.parts[i == 0 ? 2 : i + 3].model.getTranslation ()).norm (), 0.5);
+}
+
+TEST (PaperExample, WithTheTruePartCOccludedTheWildcardInterpretationWins)
+{
+  // "Let us imagine that part 0 is occluded ... (2, 3, #) is structurally sound": here the true C is missing.
+  const HScene scene = makeHScene (false);
+  Trace trace;
+  const auto detections = recognizeH (scene, paperOptions (), trace);
+  ASSERT_EQ (detections.size (), 1u);
+  EXPECT_EQ (detections[0].real_matches, 2);
+  EXPECT_EQ (*detections[0].matches[1].scene_label, 4u);
+  EXPECT_FALSE (detections[0].matches[2].scene_label.has_value ());
+  std::vector<std::string> verified;
+  for (const auto &leaf : trace.leaves ())
+    if (leaf.event == sq::SearchEvent::VERIFIED)
+      verified.push_back (labelsText (leaf.labels));
+  EXPECT_EQ (verified, (std::vector<std::string> {"(2,4,#)"}));
+}
+
+TEST (PaperExample, BestFirstFindsTheCorrectInterpretationFirst)
+{
+  const HScene scene = makeHScene ();
+  Trace trace;
+  sq::SearchOptions options; // defaults: best first, object-size bound, interleaved verification
+  const auto detections = recognizeH (scene, options, trace);
+  const auto leaves = trace.leaves ();
+  ASSERT_FALSE (leaves.empty ());
+  EXPECT_EQ (labelsText (leaves.front ().labels), "(2,4,5)");
+  EXPECT_EQ (leaves.front ().event, sq::SearchEvent::VERIFIED);
+  ASSERT_EQ (detections.size (), 1u);
+  EXPECT_EQ (detections[0].real_matches, 3);
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The figurine
+
+TEST (FigurineRecognition, IsolatedScanGroundTruthParts)
+{
+  const sq::ObjectModel figurine = loadModel ("figurine.json");
+  sq::InterpretationTreeRecognition recognition;
+  recognition.setObjectModels ({figurine});
+  recognition.setSceneParts (loadParts (sourceDir () + "/data/scans/isolated_walking_view1.gt.pcd"));
+  std::vector<sq::RecognitionHypothesis> detections;
+  ASSERT_TRUE (recognition.recognize (detections));
+  ASSERT_EQ (detections.size (), 1u);
+  const sq::RecognitionHypothesis &h = detections[0];
+  EXPECT_GE (h.real_matches, figurine.verification.min_real_matches);
+  // Realistic parts: the shank_2 volume is 4081 > V_max = 4000, so at most 9 real matches.
+  EXPECT_GE (correctMatches (figurine, h, 0), h.real_matches - 1);
+  EXPECT_GE (correctMatches (figurine, h, 0), 8);
+  EXPECT_EQ (h.parts.size (), figurine.parts.size ());
+}
+
+TEST (FigurineRecognition, ComplexSceneGroundTruthPartsTwoFigurines)
+{
+  const sq::ObjectModel figurine = loadModel ("figurine.json");
+  sq::InterpretationTreeRecognition recognition;
+  recognition.setObjectModels ({figurine});
+  recognition.setSceneParts (loadParts (sourceDir () + "/data/scans/complex_scene02.gt.pcd"));
+  std::vector<sq::RecognitionHypothesis> detections;
+  ASSERT_TRUE (recognition.recognize (detections));
+  ASSERT_EQ (detections.size (), 2u);
+  std::set<int> objects;
+  std::set<std::uint32_t> used;
+  for (const auto &h : detections)
+  {
+    const int object = objectOf (h);
+    objects.insert (object);
+    EXPECT_GE (correctMatches (figurine, h, object), 9) << "object " << object;
+    for (const auto &m : h.matches)
+      if (m.scene_label)
+        EXPECT_TRUE (used.insert (*m.scene_label).second) << "scene part " << *m.scene_label << " claimed twice";
+  }
+  EXPECT_EQ (objects, (std::set<int> {0, 1}));
+  EXPECT_GE (detections[0].score, detections[1].score);
+}
+
+TEST (FigurineRecognition, ClutterWithoutFigurineGivesNoDetection)
+{
+  // The complex scene's 31 other parts (boxes, cylinders, spheres, random superquadrics, H-objects) alone.
+  const sq::ObjectModel figurine = loadModel ("figurine.json");
+  std::vector<sq::SuperquadricPart> clutter;
+  for (const auto &p : loadParts (sourceDir () + "/data/scans/complex_scene02.gt.pcd"))
+    if (p.label > 200) // figurine parts are 1-10 and 101-110
+      clutter.push_back (p);
+  ASSERT_GE (clutter.size (), 20u);
+  sq::InterpretationTreeRecognition recognition;
+  recognition.setObjectModels ({figurine});
+  recognition.setSceneParts (clutter);
+  std::vector<sq::RecognitionHypothesis> detections;
+  ASSERT_TRUE (recognition.recognize (detections));
+  EXPECT_TRUE (detections.empty ()) << detections.size () << " detections, first score " << detections[0].score;
+}
+
+namespace
+{
+/** A simulated scan (ideal parts, no noise) of the figurine in a given pose among blocks on a table. */
+sq::ScanResult
+simulateFigurine (bool with_figurine, std::uint64_t seed)
+{
+  sq::SceneDescription scene;
+  scene.units = "mm";
+  scene.seed = seed;
+  std::mt19937 rng (static_cast<std::uint32_t> (seed));
+  std::uniform_real_distribution<double> u (-1.0, 1.0);
+  if (with_figurine)
+  {
+    sq::SceneObject object;
+    object.model = loadModel ("figurine.json");
+    object.model_file = "figurine.json";
+    object.model_path = sourceDir () + "/data/models/figurine.json";
+    object.pose = Eigen::Translation3d (0, 0, 73.4) * Eigen::AngleAxisd (0.6 + 0.3 * u (rng), Vector3d::UnitZ ());
+    const double d2r = M_PI / 180.0;
+    object.joint_angles = {{"upper_arm_1", Vector3d (-90, 20, 0) * d2r}, {"upper_arm_2", Vector3d (90, 25, 0) * d2r},
+                           {"forearm_1", Vector3d (90, 30, 0) * d2r},    {"thigh_1", Vector3d (90, 15, 0) * d2r},
+                           {"thigh_2", Vector3d (-90, 10, 0) * d2r}};
+    scene.objects.push_back (object);
+  }
+  for (int k = 0; k < 8; ++k)
+  {
+    const double angle = 2.0 * M_PI * k / 8.0 + 0.2 * u (rng);
+    const Vector3d t (95.0 * std::cos (angle), 95.0 * std::sin (angle), 0.0);
+    const Vector3d a (6 + 6 * std::abs (u (rng)), 6 + 6 * std::abs (u (rng)), 8 + 12 * std::abs (u (rng)));
+    scene.superquadrics.emplace_back (a, k % 2 ? 0.1 : 0.6, k % 3 ? 1.0 : 0.3, Vector3d (t.x (), t.y (), a.z ()));
+  }
+  scene.planes.push_back ({Vector3d::Zero (), Vector3d::UnitZ ()});
+  scene.sensor.position = Vector3d (0, -380, 420);
+  scene.sensor.look_at = Vector3d (0, 0, 50);
+  sq::ScanResult result;
+  std::string error;
+  EXPECT_TRUE (sq::renderScene (scene, result, error, 2)) << error;
+  return result;
+}
+} // namespace
+
+TEST (FigurineRecognition, SimulatedScanWithRangeImageVerification)
+{
+  const sq::ObjectModel figurine = loadModel ("figurine.json");
+  const sq::ScanResult scan = simulateFigurine (true, 7);
+  ASSERT_GE (scan.parts.size (), 18u);
+  sq::InterpretationTreeRecognition recognition;
+  recognition.setObjectModels ({figurine});
+  recognition.setSceneParts (scan.parts);
+  recognition.setInputCloud (std::make_shared<pcl::PointCloud<pcl::PointXYZL>> (scan.cloud));
+  std::vector<sq::RecognitionHypothesis> detections;
+  ASSERT_TRUE (recognition.recognize (detections));
+  ASSERT_EQ (detections.size (), 1u);
+  const auto &h = detections[0];
+  EXPECT_GE (h.real_matches, 8);
+  EXPECT_EQ (correctMatches (figurine, h, 0), h.real_matches);
+  // The refitted torso is where the simulator put it.
+  EXPECT_LT ((h.pose.block<3, 1> (0, 3) - Vector3d (0, 0, 73.4)).norm (), 3.0);
+
+  // Without the figurine: no detection.
+  const sq::ScanResult negative = simulateFigurine (false, 7);
+  recognition.setSceneParts (negative.parts);
+  recognition.setInputCloud (std::make_shared<pcl::PointCloud<pcl::PointXYZL>> (negative.cloud));
+  ASSERT_TRUE (recognition.recognize (detections));
+  EXPECT_TRUE (detections.empty ());
+}
+
+TEST (FigurineRecognition, Deterministic)
+{
+  const sq::ObjectModel figurine = loadModel ("figurine.json");
+  const auto parts = loadParts (sourceDir () + "/data/scans/complex_scene02.gt.pcd");
+  std::string first;
+  for (int run = 0; run < 2; ++run)
+  {
+    sq::InterpretationTreeRecognition recognition;
+    recognition.setObjectModels ({figurine, loadModel ("h_object.json")});
+    recognition.setSceneParts (parts);
+    std::vector<sq::RecognitionHypothesis> detections;
+    ASSERT_TRUE (recognition.recognize (detections));
+    const std::string json = sq::detectionsToJson (detections);
+    if (run == 0)
+      first = json;
+    else
+      EXPECT_EQ (json, first);
+  }
+  EXPECT_NE (first.find ("\"figurine\""), std::string::npos);
+}
+
+TEST (FigurineRecognition, BadInput)
+{
+  const sq::ObjectModel figurine = loadModel ("figurine.json");
+  sq::InterpretationTreeRecognition recognition;
+  std::vector<sq::RecognitionHypothesis> detections;
+  // No model.
+  EXPECT_FALSE (recognition.recognize (detections));
+  recognition.setObjectModels ({figurine});
+  // Empty scene: nothing, no error.
+  EXPECT_TRUE (recognition.recognize (detections));
+  EXPECT_TRUE (detections.empty ());
+  // Duplicate labels: error.
+  auto parts = loadParts (sourceDir () + "/data/scans/isolated_walking_view1.gt.pcd");
+  auto duplicated = parts;
+  duplicated.push_back (parts[0]);
+  recognition.setSceneParts (duplicated);
+  EXPECT_FALSE (recognition.recognize (detections));
+  // A NaN part is skipped, the rest still recognised.
+  auto with_nan = parts;
+  with_nan.push_back (part (999, {std::numeric_limits<double>::quiet_NaN (), 1, 1}, 1, 1, {0, 0, 0}));
+  recognition.setSceneParts (with_nan);
+  EXPECT_TRUE (recognition.recognize (detections));
+  EXPECT_EQ (detections.size (), 1u);
+  // A labelled cloud whose labels match no part: verification has no points, nothing is accepted, no crash.
+  pcl::PointCloud<pcl::PointXYZL>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZL>);
+  for (int i = 0; i < 100; ++i)
+  {
+    pcl::PointXYZL p;
+    p.x = p.y = p.z = static_cast<float> (i);
+    p.label = 5000;
+    cloud->push_back (p);
+  }
+  recognition.setSceneParts (parts);
+  recognition.setInputCloud (cloud);
+  EXPECT_TRUE (recognition.recognize (detections));
+  EXPECT_TRUE (detections.empty ());
+}
+
+TEST (RecognitionIO, DetectionsJson)
+{
+  const HScene scene = makeHScene ();
+  Trace trace;
+  const auto detections = recognizeH (scene, sq::SearchOptions (), trace);
+  const std::string json = sq::detectionsToJson (detections);
+  for (const char *key : {"\"detections\"", "\"model\": \"h_object\"", "\"score\"", "\"matches\"", "\"model_part\"",
+                          "\"scene_part\": 4", "\"pose\"", "\"parts\"", "\"euler_zyz\"", "\"a\"", "\"e\"", "\"t\""})
+    EXPECT_NE (json.find (key), std::string::npos) << key << "\n" << json;
+  const std::string empty = sq::detectionsToJson ({});
+  EXPECT_NE (empty.find ("\"detections\": []"), std::string::npos) << empty;
+}
