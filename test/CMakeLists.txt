@@ -22,6 +22,9 @@ add_test(NAME tools_fit_sample_roundtrip
 add_test(NAME tools_segment
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_segment.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(tools_segment PROPERTIES TIMEOUT 600)
+add_test(NAME tools_recognize
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize.sh $<TARGET_FILE_DIR:pcl_sq_recognize> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(tools_recognize PROPERTIES TIMEOUT 300)
 add_test(NAME tools_make_sets
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
 add_test(NAME tools_evaluate_segmentation

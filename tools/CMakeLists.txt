@@ -3,7 +3,8 @@ add_library(pcl_sq_tool_common STATIC tool_common.cpp)
 target_link_libraries(pcl_sq_tool_common PUBLIC pcl_superquadric)
 target_include_directories(pcl_sq_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
-foreach(tool pcl_sq_fit pcl_sq_sample pcl_sq_synth pcl_sq_make_sets pcl_sq_segment pcl_sq_evaluate_segmentation)
+foreach(tool pcl_sq_fit pcl_sq_sample pcl_sq_synth pcl_sq_make_sets pcl_sq_segment pcl_sq_evaluate_segmentation
+             pcl_sq_recognize)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE pcl_sq_tool_common)
   install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

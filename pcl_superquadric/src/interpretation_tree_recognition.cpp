@@ -19,7 +19,8 @@ namespace
 {
 /** Range points per scene part (index-aligned), from the labelled cloud. */
 std::vector<Eigen::Matrix3Xd>
-regionsFromCloud (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vector<SuperquadricPart> &scene)
+regionsFromCloud (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vector<SuperquadricPart> &scene,
+                  Eigen::Index min_points)
 {
   std::map<std::uint32_t, std::size_t> index;
   for (std::size_t i = 0; i < scene.size (); ++i)
@@ -54,11 +55,11 @@ regionsFromCloud (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vecto
               unknown);
   std::size_t empty = 0;
   for (std::size_t i = 0; i < scene.size (); ++i)
-    empty += counts[i] == 0 && scene[i].type == PartModelType::SUPERQUADRIC;
+    empty += counts[i] < min_points && scene[i].type == PartModelType::SUPERQUADRIC;
   if (empty > 0)
-    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition] %zu scene parts have no points in the labelled "
-              "cloud (they cannot be verified)\n",
-              empty);
+    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition] %zu scene parts have fewer than %lld points in "
+              "the labelled cloud (they cannot be verified and are not matched)\n",
+              empty, static_cast<long long> (min_points));
   return regions;
 }
 } // namespace
@@ -108,7 +109,7 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
 
   std::vector<Eigen::Matrix3Xd> regions;
   if (cloud_)
-    regions = regionsFromCloud (*cloud_, scene_);
+    regions = regionsFromCloud (*cloud_, scene_, verification_options_.min_region_points);
 
   const std::size_t m = models_.size ();
   std::vector<std::unique_ptr<InterpretationVerifier>> verifiers;
@@ -130,7 +131,12 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     searches.push_back (std::move (search));
   }
 
+  // With a range image, a part with too few points can never pass the refit: it is not matched at all (the
+  // wildcard stands in for it), which keeps the search from verifying interpretations bound to fail.
   std::vector<bool> excluded (scene_.size (), false);
+  if (!regions.empty ())
+    for (std::size_t i = 0; i < scene_.size (); ++i)
+      excluded[i] = regions[i].cols () < verification_options_.min_region_points;
   std::vector<std::optional<SearchResult>> cached (m);
   while (static_cast<int> (hypotheses.size ()) < max_detections_)
   {

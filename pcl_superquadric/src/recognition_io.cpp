@@ -16,7 +16,7 @@ namespace superquadric
 std::string
 detectionsToJson (const std::vector<RecognitionHypothesis> &detections)
 {
-  using nlohmann::json;
+  using json = nlohmann::ordered_json;
   json list = json::array ();
   for (const RecognitionHypothesis &h : detections)
   {

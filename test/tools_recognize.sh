@@ -1,0 +1,87 @@
+#!/usr/bin/env bash
+# pcl_sq_recognize: finds the figurine in ground-truth superquadric sets (with and without the labelled scan),
+# writes the documented detections.json, is deterministic, and handles bad input with exit 1 (or an empty result
+# with a warning), never a crash, never clobbering an existing output.
+set -eu
+bin="$1"; data="$2"
+work="$(mktemp -d)"
+trap 'rm -rf "$work"' EXIT
+tool="$bin/pcl_sq_recognize"
+models="$data/models"
+scans="$data/scans"
+"$tool" -h | grep -q "default"
+# Two figurines among 31 other parts (ground-truth superquadrics).
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" "$models/h_object.json" -o "$work/det.json" > "$work/log.txt" 2>&1
+python3 - "$work/det.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+dets = d["detections"]
+assert len([x for x in dets if x["model"] == "figurine"]) == 2, dets
+used = set()
+for x in dets:
+    assert set(x) >= {"model", "score", "matches", "pose", "parts"}, x.keys()
+    assert len(x["pose"]) == 16 and x["pose"][12:] == [0, 0, 0, 1], x["pose"]
+    for m in x["matches"]:
+        assert set(m) == {"model_part", "scene_part"}
+        if m["scene_part"] is not None:
+            assert m["scene_part"] not in used, "scene part claimed twice"
+            used.add(m["scene_part"])
+    for p in x["parts"]:
+        assert len(p["a"]) == 3 and len(p["e"]) == 2 and len(p["t"]) == 3 and len(p["euler_zyz"]) == 3
+    if x["model"] == "figurine":
+        objects = {m["scene_part"] // 100 for m in x["matches"] if m["scene_part"] is not None}
+        assert len(objects) == 1, objects   # all parts from one simulated figurine
+PY
+grep -q "Recognizing" "$work/log.txt"
+# Deterministic.
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" "$models/h_object.json" -o "$work/det2.json" > /dev/null 2>&1
+cmp "$work/det.json" "$work/det2.json"
+# With the labelled scan for verification, and the paper's search order.
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3.json" -cloud "$scans/complex_scene02.pcd" > /dev/null 2>&1
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) >= 1, d" "$work/det3.json"
+"$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
+# Bad input: exit 1, no output, existing outputs untouched.
+echo precious > "$work/keep.json"
+expect_fail () {
+  local rc=0
+  timeout 120 "$@" > "$work/fail.txt" 2>&1 || rc=$?
+  [ "$rc" -eq 1 ] || { echo "FAIL ($rc): $*"; cat "$work/fail.txt"; exit 1; }
+  grep -qi "error" "$work/fail.txt" || { echo "no error message: $*"; exit 1; }
+  [ "$(cat "$work/keep.json")" = precious ] || { echo "clobbered: $*"; exit 1; }
+}
+printf 'garbage\n' > "$work/garbage.pcd"
+printf '{"format": "pcl_superquadric.object_model"}' > "$work/broken.json"
+sed 's/"child": "head"/"child": "hand"/' "$models/figurine.json" > "$work/unknown_part.json"
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$work/unknown_part.json" -o "$work/keep.json"
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$work/broken.json" -o "$work/keep.json"
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$work/missing.json" -o "$work/keep.json"
+expect_fail "$tool" "$work/garbage.pcd" "$models/figurine.json" -o "$work/keep.json"
+expect_fail "$tool" "$work/missing.pcd" "$models/figurine.json" -o "$work/keep.json"
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json"                   # no -o
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" -o "$work/keep.json"                       # no model
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$models/figurine.json"
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -max_detections 0
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -tolerance nan
+expect_fail "$tool" "$data/clouds/superellipsoid_one_sided.pcd" "$models/figurine.json" -o "$work/keep.json" # unorganized
+printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n' > "$work/xyz.pcd"
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -cloud "$work/xyz.pcd" # no label
+# NaN parameters in a superquadric PCD: a clear error naming the part.
+python3 - "$scans/isolated_walking_view1.gt.pcd" "$work/nan.pcd" <<'PY'
+import sys
+# Write an ASCII superquadric PCD with one NaN size.
+fields = "x y z a1 a2 a3 e1 e2 phi theta psi label support fit_error model_type"
+rows = ["0 0 0 8 8 10 0.7 1 0 0 0 1 0 0 0", "0 0 25 nan 10 15 0.3 0.9 0 0 0 2 0 0 0"]
+hdr = ["# .PCD v0.7", "VERSION 0.7", "FIELDS " + fields, "SIZE " + " ".join(["4"] * 15),
+       "TYPE F F F F F F F F F F F U U F U", "COUNT " + " ".join(["1"] * 15), "WIDTH 2", "HEIGHT 1",
+       "VIEWPOINT 0 0 0 1 0 0 0", "POINTS 2", "DATA ascii"]
+open(sys.argv[2], "w").write("\n".join(hdr + rows) + "\n")
+PY
+expect_fail "$tool" "$work/nan.pcd" "$models/figurine.json" -o "$work/keep.json"
+# Labels of the cloud matching no part: a warning, an empty result, exit 0.
+printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0 7777\n1 1 1 7777\n' > "$work/wrong_labels.pcd"
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/none.json" -cloud "$work/wrong_labels.pcd" > "$work/warn.txt" 2>&1
+grep -q "labels of no scene part" "$work/warn.txt"
+grep -q "cannot be verified" "$work/warn.txt"
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['detections'] == [], d" "$work/none.json"
+echo "tools_recognize: 1 passed, 0 failed"

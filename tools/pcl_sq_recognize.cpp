@@ -1,0 +1,348 @@
+/*
+ * pcl_sq_recognize: part-level recognition of object models in a superquadric scene description (or a range image,
+ * segmented first) with interpretation trees and verification (Krivic & Solina 2004).
+ */
+#include "tool_common.h"
+
+#include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/interpretation_tree_recognition.h>
+#include <pcl/superquadric/object_model.h>
+#include <pcl/superquadric/recognition_io.h>
+#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/surface_sampling.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+#include <pcl/conversions.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <climits>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+
+using namespace pcl::console;
+namespace sq = pcl::superquadric;
+
+namespace
+{
+const char *const kTool = "pcl_sq_recognize";
+
+void
+printHelp (const char *name)
+{
+  const sq::SearchOptions s;
+  const sq::VerificationOptions v;
+  print_info ("Recognise part-level object models (interpretation trees with verification, Krivic & Solina 2004).\n\n"
+              "Usage: %s scene.pcd model.json [more_models.json ...] -o detections.json [options]\n\n", name);
+  print_info ("  scene.pcd: a superquadric set (PointSuperquadric fields: x y z a1 a2 a3 e1 e2 phi theta psi label\n"
+              "             ...), or a raw organized range image, which is segmented first (recover-and-select,\n"
+              "             as pcl_sq_segment with its default parameters).\n"
+              "  model.json: object models (docs/object_model_format.md); scene and models in the same units.\n"
+              "  detections.json: {\"detections\": [{\"model\", \"score\", \"real_matches\", \"matches\": [{\"model_part\",\n"
+              "             \"scene_part\": label or null}], \"pose\": 4x4 row-major, \"parts\": [{\"model_part\", \"a\", \"e\",\n"
+              "             \"t\", \"euler_zyz\" (radians), \"error\"}]}]}\n\n");
+  print_info ("Options:\n");
+  print_info ("  -o F.json          output detections (required)\n");
+  print_info ("  -cloud L.pcd       labelled range image (x y z label; labels = the scene parts' labels) for the\n"
+              "                     verification refit; without it (and for a superquadric scene) verification uses\n"
+              "                     points on each scene superquadric's own surface\n");
+  print_info ("  -render F.png      snapshot of the scene points with the recognised model parts (pcl_sq_render)\n");
+  print_info ("  -max_detections N  largest number of detections                        (default: 16)\n");
+  print_info ("  -paper_order 0|1   1 = scene order and verification at the leaves only (Algorithm 1); 0 = best\n"
+              "                     first, object-size bound, interleaved structural checks   (default: 0)\n");
+  print_info ("  -tolerance F       configuration check: centre offset <= F x the part's largest semi-axis\n"
+              "                                                                         (default: %g)\n",
+              v.centre_tolerance_factor);
+  print_info ("  -trace             print every verified or rejected interpretation to stderr\n");
+  print_info ("  -h                 this help\n");
+  (void) s;
+}
+
+bool
+isSuperquadricSet (const pcl::PCLPointCloud2 &blob)
+{
+  for (const char *f : {"a1", "a2", "a3", "e1", "e2", "phi", "theta", "psi", "label"})
+    if (!pcl_sq_tools::hasField (blob, f))
+      return false;
+  return true;
+}
+
+/** Runs the sibling pcl_sq_render on a labelled cloud and a superquadric PCD; returns its exit status. */
+int
+runRenderer (const std::string &cloud, const std::string &parts, const std::string &png)
+{
+  char self[PATH_MAX];
+  const ssize_t len = ::readlink ("/proc/self/exe", self, sizeof (self) - 1);
+  if (len <= 0)
+    return 1;
+  self[len] = '\0';
+  std::string dir (self);
+  dir = dir.substr (0, dir.find_last_of ('/'));
+  const std::string renderer = dir + "/pcl_sq_render";
+  const pid_t pid = ::fork ();
+  if (pid < 0)
+    return 1;
+  if (pid == 0)
+  {
+    ::execl (renderer.c_str (), renderer.c_str (), cloud.c_str (), parts.c_str (), png.c_str (), "-focus", "parts",
+             static_cast<char *> (nullptr));
+    ::_exit (127);
+  }
+  int status = 0;
+  if (::waitpid (pid, &status, 0) < 0 || !WIFEXITED (status))
+    return 1;
+  return WEXITSTATUS (status);
+}
+
+/** A temporary directory removed on destruction. */
+struct TempDir
+{
+  std::string path;
+  TempDir ()
+  {
+    char name[] = "/tmp/pcl_sq_recognize.XXXXXX";
+    if (::mkdtemp (name))
+      path = name;
+  }
+  ~TempDir ()
+  {
+    if (!path.empty ())
+    {
+      for (const char *f : {"/cloud.pcd", "/parts.pcd"})
+        ::unlink ((path + f).c_str ());
+      ::rmdir (path.c_str ());
+    }
+  }
+};
+} // namespace
+
+int
+main (int argc, char **argv)
+{
+  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
+    return status;
+  std::string out_path, cloud_path, render_path;
+  parse_argument (argc, argv, "-o", out_path);
+  parse_argument (argc, argv, "-cloud", cloud_path);
+  parse_argument (argc, argv, "-render", render_path);
+  double max_detections = 16, paper_order = 0;
+  sq::VerificationOptions verification;
+  parse_argument (argc, argv, "-max_detections", max_detections);
+  parse_argument (argc, argv, "-paper_order", paper_order);
+  parse_argument (argc, argv, "-tolerance", verification.centre_tolerance_factor);
+  const bool trace = find_switch (argc, argv, "-trace");
+  if (out_path.empty ())
+    return pcl_sq_tools::fail (kTool, "missing -o detections.json (see -h)");
+  if (!(max_detections >= 1 && max_detections <= 100000) || std::floor (max_detections) != max_detections)
+    return pcl_sq_tools::fail (kTool, "-max_detections must be an integer in [1, 100000]");
+  if (paper_order != 0 && paper_order != 1)
+    return pcl_sq_tools::fail (kTool, "-paper_order must be 0 or 1");
+  if (!(verification.centre_tolerance_factor > 0) || !std::isfinite (verification.centre_tolerance_factor))
+    return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
+
+  // Positional arguments: the scene (.pcd, not an option's value) and the models (.json).
+  std::vector<std::string> pcds, models;
+  const std::set<std::string> valued {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance"};
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (valued.count (arg))
+    {
+      ++i;
+      continue;
+    }
+    if (arg.size () > 4 && arg.substr (arg.size () - 4) == ".pcd")
+      pcds.push_back (arg);
+    else if (arg.size () > 5 && arg.substr (arg.size () - 5) == ".json")
+      models.push_back (arg);
+    else if (arg != "-trace")
+      return pcl_sq_tools::fail (kTool, "unexpected argument '" + arg + "' (see -h)");
+  }
+  if (pcds.size () != 1)
+    return pcl_sq_tools::fail (kTool, "expected one scene .pcd file (see -h)");
+  if (models.empty ())
+    return pcl_sq_tools::fail (kTool, "expected at least one model .json file (see -h)");
+  const std::string &scene_path = pcds[0];
+  std::vector<std::string> inputs = models;
+  inputs.push_back (scene_path);
+  if (!cloud_path.empty ())
+    inputs.push_back (cloud_path);
+  if (!pcl_sq_tools::checkNotOverwritingInputs (out_path, inputs) ||
+      (!render_path.empty () && !pcl_sq_tools::checkNotOverwritingInputs (render_path, inputs)))
+    return 1;
+
+  pcl_sq_tools::Stage loading_models ("Loading", std::to_string (models.size ()) + " model(s)");
+  std::vector<sq::ObjectModel> object_models;
+  for (const std::string &path : models)
+  {
+    sq::ObjectModel model;
+    std::string error;
+    if (!sq::loadObjectModel (path, model, error))
+      return pcl_sq_tools::fail (kTool, error);
+    object_models.push_back (model);
+  }
+  loading_models.done ();
+
+  pcl_sq_tools::Stage loading ("Loading", scene_path);
+  pcl_sq_tools::LoadedCloud loaded;
+  if (!pcl_sq_tools::loadCloud (scene_path, loaded))
+    return 1;
+  std::vector<sq::SuperquadricPart> parts;
+  pcl::PointCloud<pcl::PointXYZL>::Ptr labelled;
+  const bool superquadric_scene = isSuperquadricSet (loaded.blob);
+  if (superquadric_scene)
+  {
+    std::string error;
+    if (!sq::loadSuperquadricPCD (scene_path, parts, error))
+      return pcl_sq_tools::fail (kTool, error);
+    loading.done (std::to_string (parts.size ()) + " scene parts");
+  }
+  else
+  {
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
+    pcl::fromPCLPointCloud2 (loaded.blob, *cloud);
+    loading.done (std::to_string (loaded.blob.width) + "x" + std::to_string (loaded.blob.height) +
+                  " range image");
+    if (cloud->empty () || !cloud->isOrganized ())
+      return pcl_sq_tools::fail (kTool, "'" + scene_path + "' is neither a superquadric set nor an organized range "
+                                        "image (WIDTH x HEIGHT, NaN where nothing was seen)");
+    pcl_sq_tools::Stage segmenting ("Segmenting", "(recover-and-select)");
+    sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
+    segmentation.setInputCloud (cloud);
+    std::vector<pcl::PointIndices> clusters;
+    if (!segmentation.segment (clusters, parts))
+      return pcl_sq_tools::fail (kTool, "segmentation failed (see the message above)");
+    labelled.reset (new pcl::PointCloud<pcl::PointXYZL>);
+    labelled->width = cloud->width;
+    labelled->height = cloud->height;
+    labelled->resize (cloud->size ());
+    const auto &labels = segmentation.getLabels ();
+    for (std::size_t i = 0; i < cloud->size (); ++i)
+    {
+      (*labelled)[i].x = (*cloud)[i].x;
+      (*labelled)[i].y = (*cloud)[i].y;
+      (*labelled)[i].z = (*cloud)[i].z;
+      (*labelled)[i].label = i < labels.size () ? labels[i] : 0;
+    }
+    segmenting.done (std::to_string (parts.size ()) + " parts");
+  }
+  if (!cloud_path.empty ())
+  {
+    pcl_sq_tools::Stage loading_cloud ("Loading", cloud_path);
+    pcl_sq_tools::LoadedCloud c;
+    if (!pcl_sq_tools::loadCloud (cloud_path, c))
+      return 1;
+    if (!pcl_sq_tools::hasField (c.blob, "label"))
+      return pcl_sq_tools::fail (kTool, "'" + cloud_path + "' has no 'label' field");
+    labelled.reset (new pcl::PointCloud<pcl::PointXYZL>);
+    pcl::fromPCLPointCloud2 (c.blob, *labelled);
+    loading_cloud.done (std::to_string (labelled->size ()) + " points");
+  }
+  if (parts.empty ())
+    print_warn ("[%s] Warning: the scene has no parts: no detections.\n", kTool);
+
+  pcl_sq_tools::Stage recognizing ("Recognizing");
+  sq::InterpretationTreeRecognition recognition;
+  recognition.setObjectModels (object_models);
+  recognition.setSceneParts (parts);
+  if (labelled)
+    recognition.setInputCloud (labelled);
+  sq::SearchOptions search;
+  if (paper_order == 1)
+  {
+    search.best_first = false;
+    search.bound_by_object_size = false;
+    search.interleave_verification = false;
+  }
+  recognition.setSearchOptions (search);
+  recognition.setVerificationOptions (verification);
+  recognition.setMaxDetections (static_cast<int> (max_detections));
+  if (trace)
+    recognition.setTraceCallback ([] (const sq::SearchTraceEntry &e) {
+      if (e.event == sq::SearchEvent::INCONSISTENT || e.event == sq::SearchEvent::PRUNED_STRUCTURE)
+        return;
+      std::string labels;
+      for (const auto l : e.labels)
+        labels += (labels.empty () ? "" : ",") + (l < 0 ? std::string ("#") : std::to_string (l));
+      std::fprintf (stderr, "  %s (%s) %s %s\n", e.model.c_str (), labels.c_str (), sq::toString (e.event),
+                    e.reason.c_str ());
+    });
+  std::vector<sq::RecognitionHypothesis> detections;
+  if (!recognition.recognize (detections))
+    return pcl_sq_tools::fail (kTool, "recognition failed (see the message above)");
+  recognizing.done (std::to_string (detections.size ()) + " detection(s), " +
+                    std::to_string (recognition.getNodesExpanded ()) + " nodes, " +
+                    std::to_string (recognition.getVerifications ()) + " verifications");
+  for (const auto &h : detections)
+  {
+    std::string matches;
+    for (const auto &m : h.matches)
+      matches += " " + m.model_part + "=" + (m.scene_label ? std::to_string (*m.scene_label) : std::string ("#"));
+    print_info ("  %s score %.3f (%d real matches):%s\n", h.model_name.c_str (), h.score, h.real_matches,
+                matches.c_str ());
+  }
+
+  pcl_sq_tools::Stage saving ("Saving", out_path);
+  std::string error;
+  if (!sq::saveDetectionsJson (out_path, detections, error))
+    return pcl_sq_tools::fail (kTool, error);
+  saving.done ();
+
+  if (!render_path.empty ())
+  {
+    pcl_sq_tools::Stage rendering ("Rendering", render_path);
+    print_info ("\n");
+    TempDir tmp;
+    if (tmp.path.empty ())
+      return pcl_sq_tools::fail (kTool, "cannot create a temporary directory for rendering");
+    // The scene points: the labelled cloud, or points on the scene superquadrics.
+    pcl::PointCloud<pcl::PointXYZL> points;
+    if (labelled)
+      points = *labelled;
+    else
+      for (const auto &p : parts)
+        for (const auto &s : sq::sampleSurfaceUniform (p.model, 400, p.label + 1))
+        {
+          pcl::PointXYZL q;
+          q.x = static_cast<float> (s.point.x ());
+          q.y = static_cast<float> (s.point.y ());
+          q.z = static_cast<float> (s.point.z ());
+          q.label = p.label;
+          points.push_back (q);
+        }
+    points.sensor_origin_ = loaded.origin;
+    points.sensor_orientation_ = loaded.orientation;
+    // The recognised model parts, labelled like the scene parts they matched (wildcards: new labels).
+    std::vector<sq::SuperquadricPart> overlay;
+    std::uint32_t next = 900000;
+    for (const auto &h : detections)
+      for (std::size_t i = 0; i < h.parts.size (); ++i)
+      {
+        sq::SuperquadricPart p;
+        p.model = h.parts[i];
+        p.label = h.matches[i].scene_label ? *h.matches[i].scene_label : next++;
+        overlay.push_back (p);
+      }
+    if (overlay.empty ())
+    {
+      sq::SuperquadricPart p; // pcl_sq_render needs a part file: an invisible speck far away is not useful, so
+      p.model = parts.empty () ? sq::Superquadric () : parts[0].model; // show the first scene part instead
+      overlay.push_back (p);
+    }
+    if (points.empty ())
+      return pcl_sq_tools::fail (kTool, "nothing to render (no scene points)");
+    if (pcl::io::savePCDFileBinary (tmp.path + "/cloud.pcd", points) != 0 ||
+        !sq::saveSuperquadricPCD (tmp.path + "/parts.pcd", overlay, error))
+      return pcl_sq_tools::fail (kTool, "cannot write the temporary files for rendering " + error);
+    if (runRenderer (tmp.path + "/cloud.pcd", tmp.path + "/parts.pcd", render_path) != 0)
+      return pcl_sq_tools::fail (kTool, "pcl_sq_render could not write " + render_path + " (detections are written)");
+    rendering.done ();
+  }
+  return 0;
+}
