@@ -1,5 +1,5 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
-foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan)
+foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -15,4 +15,8 @@ if(PCL_SQ_BUILD_TESTS)
   set_tests_properties(example_object_model_kinematics PROPERTIES PASS_REGULAR_EXPRESSION "head: centre")
   add_test(NAME example_simulate_scan COMMAND example_simulate_scan ${PROJECT_SOURCE_DIR}/data/scenes/table_primitives.json)
   set_tests_properties(example_simulate_scan PROPERTIES PASS_REGULAR_EXPRESSION "450x450 scan: [0-9]+ hits")
+  add_test(NAME example_recognize_figurine
+           COMMAND example_recognize_figurine ${PROJECT_SOURCE_DIR}/data/models/figurine.json
+                   ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd)
+  set_tests_properties(example_recognize_figurine PROPERTIES PASS_REGULAR_EXPRESSION "2 detection\\(s\\)")
 endif()
