@@ -270,8 +270,8 @@ main (int argc, char **argv)
       std::string labels;
       for (const auto l : e.labels)
         labels += (labels.empty () ? "" : ",") + (l < 0 ? std::string ("#") : std::to_string (l));
-      std::fprintf (stderr, "  %s (%s) %s %s\n", e.model.c_str (), labels.c_str (), sq::toString (e.event),
-                    e.reason.c_str ());
+      std::fprintf (stderr, "  %s (%s) %s [%s] %s\n", e.model.c_str (), labels.c_str (), sq::toString (e.event),
+                    sq::toString (e.stage), e.reason.c_str ());
     });
   std::vector<sq::RecognitionHypothesis> detections;
   if (!recognition.recognize (detections))

@@ -1,0 +1,31 @@
+#!/usr/bin/env bash
+# Recognition experiments: regenerates the benchmark sets (scripts/make_benchmark_sets.sh -> out/benchmark_sets),
+# runs pcl_sq_recognize with data/models/figurine.json on every scan's ground-truth superquadric set (verification
+# on the superquadrics' surfaces, and on the labelled scan), and writes out/experiments/report.md (the analogue of
+# Table 5 of Krivic & Solina 2004). Usage: scripts/run_experiments.sh [out_dir]   (about 2-5 minutes on 2 cores)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+out="${1:-$root/out/experiments}"
+sets="$root/out/benchmark_sets"
+bash "$root/scripts/make_benchmark_sets.sh" "$sets" > /dev/null
+tool="${PCL_SQ_BUILD_DIR:-$root/build}/tools/pcl_sq_recognize"
+model="$root/data/models/figurine.json"
+modes="gt_surface gt_scan"
+for mode in $modes; do
+  for set in isolated complex negatives; do
+    mkdir -p "$out/$mode/$set"
+    for gt in "$sets/$set"/*.gt.pcd; do
+      name="$(basename "$gt" .gt.pcd)"
+      base="$out/$mode/$set/$name"
+      extra=()
+      [ "$mode" = gt_scan ] && extra=(-cloud "$sets/$set/$name.pcd")
+      start=$(date +%s%N)
+      "$tool" "$gt" "$model" -o "$base.det.json" -trace "${extra[@]}" > "$base.log.txt" 2> "$base.trace.txt"
+      echo "$(( ($(date +%s%N) - start) / 1000000 )) ms" > "$base.time.txt"
+    done
+    echo "$mode/$set done" >&2
+  done
+done
+python3 "$root/scripts/recognition_report.py" "$sets" "$out" $modes > "$out/report.md.tmp"
+mv "$out/report.md.tmp" "$out/report.md"
+echo "report: $out/report.md"
