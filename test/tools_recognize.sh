@@ -41,6 +41,11 @@ cmp "$work/det.json" "$work/det2.json"
 python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) >= 1, d" "$work/det3.json"
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
 python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
+# A raw range image is segmented first (recover-and-select), then recognised; whatever it finds, the output is
+# valid.
+"$tool" "$scans/simple_h_object_view1.pcd" "$models/h_object.json" -o "$work/seg.json" > "$work/seg.txt" 2>&1
+grep -q "Segmenting" "$work/seg.txt"
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert isinstance(d['detections'], list)" "$work/seg.json"
 # Bad input: exit 1, no output, existing outputs untouched.
 echo precious > "$work/keep.json"
 expect_fail () {
