@@ -534,6 +534,15 @@ TEST (FigurineRecognition, BadInput)
   std::vector<sq::RecognitionHypothesis> detections;
   // No model.
   EXPECT_FALSE (recognition.recognize (detections));
+  // A model built in code that references an unknown part, or has a joint cycle: rejected, no crash.
+  sq::ObjectModel broken = figurine;
+  broken.search_order[0] = "hand";
+  recognition.setObjectModels ({broken});
+  EXPECT_FALSE (recognition.recognize (detections));
+  broken = figurine;
+  broken.joints[0].parent = "neck";
+  recognition.setObjectModels ({figurine, broken});
+  EXPECT_FALSE (recognition.recognize (detections));
   recognition.setObjectModels ({figurine});
   // Empty scene: nothing, no error.
   EXPECT_TRUE (recognition.recognize (detections));

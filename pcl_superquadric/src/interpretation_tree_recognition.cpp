@@ -75,14 +75,17 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     return false;
   }
   for (const ObjectModel &model : models_)
-    if (model.parts.empty () || model.search_order.size () != model.parts.size () ||
-        model.partIndex (model.central_part) < 0)
+  {
+    // Models built in code get the file loader's full validation (parts, joint tree, search order, constraints).
+    ObjectModel checked;
+    std::string error;
+    if (!parseObjectModel (toJson (model), checked, error))
     {
-      PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] model '%s' is not valid (no "
-                 "parts, incomplete search order or unknown central part)\n",
-                 model.name.c_str ());
+      PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] model '%s' is not valid: %s\n",
+                 model.name.c_str (), error.c_str ());
       return false;
     }
+  }
   std::set<std::uint32_t> labels;
   std::size_t usable = 0;
   for (const SuperquadricPart &part : scene_)

@@ -363,7 +363,7 @@ InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, 
     const Joint &joint = model_.joints[k];
     const int i = joint_parent_[k];
     const int j = joint_child_[k];
-    if (assignment[i] < 0 || assignment[j] < 0)
+    if (i < 0 || j < 0 || assignment[i] < 0 || assignment[j] < 0)
       continue;
     if (joint.type == JointType::RIGID)
     {
