@@ -61,6 +61,13 @@ if(TARGET pcl_superquadric_visualization)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_render_focus.sh $<TARGET_FILE_DIR:pcl_sq_render>
                      ${PROJECT_SOURCE_DIR}/data/scans)
     set_tests_properties(tools_render_focus PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
+    if(TARGET pcl_sq_recognize)
+      add_test(NAME tools_recognize_render
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize_render.sh $<TARGET_FILE_DIR:pcl_sq_recognize>
+                       ${PROJECT_SOURCE_DIR}/data)
+      set_tests_properties(tools_recognize_render PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb
+                           SKIP_RETURN_CODE 77)
+    endif()
     set(_pcl_sq_render_check ${CMAKE_CURRENT_SOURCE_DIR}/render_tool_check.cmake)
     set(_pcl_sq_render_modes no_display no_xvfb bad_input)
     if(PCL_SQ_XVFB_RUN)
