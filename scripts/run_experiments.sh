@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Recognition experiments: regenerates the benchmark sets (scripts/make_benchmark_sets.sh -> out/benchmark_sets),
-# runs pcl_sq_recognize with data/models/figurine.json on every scan's ground-truth superquadric set (verification
+# runs pcl_sq_recognize with data/models/figurine.json (h_object.json for the simple set) on every scan's ground-truth superquadric set (verification
 # on the superquadrics' surfaces, and on the labelled scan), and writes out/experiments/report.md (the analogue of
 # Table 5 of Krivic & Solina 2004). Usage: scripts/run_experiments.sh [out_dir]   (about 2-5 minutes on 2 cores)
 set -euo pipefail
@@ -9,10 +9,11 @@ out="${1:-$root/out/experiments}"
 sets="$root/out/benchmark_sets"
 bash "$root/scripts/make_benchmark_sets.sh" "$sets" > /dev/null
 tool="${PCL_SQ_BUILD_DIR:-$root/build}/tools/pcl_sq_recognize"
-model="$root/data/models/figurine.json"
 modes="gt_surface gt_scan"
 for mode in $modes; do
-  for set in isolated complex negatives; do
+  for set in isolated complex negatives simple; do
+    model="$root/data/models/figurine.json"
+    [ "$set" = simple ] && model="$root/data/models/h_object.json"
     mkdir -p "$out/$mode/$set"
     for gt in "$sets/$set"/*.gt.pcd; do
       name="$(basename "$gt" .gt.pcd)"
