@@ -106,6 +106,8 @@ InterpretationVerifier::setModel (const ObjectModel &model)
 {
   model_ = model;
   refit_cache_.clear ();
+  rejected_cache_.clear ();
+  structure_cache_.clear ();
   const std::size_t n = model_.parts.size ();
   central_ = model_.partIndex (model_.central_part);
   parent_joint_.assign (n, -1);
@@ -135,7 +137,18 @@ void
 InterpretationVerifier::setSceneParts (const std::vector<SuperquadricPart> &parts)
 {
   scene_ = parts;
+  // Main axes once per scene (the principal moments need beta functions).
+  scene_axis_.clear ();
+  scene_axis_index_.clear ();
+  for (const SuperquadricPart &part : parts)
+  {
+    const int k = part.model.isValid () ? part.model.minimalInertiaAxisIndex () : 2;
+    scene_axis_index_.push_back (k);
+    scene_axis_.push_back (part.model.getRotation ().col (k));
+  }
   refit_cache_.clear ();
+  rejected_cache_.clear ();
+  structure_cache_.clear ();
   sampled_.assign (parts.size (), Eigen::Matrix3Xd ());
   sampled_ready_.assign (parts.size (), false);
 }
@@ -145,6 +158,8 @@ InterpretationVerifier::setRegions (const std::vector<Eigen::Matrix3Xd> &regions
 {
   regions_ = regions;
   refit_cache_.clear ();
+  rejected_cache_.clear ();
+  structure_cache_.clear ();
 }
 
 const Eigen::Matrix3Xd &
@@ -210,7 +225,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
     {
       // R_j r_ji ~ (r_ji . e_k) * (+-u_j): the joint lies along the child's main axis, at the end nearer the
       // parent.
-      const Eigen::Vector3d uj = child_scene.minimalInertiaAxis ();
+      const Eigen::Vector3d uj = scene_axis_[assignment[j]];
       const double along = joint.child_offset[main_axis_[j]];
       const Eigen::Vector3d plus = child_scene.getTranslation () + along * uj;
       const Eigen::Vector3d minus = child_scene.getTranslation () - along * uj;
@@ -222,7 +237,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
   Eigen::Matrix3d best_rotation = central_scene.getRotation () *
                                   Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (kc),
                                                                       Eigen::Vector3d::Unit (
-                                                                          central_scene.minimalInertiaAxisIndex ()))
+                                                                          scene_axis_index_[assignment[central_]]))
                                       .toRotationMatrix ();
   if (!v.empty ())
   {
@@ -287,7 +302,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
         const Joint *grandchild_joint = nullptr;
         if (assignment[j] >= 0)
         {
-          axis = scene_[assignment[j]].model.minimalInertiaAxis ();
+          axis = scene_axis_[assignment[j]];
           target = scene_[assignment[j]].model.getTranslation ();
         }
         else
@@ -370,8 +385,7 @@ InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, 
       const double model_angle =
           axisAngle (Eigen::Vector3d::Unit (main_axis_[i]),
                      rotationFromEulerZYZ (joint.rotation_zyz) * Eigen::Vector3d::Unit (main_axis_[j]));
-      const double scene_angle = axisAngle (scene_[assignment[i]].model.minimalInertiaAxis (),
-                                            scene_[assignment[j]].model.minimalInertiaAxis ());
+      const double scene_angle = axisAngle (scene_axis_[assignment[i]], scene_axis_[assignment[j]]);
       if (std::abs (scene_angle - model_angle) > model_.verification.max_rigid_angle)
         return reject (VerificationStage::RIGID_JOINT,
                        "rigid joint " + joint.parent + "-" + joint.child + ": main axes at " +
@@ -400,7 +414,15 @@ InterpretationVerifier::checkStructure (const std::vector<int> &assignment) cons
   VerificationResult result;
   if (assignment.size () != model_.parts.size () || central_ < 0 || assignment[central_] < 0)
     return result;
-  checkStructureInto (assignment, result);
+  const auto cached = structure_cache_.find (assignment);
+  if (cached != structure_cache_.end ())
+  {
+    result.stage = cached->second.stage;
+    result.reason = cached->second.reason;
+    return result;
+  }
+  if (!checkStructureInto (assignment, result) && structure_cache_.size () < kMaxCachedRejections)
+    structure_cache_.emplace (assignment, Rejection {result.stage, result.reason});
   return result;
 }
 
@@ -424,6 +446,25 @@ InterpretationVerifier::refit (int part, int scene_index, const Eigen::Matrix3Xd
 
 VerificationResult
 InterpretationVerifier::verify (const std::vector<int> &assignment) const
+{
+  const auto cached = rejected_cache_.find (assignment);
+  if (cached != rejected_cache_.end ())
+  {
+    VerificationResult result;
+    for (const int s : assignment)
+      result.real_matches += s >= 0;
+    result.stage = cached->second.stage;
+    result.reason = cached->second.reason;
+    return result;
+  }
+  VerificationResult result = verifyUncached (assignment);
+  if (!result.accepted () && rejected_cache_.size () < kMaxCachedRejections)
+    rejected_cache_.emplace (assignment, Rejection {result.stage, result.reason});
+  return result;
+}
+
+VerificationResult
+InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) const
 {
   VerificationResult result;
   const std::size_t n = model_.parts.size ();

@@ -132,6 +132,8 @@ public:
   configure (const std::vector<int> &assignment) const;
 
 private:
+  static constexpr std::size_t kMaxCachedRejections = 200000;
+  VerificationResult verifyUncached (const std::vector<int> &assignment) const;
   FitResult refit (int part, int scene_index, const Eigen::Matrix3Xd &points, const Superquadric &initial,
                    const SuperquadricFitter &fitter) const;
   bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
@@ -139,6 +141,8 @@ private:
 
   ObjectModel model_;
   std::vector<SuperquadricPart> scene_;
+  std::vector<Eigen::Vector3d> scene_axis_; // per scene part: unit main (minimal-inertia) axis, world
+  std::vector<int> scene_axis_index_;       // per scene part: its local index
   std::vector<Eigen::Matrix3Xd> regions_;
   mutable std::vector<Eigen::Matrix3Xd> sampled_;
   mutable std::vector<bool> sampled_ready_;
@@ -150,6 +154,14 @@ private:
     FitResult result;
   };
   mutable std::map<std::pair<int, int>, std::vector<RefitCacheEntry>> refit_cache_;
+  // Rejections by assignment (verification is a pure function of it): the searches run again after a detection
+  // revisit the same interpretations. Only the stage and the reason are kept.
+  struct Rejection
+  {
+    VerificationStage stage;
+    std::string reason;
+  };
+  mutable std::map<std::vector<int>, Rejection> rejected_cache_, structure_cache_;
   // Derived from the model.
   int central_ {-1};
   std::vector<int> parent_joint_;             // per part: index into model_.joints, -1 for the central part
