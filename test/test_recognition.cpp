@@ -422,6 +422,29 @@ TEST (FigurineRecognition, ComplexSceneGroundTruthPartsTwoFigurines)
   EXPECT_GE (detections[0].score, detections[1].score);
 }
 
+TEST (HObjectRecognition, SimpleScanGroundTruthPartsAndRangeImage)
+{
+  // data/scans/simple_h_object_view1: the H-object among blocks and cylinders (Fig. 5), ideal parts.
+  const sq::ObjectModel h = loadModel ("h_object.json");
+  const std::string base = sourceDir () + "/data/scans/simple_h_object_view1";
+  pcl::PointCloud<pcl::PointXYZL>::Ptr scan (new pcl::PointCloud<pcl::PointXYZL>);
+  ASSERT_EQ (pcl::io::loadPCDFile (base + ".pcd", *scan), 0);
+  for (const bool with_scan : {false, true})
+  {
+    sq::InterpretationTreeRecognition recognition;
+    recognition.setObjectModels ({h, loadModel ("figurine.json")});
+    recognition.setSceneParts (loadParts (base + ".gt.pcd"));
+    if (with_scan)
+      recognition.setInputCloud (scan);
+    std::vector<sq::RecognitionHypothesis> detections;
+    ASSERT_TRUE (recognition.recognize (detections));
+    ASSERT_EQ (detections.size (), 1u) << "with scan " << with_scan;
+    EXPECT_EQ (detections[0].model_name, "h_object");
+    EXPECT_EQ (detections[0].real_matches, 3);
+    EXPECT_EQ (correctMatches (h, detections[0], 0), 3);
+  }
+}
+
 TEST (FigurineRecognition, ClutterWithoutFigurineGivesNoDetection)
 {
   // The complex scene's 31 other parts (boxes, cylinders, spheres, random superquadrics, H-objects) alone.

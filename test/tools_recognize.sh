@@ -83,6 +83,11 @@ hdr = ["# .PCD v0.7", "VERSION 0.7", "FIELDS " + fields, "SIZE " + " ".join(["4"
 open(sys.argv[2], "w").write("\n".join(hdr + rows) + "\n")
 PY
 expect_fail "$tool" "$work/nan.pcd" "$models/figurine.json" -o "$work/keep.json"
+# An empty superquadric set: a warning, an empty result, exit 0.
+printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z a1 a2 a3 e1 e2 phi theta psi label support fit_error model_type\nSIZE 4 4 4 4 4 4 4 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F F F F U U F U\nCOUNT 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1\nWIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n' > "$work/empty.pcd"
+"$tool" "$work/empty.pcd" "$models/figurine.json" -o "$work/empty.json" > "$work/warn.txt" 2>&1
+grep -q "no parts" "$work/warn.txt"
+python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['detections'] == [], d" "$work/empty.json"
 # Labels of the cloud matching no part: a warning, an empty result, exit 0.
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0 7777\n1 1 1 7777\n' > "$work/wrong_labels.pcd"
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/none.json" -cloud "$work/wrong_labels.pcd" > "$work/warn.txt" 2>&1
