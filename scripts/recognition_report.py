@@ -29,7 +29,38 @@ CENTRAL = {"figurine": "torso", "h_object": "A"}
 SET_MODEL = {"isolated": "figurine", "complex": "figurine", "negatives": "figurine", "simple": "h_object"}
 
 
-def evaluate_scan(gt, det, trace_lines, model="figurine"):
+def evaluate_geometric(gt, det, model):
+    """Segmented scans: scene labels are the segmentation's, so detections are matched by geometry. A detection
+    counts for the object whose central part lies within 15 mm of its refitted central part; its fit is good
+    when every real match's refitted part lies within 10 mm of the true part of that name (or of its mirror)."""
+    central = CENTRAL[model]
+    objects = []
+    for o, obj in enumerate(gt["objects"]):
+        if obj.get("model_name") == model:
+            objects.append({"index": o, "parts": {p["name"]: p["t"] for p in obj["parts"]}})
+    results, claimed, false_positives = [], set(), 0
+    for d in det["detections"]:
+        if d["model"] != model:
+            continue
+        centres = {p["model_part"]: p["t"] for p in d["parts"]}
+        best = min(objects, key=lambda f: math.dist(f["parts"][central], centres[central]), default=None)
+        if best is None or best["index"] in claimed or math.dist(best["parts"][central], centres[central]) > 15:
+            false_positives += 1
+            continue
+        claimed.add(best["index"])
+        real = [m["model_part"] for m in d["matches"] if m["scene_part"] is not None]
+        good = all(min(math.dist(centres[n], best["parts"][n]), math.dist(centres[n], best["parts"][mirror(n)]))
+                   < 10 for n in real)
+        results.append({"figurine": best["index"], "real": len(real), "good": good})
+    return objects, results, claimed, false_positives
+
+
+def evaluate_scan(gt, det, trace_lines, model="figurine", geometric=False):
+    if geometric:
+        objects, results, claimed, false_positives = evaluate_geometric(gt, det, model)
+        rejected = sum(1 for line in trace_lines if len(line.split()) >= 3 and line.split()[2] == "rejected")
+        misses = ["verification" if rejected else "too_few" for f in objects if f["index"] not in claimed]
+        return objects, results, misses, false_positives, collections.Counter()
     central = CENTRAL[model]
     figurines = []
     for o, obj in enumerate(gt["objects"]):
@@ -86,7 +117,10 @@ def main():
           "(deformed) parts.\n")
     print("Modes: " + ", ".join("`%s`" % m for m in modes) + " — `gt_surface`: verification refits to points on "
           "the scene superquadrics' surfaces; `gt_scan`: verification refits to the labelled range points of the "
-          "scan (`-cloud scan.pcd`).\n")
+          "scan (`-cloud scan.pcd`); `segmented`: the raw scan is segmented first (recover-and-select, "
+          "`SuperquadricSegmentation` defaults) and its parts and labels are used; detections are then scored by "
+          "geometry (central part within 15 mm of the truth; good fit: every matched part within 10 mm of its "
+          "true part).\n")
     print("Good fit: every real match names the right part (up to the left/right symmetry) and the refitted torso "
           "is within 5 mm of the truth. Not detected: *verification* = consistent interpretations with >= P real "
           "matches were all rejected; *too few* = none reached P = 5.\n")
@@ -109,8 +143,8 @@ def main():
                 trace = open(base + ".trace.txt").read().splitlines() if os.path.exists(base + ".trace.txt") else []
                 if os.path.exists(base + ".time.txt"):
                     times.append(float(open(base + ".time.txt").read().split()[0]))
-                figurines, results, misses, false_positives, rejected = evaluate_scan(gt, det, trace,
-                                                                                      SET_MODEL[set_name])
+                figurines, results, misses, false_positives, rejected = evaluate_scan(
+                    gt, det, trace, SET_MODEL[set_name], geometric=(mode == "segmented"))
                 total += len(figurines)
                 detected += len(results)
                 good += sum(1 for r in results if r["good"])
