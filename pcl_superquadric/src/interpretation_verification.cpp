@@ -154,6 +154,18 @@ InterpretationVerifier::setSceneParts (const std::vector<SuperquadricPart> &part
 }
 
 void
+InterpretationVerifier::setOptions (const VerificationOptions &options)
+{
+  options_ = options;
+  // Everything remembered depends on the options.
+  sampled_.assign (scene_.size (), Eigen::Matrix3Xd ());
+  sampled_ready_.assign (scene_.size (), false);
+  refit_cache_.clear ();
+  rejected_cache_.clear ();
+  structure_cache_.clear ();
+}
+
+void
 InterpretationVerifier::setRegions (const std::vector<Eigen::Matrix3Xd> &regions)
 {
   regions_ = regions;

@@ -110,6 +110,8 @@ public:
   /** \brief Set a callback that receives the search trace (interpretations tried, verified, rejected with the
     * reason; with SearchOptions::trace_inconsistent also every inconsistent match). */
   void setTraceCallback (const SearchTraceCallback &callback) { trace_ = callback; }
+  /** \brief Get the trace callback. */
+  const SearchTraceCallback &getTraceCallback () const { return trace_; }
 
   /** \brief Recognise the models in the scene.
     * \param[out] hypotheses accepted hypotheses, best first

@@ -104,16 +104,24 @@ class InterpretationTreeSearch
 public:
   /** \brief Set the model (validated). */
   void setModel (const ObjectModel &model);
+  /** \brief Get the model. */
+  const ObjectModel &getModel () const { return model_; }
   /** \brief Set the scene parts; plane patches and invalid superquadrics are never matched. */
   void setSceneParts (const std::vector<SuperquadricPart> &parts);
-  /** \brief Set the verifier used at the leaves (its model and scene must be the same). */
+  /** \brief Get the scene parts. */
+  const std::vector<SuperquadricPart> &getSceneParts () const { return scene_; }
+  /** \brief Set the verifier used at the leaves (its model and scene must be the same; not owned). */
   void setVerifier (const InterpretationVerifier *verifier) { verifier_ = verifier; }
+  /** \brief Get the verifier (may be null). */
+  const InterpretationVerifier *getVerifier () const { return verifier_; }
   /** \brief Set the options. */
   void setOptions (const SearchOptions &options) { options_ = options; }
   /** \brief Get the options. */
   const SearchOptions &getOptions () const { return options_; }
   /** \brief Set a trace callback (empty = no trace). */
   void setTraceCallback (const SearchTraceCallback &callback) { trace_ = callback; }
+  /** \brief Get the trace callback. */
+  const SearchTraceCallback &getTraceCallback () const { return trace_; }
 
   /** \brief Run the search.
     * \param[in] excluded scene parts not to use (index-aligned with the scene; empty = none)

@@ -103,13 +103,17 @@ public:
 
   /** \brief Set the scene parts (the same vector the search matches against). */
   void setSceneParts (const std::vector<SuperquadricPart> &parts);
+  /** \brief Get the scene parts. */
+  const std::vector<SuperquadricPart> &getSceneParts () const { return scene_; }
 
   /** \brief Set per scene part (index-aligned) the range points of its region; an empty vector (the default)
     * means "sample the scene superquadric's surface" for every part. */
   void setRegions (const std::vector<Eigen::Matrix3Xd> &regions);
+  /** \brief Get the regions (empty: surface points are used). */
+  const std::vector<Eigen::Matrix3Xd> &getRegions () const { return regions_; }
 
   /** \brief Set the options. */
-  void setOptions (const VerificationOptions &options) { options_ = options; }
+  void setOptions (const VerificationOptions &options);
   /** \brief Get the options. */
   const VerificationOptions &getOptions () const { return options_; }
 
