@@ -6,6 +6,7 @@
 # on 2 cores; -segmented adds a mode that segments every raw scan first (pcl_sq_recognize scan.pcd ...), about
 # 10 minutes more).
 set -euo pipefail
+command -v python3 > /dev/null || { echo "run_experiments.sh: the report needs python3 (apt-get install python3)" >&2; exit 1; }
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 modes="gt_surface gt_scan"
 if [ "${1:-}" = -segmented ]; then

@@ -12,6 +12,10 @@ scans="$data/scans"
 "$tool" -h | grep -q "default"
 # Two figurines among 31 other parts (ground-truth superquadrics).
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" "$models/h_object.json" -o "$work/det.json" > "$work/log.txt" 2>&1
+# The JSON checks need python3 (not a build dependency): without it, grep for the essentials.
+json_ok () { if command -v python3 > /dev/null; then python3 -c "$1" "$2"; else grep -q '"detections"' "$2"; fi; }
+grep -c '"model": "figurine"' "$work/det.json" | grep -qx 2
+if command -v python3 > /dev/null; then
 python3 - "$work/det.json" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
@@ -32,20 +36,23 @@ for x in dets:
         objects = {m["scene_part"] // 100 for m in x["matches"] if m["scene_part"] is not None}
         assert len(objects) == 1, objects   # all parts from one simulated figurine
 PY
+fi
 grep -q "Recognizing" "$work/log.txt"
 # Deterministic.
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" "$models/h_object.json" -o "$work/det2.json" > /dev/null 2>&1
 cmp "$work/det.json" "$work/det2.json"
 # With the labelled scan for verification, and the paper's search order.
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3.json" -cloud "$scans/complex_scene02.pcd" > /dev/null 2>&1
-python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) >= 1, d" "$work/det3.json"
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) >= 1, d" "$work/det3.json"
+grep -q '"model": "figurine"' "$work/det3.json"
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
-python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
+grep -c '"model": "figurine"' "$work/det4.json" | grep -qx 1
 # A raw range image is segmented first (recover-and-select), then recognised; whatever it finds, the output is
 # valid.
 "$tool" "$scans/simple_h_object_view1.pcd" "$models/h_object.json" -o "$work/seg.json" > "$work/seg.txt" 2>&1
 grep -q "Segmenting" "$work/seg.txt"
-python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert isinstance(d['detections'], list)" "$work/seg.json"
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert isinstance(d['detections'], list)" "$work/seg.json"
 # Bad input: exit 1, no output, existing outputs untouched.
 echo precious > "$work/keep.json"
 expect_fail () {
@@ -72,26 +79,19 @@ expect_fail "$tool" "$data/clouds/superellipsoid_one_sided.pcd" "$models/figurin
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n' > "$work/xyz.pcd"
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -cloud "$work/xyz.pcd" # no label
 # NaN parameters in a superquadric PCD: a clear error naming the part.
-python3 - "$scans/isolated_walking_view1.gt.pcd" "$work/nan.pcd" <<'PY'
-import sys
-# Write an ASCII superquadric PCD with one NaN size.
-fields = "x y z a1 a2 a3 e1 e2 phi theta psi label support fit_error model_type"
-rows = ["0 0 0 8 8 10 0.7 1 0 0 0 1 0 0 0", "0 0 25 nan 10 15 0.3 0.9 0 0 0 2 0 0 0"]
-hdr = ["# .PCD v0.7", "VERSION 0.7", "FIELDS " + fields, "SIZE " + " ".join(["4"] * 15),
-       "TYPE F F F F F F F F F F F U U F U", "COUNT " + " ".join(["1"] * 15), "WIDTH 2", "HEIGHT 1",
-       "VIEWPOINT 0 0 0 1 0 0 0", "POINTS 2", "DATA ascii"]
-open(sys.argv[2], "w").write("\n".join(hdr + rows) + "\n")
-PY
+printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z a1 a2 a3 e1 e2 phi theta psi label support fit_error model_type\nSIZE 4 4 4 4 4 4 4 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F F F F U U F U\nCOUNT 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0 8 8 10 0.7 1 0 0 0 1 0 0 0\n0 0 25 nan 10 15 0.3 0.9 0 0 0 2 0 0 0\n' > "$work/nan.pcd"
 expect_fail "$tool" "$work/nan.pcd" "$models/figurine.json" -o "$work/keep.json"
 # An empty superquadric set: a warning, an empty result, exit 0.
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z a1 a2 a3 e1 e2 phi theta psi label support fit_error model_type\nSIZE 4 4 4 4 4 4 4 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F F F F U U F U\nCOUNT 1 1 1 1 1 1 1 1 1 1 1 1 1 1 1\nWIDTH 0\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 0\nDATA ascii\n' > "$work/empty.pcd"
 "$tool" "$work/empty.pcd" "$models/figurine.json" -o "$work/empty.json" > "$work/warn.txt" 2>&1
 grep -q "no parts" "$work/warn.txt"
-python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['detections'] == [], d" "$work/empty.json"
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert d['detections'] == [], d" "$work/empty.json"
+grep -q '"detections": \[\]' "$work/empty.json"
 # Labels of the cloud matching no part: a warning, an empty result, exit 0.
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z label\nSIZE 4 4 4 4\nTYPE F F F U\nCOUNT 1 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0 7777\n1 1 1 7777\n' > "$work/wrong_labels.pcd"
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/none.json" -cloud "$work/wrong_labels.pcd" > "$work/warn.txt" 2>&1
 grep -q "labels of no scene part" "$work/warn.txt"
 grep -q "cannot be verified" "$work/warn.txt"
-python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert d['detections'] == [], d" "$work/none.json"
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert d['detections'] == [], d" "$work/none.json"
+grep -q '"detections": \[\]' "$work/none.json"
 echo "tools_recognize: 1 passed, 0 failed"
