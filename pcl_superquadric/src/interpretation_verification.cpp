@@ -475,6 +475,80 @@ InterpretationVerifier::verify (const std::vector<int> &assignment) const
   return result;
 }
 
+SuperquadricFitter
+InterpretationVerifier::refitter () const
+{
+  FitOptions fit_options;
+  fit_options.mode = FitMode::POSE_ONLY;
+  fit_options.cost = FitCost::SOLINA_BAJCSY;
+  fit_options.restarts = false;
+  fit_options.max_iterations = options_.refit_iterations;
+  return SuperquadricFitter (fit_options);
+}
+
+bool
+InterpretationVerifier::refitPart (int j, int scene_index, const SuperquadricFitter &fitter,
+                                   VerificationResult &result, double &normalised) const
+{
+  const auto reject = [&result] (VerificationStage stage, const std::string &reason) {
+    result.stage = stage;
+    result.reason = reason;
+    return false;
+  };
+  const std::string what = "part '" + model_.parts[j].name + "' (scene " + std::to_string (scene_[scene_index].label) + ")";
+  const Eigen::Matrix3Xd &all = regionPoints (scene_index);
+  if (all.cols () < options_.min_region_points)
+    return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (all.cols ()) + " points");
+  Eigen::Matrix3Xd points;
+  if (all.cols () > options_.max_region_points)
+  {
+    const Eigen::Index m = options_.max_region_points;
+    points.resize (3, m);
+    for (Eigen::Index c = 0; c < m; ++c)
+      points.col (c) = all.col (c * all.cols () / m);
+  }
+  else
+    points = all;
+  const FitResult fit = refit (j, scene_index, points, result.configured[j], fitter);
+  if (!fit.success)
+    return reject (VerificationStage::NO_POINTS, what + ": refit failed: " + fit.message);
+  result.refitted[j] = fit.model;
+  const auto d = model_.verification.max_pole_displacement.find (model_.parts[j].name);
+  if (d != model_.verification.max_pole_displacement.end ())
+  {
+    const double moved = poleDisplacement (result.configured[j], fit.model);
+    result.part_error[j] = moved;
+    if (moved > d->second)
+      return reject (VerificationStage::POLE_DISPLACEMENT,
+                     what + ": poles moved " + fmt (moved) + " > D = " + fmt (d->second));
+    normalised = d->second > 0.0 ? moved / d->second : 0.0;
+  }
+  else
+  {
+    result.part_error[j] = fit.rms_distance;
+    if (fit.rms_distance > model_.verification.max_fit_error)
+      return reject (VerificationStage::FIT_ERROR, what + ": refit error " + fmt (fit.rms_distance) +
+                                                       " > E = " + fmt (model_.verification.max_fit_error));
+    normalised = fit.rms_distance / model_.verification.max_fit_error;
+  }
+  return true;
+}
+
+VerificationResult
+InterpretationVerifier::checkPartRefit (const std::vector<int> &assignment, int part) const
+{
+  VerificationResult result;
+  if (assignment.size () != model_.parts.size () || central_ < 0 || assignment[central_] < 0 || part < 0 ||
+      part >= static_cast<int> (assignment.size ()) || assignment[part] < 0)
+    return result;
+  result.configured = configure (assignment);
+  result.refitted = result.configured;
+  result.part_error.assign (assignment.size (), -1.0);
+  double normalised = 0.0;
+  refitPart (part, assignment[part], refitter (), result, normalised);
+  return result;
+}
+
 VerificationResult
 InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) const
 {
@@ -493,9 +567,6 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
     result.reason = reason;
     return result;
   };
-  const auto label = [this, &assignment] (int part) {
-    return std::to_string (scene_[assignment[part]].label);
-  };
   if (result.real_matches < model_.verification.min_real_matches)
     return reject (VerificationStage::SIZE, std::to_string (result.real_matches) + " real matches < P = " +
                                                 std::to_string (model_.verification.min_real_matches));
@@ -506,12 +577,7 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
     return result;
 
   // Pose-only refit of every matched model part to its region (Eq. 4).
-  FitOptions fit_options;
-  fit_options.mode = FitMode::POSE_ONLY;
-  fit_options.cost = FitCost::SOLINA_BAJCSY;
-  fit_options.restarts = false;
-  fit_options.max_iterations = options_.refit_iterations;
-  const SuperquadricFitter fitter (fit_options);
+  const SuperquadricFitter fitter = refitter ();
   result.refitted = result.configured;
   result.part_error.assign (n, -1.0);
   double normalised_sum = 0.0;
@@ -519,45 +585,10 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
   {
     if (assignment[j] < 0)
       continue;
-    const Eigen::Matrix3Xd &all = regionPoints (assignment[j]);
-    if (all.cols () < options_.min_region_points)
-      return reject (VerificationStage::NO_POINTS, "part '" + model_.parts[j].name + "' (scene " + label (j) +
-                                                       "): " + std::to_string (all.cols ()) + " points");
-    Eigen::Matrix3Xd points;
-    if (all.cols () > options_.max_region_points)
-    {
-      const Eigen::Index m = options_.max_region_points;
-      points.resize (3, m);
-      for (Eigen::Index c = 0; c < m; ++c)
-        points.col (c) = all.col (c * all.cols () / m);
-    }
-    else
-      points = all;
-    const FitResult fit = refit (j, assignment[j], points, result.configured[j], fitter);
-    if (!fit.success)
-      return reject (VerificationStage::NO_POINTS,
-                     "part '" + model_.parts[j].name + "' (scene " + label (j) + "): refit failed: " + fit.message);
-    result.refitted[j] = fit.model;
-    const auto d = model_.verification.max_pole_displacement.find (model_.parts[j].name);
-    if (d != model_.verification.max_pole_displacement.end ())
-    {
-      const double moved = poleDisplacement (result.configured[j], fit.model);
-      result.part_error[j] = moved;
-      if (moved > d->second)
-        return reject (VerificationStage::POLE_DISPLACEMENT,
-                       "part '" + model_.parts[j].name + "' (scene " + label (j) + "): poles moved " + fmt (moved) +
-                           " > D = " + fmt (d->second));
-      normalised_sum += d->second > 0.0 ? moved / d->second : 0.0;
-    }
-    else
-    {
-      result.part_error[j] = fit.rms_distance;
-      if (fit.rms_distance > model_.verification.max_fit_error)
-        return reject (VerificationStage::FIT_ERROR, "part '" + model_.parts[j].name + "' (scene " + label (j) +
-                                                         "): refit error " + fmt (fit.rms_distance) +
-                                                         " > E = " + fmt (model_.verification.max_fit_error));
-      normalised_sum += fit.rms_distance / model_.verification.max_fit_error;
-    }
+    double normalised = 0.0;
+    if (!refitPart (static_cast<int> (j), assignment[j], fitter, result, normalised))
+      return result;
+    normalised_sum += normalised;
   }
   result.score = result.real_matches - normalised_sum / result.real_matches;
   result.pose = result.refitted[central_].getPose ();
