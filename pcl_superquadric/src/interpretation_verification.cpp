@@ -535,21 +535,6 @@ InterpretationVerifier::refitPart (int j, int scene_index, const SuperquadricFit
 }
 
 VerificationResult
-InterpretationVerifier::checkPartRefit (const std::vector<int> &assignment, int part) const
-{
-  VerificationResult result;
-  if (assignment.size () != model_.parts.size () || central_ < 0 || assignment[central_] < 0 || part < 0 ||
-      part >= static_cast<int> (assignment.size ()) || assignment[part] < 0)
-    return result;
-  result.configured = configure (assignment);
-  result.refitted = result.configured;
-  result.part_error.assign (assignment.size (), -1.0);
-  double normalised = 0.0;
-  refitPart (part, assignment[part], refitter (), result, normalised);
-  return result;
-}
-
-VerificationResult
 InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) const
 {
   VerificationResult result;

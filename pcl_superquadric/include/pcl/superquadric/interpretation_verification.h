@@ -130,12 +130,6 @@ public:
   VerificationResult
   checkStructure (const std::vector<int> &assignment) const;
 
-  /** \brief Only the pose-only refit check (E or D_i) of one matched part of a partial or complete
-    * interpretation, with the part configured from that interpretation; accepted when the part or the central part
-    * is a wildcard. The search uses it once a part's configured pose can no longer change. */
-  VerificationResult
-  checkPartRefit (const std::vector<int> &assignment, int part) const;
-
   /** \brief The configured model (Eq. 3) for an interpretation, without any check; the central part must be
     * matched (otherwise the model is placed at the origin). */
   std::vector<Superquadric>
