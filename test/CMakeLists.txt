@@ -3,7 +3,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data test_object_model
-        test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation)
+        test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation
+        test_recognition)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -26,6 +27,9 @@ add_test(NAME segmentation_set_script
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/segmentation_set_script.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:pcl_sq_fit>/..)
 set_tests_properties(segmentation_set_script PROPERTIES TIMEOUT 600)
+add_test(NAME tools_recognize
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize.sh $<TARGET_FILE_DIR:pcl_sq_recognize> ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(tools_recognize PROPERTIES TIMEOUT 300)
 add_test(NAME tools_make_sets
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
 add_test(NAME tools_evaluate_segmentation
@@ -62,6 +66,13 @@ if(TARGET pcl_superquadric_visualization)
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_render_focus.sh $<TARGET_FILE_DIR:pcl_sq_render>
                      ${PROJECT_SOURCE_DIR}/data/scans)
     set_tests_properties(tools_render_focus PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
+    if(TARGET pcl_sq_recognize)
+      add_test(NAME tools_recognize_render
+               COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize_render.sh $<TARGET_FILE_DIR:pcl_sq_recognize>
+                       ${PROJECT_SOURCE_DIR}/data)
+      set_tests_properties(tools_recognize_render PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb
+                           SKIP_RETURN_CODE 77)
+    endif()
     set(_pcl_sq_render_check ${CMAKE_CURRENT_SOURCE_DIR}/render_tool_check.cmake)
     set(_pcl_sq_render_modes no_display no_xvfb bad_input)
     if(PCL_SQ_XVFB_RUN)
