@@ -73,32 +73,6 @@ isSuperquadricSet (const pcl::PCLPointCloud2 &blob)
   return true;
 }
 
-/** Runs the sibling pcl_sq_render on a labelled cloud and a superquadric PCD; returns its exit status. */
-int
-runRenderer (const std::string &cloud, const std::string &parts, const std::string &png)
-{
-  char self[PATH_MAX];
-  const ssize_t len = ::readlink ("/proc/self/exe", self, sizeof (self) - 1);
-  if (len <= 0)
-    return 1;
-  self[len] = '\0';
-  std::string dir (self);
-  dir = dir.substr (0, dir.find_last_of ('/'));
-  const std::string renderer = dir + "/pcl_sq_render";
-  const pid_t pid = ::fork ();
-  if (pid < 0)
-    return 1;
-  if (pid == 0)
-  {
-    ::execl (renderer.c_str (), renderer.c_str (), cloud.c_str (), parts.c_str (), png.c_str (), "-focus", "parts",
-             static_cast<char *> (nullptr));
-    ::_exit (127);
-  }
-  int status = 0;
-  if (::waitpid (pid, &status, 0) < 0 || !WIFEXITED (status))
-    return 1;
-  return WEXITSTATUS (status);
-}
 
 /** A temporary directory removed on destruction. */
 struct TempDir
@@ -340,7 +314,7 @@ main (int argc, char **argv)
     if (pcl::io::savePCDFileBinary (tmp.path + "/cloud.pcd", points) != 0 ||
         !sq::saveSuperquadricPCD (tmp.path + "/parts.pcd", overlay, error))
       return pcl_sq_tools::fail (kTool, "cannot write the temporary files for rendering " + error);
-    if (runRenderer (tmp.path + "/cloud.pcd", tmp.path + "/parts.pcd", render_path) != 0)
+    if (pcl_sq_tools::runSiblingRenderer (tmp.path + "/cloud.pcd", tmp.path + "/parts.pcd", render_path, "parts") != 0)
       return pcl_sq_tools::fail (kTool, "pcl_sq_render could not write " + render_path + " (detections are written)");
     rendering.done ();
   }

@@ -108,32 +108,6 @@ writeLabelImage (const std::string &path, const pcl::PointCloud<pcl::PointXYZ> &
       error);
 }
 
-/** Runs the sibling pcl_sq_render; returns its exit status. */
-int
-runRenderer (const std::string &labels, const std::string &parts, const std::string &png)
-{
-  char self[PATH_MAX];
-  const ssize_t len = ::readlink ("/proc/self/exe", self, sizeof (self) - 1);
-  if (len <= 0)
-    return 1;
-  self[len] = '\0';
-  std::string dir (self);
-  dir = dir.substr (0, dir.find_last_of ('/'));
-  const std::string renderer = dir + "/pcl_sq_render";
-  const pid_t pid = ::fork ();
-  if (pid < 0)
-    return 1;
-  if (pid == 0)
-  {
-    ::execl (renderer.c_str (), renderer.c_str (), labels.c_str (), parts.c_str (), png.c_str (), "-focus", "all",
-             static_cast<char *> (nullptr));
-    ::_exit (127);
-  }
-  int status = 0;
-  if (::waitpid (pid, &status, 0) < 0 || !WIFEXITED (status))
-    return 1;
-  return WEXITSTATUS (status);
-}
 } // namespace
 
 int
@@ -242,7 +216,7 @@ main (int argc, char **argv)
   {
     pcl_sq_tools::Stage rendering ("Rendering", render_path);
     print_info ("\n");
-    if (runRenderer (labels_path, parts_path, render_path) != 0)
+    if (pcl_sq_tools::runSiblingRenderer (labels_path, parts_path, render_path, "all") != 0)
       return pcl_sq_tools::fail (kTool, "pcl_sq_render could not write " + render_path +
                                             " (labels and parts are written)");
     rendering.done ();

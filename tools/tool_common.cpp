@@ -7,6 +7,9 @@
 #include <pcl/io/pcd_io.h>
 
 #include <chrono>
+#include <climits>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <sys/stat.h>
 
 namespace pcl_sq_tools
@@ -122,6 +125,33 @@ fail (const std::string &tool, const std::string &message)
 {
   pcl::console::print_error ("[%s] Error: %s\n", tool.c_str (), message.c_str ());
   return 1;
+}
+
+int
+runSiblingRenderer (const std::string &cloud, const std::string &parts, const std::string &png,
+                    const std::string &focus)
+{
+  char self[PATH_MAX];
+  const ssize_t len = ::readlink ("/proc/self/exe", self, sizeof (self) - 1);
+  if (len <= 0)
+    return 1;
+  self[len] = '\0';
+  std::string dir (self);
+  dir = dir.substr (0, dir.find_last_of ('/'));
+  const std::string renderer = dir + "/pcl_sq_render";
+  const pid_t pid = ::fork ();
+  if (pid < 0)
+    return 1;
+  if (pid == 0)
+  {
+    ::execl (renderer.c_str (), renderer.c_str (), cloud.c_str (), parts.c_str (), png.c_str (), "-focus",
+             focus.c_str (), static_cast<char *> (nullptr));
+    ::_exit (127);
+  }
+  int status = 0;
+  if (::waitpid (pid, &status, 0) < 0 || !WIFEXITED (status))
+    return 1;
+  return WEXITSTATUS (status);
 }
 
 } // namespace pcl_sq_tools

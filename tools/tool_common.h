@@ -56,6 +56,12 @@ private:
   double start_ms_;
 };
 
+/** Runs pcl_sq_render from the tool's own directory on a cloud and a superquadric PCD, writing \a png with
+  * `-focus` \a focus ("all" or "parts"); returns its exit status (1 when it cannot be started). */
+int
+runSiblingRenderer (const std::string &cloud, const std::string &parts, const std::string &png,
+                    const std::string &focus);
+
 /** Prints "[tool] error: message" to stderr and returns 1, for `return fail (...)`. */
 int
 fail (const std::string &tool, const std::string &message);

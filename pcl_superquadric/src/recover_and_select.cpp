@@ -8,6 +8,7 @@
 #include <cmath>
 #include <numeric>
 #include <queue>
+#include <set>
 #include <cstdlib>
 
 #include <Eigen/Eigenvalues>
@@ -337,6 +338,10 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
 {
   const std::size_t n = grid.points.size ();
   int merges = 0;
+  // Pairs already tried and rejected: a pair is tried again only when one of its models has changed. The models
+  // are kept alive here so that their addresses stay unique.
+  std::set<std::pair<const PartModel *, const PartModel *>> rejected;
+  std::vector<std::shared_ptr<const PartModel>> keep_alive;
   for (bool changed = true; changed;)
   {
     changed = false;
@@ -369,6 +374,9 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
     {
       Description &a = descs[pair.first];
       Description &b = descs[pair.second];
+      const auto key = std::make_pair (a.model.get (), b.model.get ());
+      if (rejected.count (key))
+        continue;
       std::vector<int> candidates;
       std::set_union (a.region.begin (), a.region.end (), b.region.begin (), b.region.end (),
                       std::back_inserter (candidates));
@@ -415,6 +423,9 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
         changed = true;
         break; // owners changed: recompute the adjacency
       }
+      rejected.insert (key);
+      keep_alive.push_back (a.model);
+      keep_alive.push_back (b.model);
     }
   }
   return merges;
