@@ -16,9 +16,18 @@ option(PCL_SQ_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(PCL_SQ_BUILD_EXAMPLES "Build the example programs" ON)
 option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(PCL_SQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PCL_SQ_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 
 if(PCL_SQ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(PCL_SQ_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PCL_SQ_BUILD_FUZZERS needs clang (libFuzzer): configure with CC=clang CXX=clang++")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -45,6 +54,9 @@ if(PCL_SQ_BUILD_TESTS)
 endif()
 if(PCL_SQ_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(PCL_SQ_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # Installable CMake package: find_package(pcl_superquadric) gives pcl_superquadric::pcl_superquadric

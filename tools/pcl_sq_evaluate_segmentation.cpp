@@ -2,6 +2,7 @@
  * pcl_sq_evaluate_segmentation: compare a segmentation (per-point labels) with the ground truth using the
  * Hoover et al. (1996) metrics: correct detection, over- and under-segmentation, missed and noise regions.
  */
+#include "label_options.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/atomic_file.h>
@@ -44,26 +45,6 @@ printHelp (const char *name)
   print_info ("  -h                 this help\n\n");
   print_info ("Prints a table of the ground-truth regions and, last, the summary line\n"
               "  hoover T=0.80: gt G, machine M, correct C, over O, under U, missed X, noise N\n");
-}
-
-bool
-parseLabelList (const std::string &text, std::vector<std::uint32_t> &out)
-{
-  out.clear ();
-  if (text == "none")
-    return true;
-  std::stringstream ss (text);
-  std::string item;
-  while (std::getline (ss, item, ','))
-  {
-    if (item.empty () || item.find_first_not_of ("0123456789") != std::string::npos || item.size () > 10)
-      return false;
-    const unsigned long long v = std::stoull (item);
-    if (v > 0xffffffffull)
-      return false;
-    out.push_back (static_cast<std::uint32_t> (v));
-  }
-  return !out.empty ();
 }
 
 std::string
@@ -167,21 +148,14 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-min_size must be a non-negative integer");
   options.min_region_size = static_cast<std::size_t> (min_size);
   std::string ignore;
-  if (parse_argument (argc, argv, "-ignore", ignore) > 0 && !parseLabelList (ignore, options.ignore_labels))
+  if (parse_argument (argc, argv, "-ignore", ignore) > 0 && !pcl_sq_tools::parseLabelList (ignore, options.ignore_labels))
     return pcl_sq_tools::fail (kTool, "-ignore needs comma-separated non-negative labels (or 'none'), got '" +
                                           ignore + "'");
   std::string gt_map = "none";
   parse_argument (argc, argv, "-gt_map", gt_map);
-  if (gt_map != "none")
-  {
-    const std::string digits = gt_map.size () > 3 && gt_map.compare (0, 3, "div") == 0 ? gt_map.substr (3) : "";
-    if (digits.empty () || digits.size () > 9 || digits.find_first_not_of ("0123456789") != std::string::npos ||
-        std::stoul (digits) == 0)
-      return pcl_sq_tools::fail (kTool, "-gt_map must be 'none' or 'divN' with N >= 1 (e.g. div10), got '" +
-                                            gt_map + "'");
-    const std::uint32_t divisor = static_cast<std::uint32_t> (std::stoul (digits));
-    options.gt_label_map = [divisor] (std::uint32_t l) { return l / divisor; };
-  }
+  if (!pcl_sq_tools::parseGtMap (gt_map, options.gt_label_map))
+    return pcl_sq_tools::fail (kTool, "-gt_map must be 'none' or 'divN' with N >= 1 (e.g. div10), got '" + gt_map +
+                                          "'");
   if (want_json && (json_path.empty () || !pcl_sq_tools::checkNotOverwritingInputs (json_path, {gt_path, seg_path})))
     return json_path.empty () ? pcl_sq_tools::fail (kTool, "-json needs a file name") : 1;
 

@@ -26,6 +26,47 @@ tokens (const std::string &line)
   return out;
 }
 
+/** PCL's readHeader splits lines at ' ', '\t' and '\r' only, this tokenizer at any white space: a header line with
+  * another control character (\v, \f, NUL, ...) could be read differently by the two, so it is refused. */
+bool
+hasStrayControlCharacter (const std::string &line)
+{
+  for (char c : line)
+    if (static_cast<unsigned char> (c) < 0x20 && c != '\t' && c != '\r')
+      return true;
+  return false;
+}
+
+/** PCL 1.13's readHeader does not stop at the DATA line: it goes on reading lines as header lines while they are
+  * empty, comments, or start with a header keyword (matched as a prefix: "SIZEx" is SIZE), and stops at the first
+  * other line. Binary data that happens to hold such a line silently redefines the header behind the validation
+  * (found by fuzz/fuzz_pcd_cloud.cpp: a "SIZE ... TYPE ..." pair after "DATA binary" crashed PCL's reader). True
+  * when the lines after DATA (\a in is just past it) hold such a header line. */
+bool
+headerContinuesAfterData (std::istream &in)
+{
+  static const char *const keywords[] = {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH",
+                                         "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  std::string line;
+  for (int n = 0; n < 100000 && std::getline (in, line); ++n)
+  {
+    if (line.empty ())
+      continue;
+    std::istringstream first (line);
+    std::string type;
+    first >> type;
+    if (type.empty ())
+      return false;
+    if (type[0] == '#' || type.compare (0, 7, "VERSION") == 0)
+      continue;
+    for (const char *keyword : keywords)
+      if (type.compare (0, std::char_traits<char>::length (keyword), keyword) == 0)
+        return true;
+    return false;
+  }
+  return in.good (); // 100000 empty or comment lines: refuse rather than guess
+}
+
 bool
 toUnsigned (const std::string &s, std::uint64_t &value)
 {
@@ -63,6 +104,11 @@ validatePCDFile (const std::string &path, std::string &error)
       break;
     if (!line.empty () && line.back () == '\r')
       line.pop_back ();
+    if (hasStrayControlCharacter (line))
+    {
+      error = where + "control character in a header line";
+      return false;
+    }
     const std::vector<std::string> t = tokens (line);
     if (t.empty () || t[0][0] == '#')
       continue;
@@ -105,6 +151,15 @@ validatePCDFile (const std::string &path, std::string &error)
     error = where + "no DATA line in the header";
     return false;
   }
+  in.clear (); // a DATA line at the very end (no newline) leaves eofbit set, and tellg () would say -1
+  const std::streampos data_start = in.tellg ();
+  if (headerContinuesAfterData (in))
+  {
+    error = where + "header lines after the DATA line";
+    return false;
+  }
+  in.clear ();
+  in.seekg (data_start);
   if (data != "ascii" && data != "binary" && data != "binary_compressed")
   {
     error = where + "unknown DATA kind '" + data + "'";
@@ -151,7 +206,7 @@ validatePCDFile (const std::string &path, std::string &error)
   }
   if (data == "ascii")
     return true;
-  const std::streampos start = in.tellg ();
+  const std::streampos start = data_start;
   in.seekg (0, std::ios::end);
   const std::uint64_t available = static_cast<std::uint64_t> (in.tellg () - start);
   if (data == "binary" && available < points * point_bytes)

@@ -1,0 +1,86 @@
+/*
+ * validatePCDFile: what it must refuse before PCL's reader sees a file (regressions found by fuzz/).
+ */
+#include <pcl/superquadric/pcd_validation.h>
+
+#include <pcl/io/pcd_io.h>
+#include <pcl/point_types.h>
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <string>
+#include <unistd.h>
+
+using pcl::superquadric::validatePCDFile;
+
+namespace
+{
+std::string
+writeTemp (const std::string &name, const std::string &bytes)
+{
+  const std::string path = ::testing::TempDir () + "pcl_sq_validation_" + std::to_string (::getpid ()) + "_" + name;
+  std::ofstream (path, std::ios::binary) << bytes;
+  return path;
+}
+
+const std::string kHeader = "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\n"
+                            "VIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\n";
+} // namespace
+
+TEST (PCDValidation, AcceptsWhatPCLWrites)
+{
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  cloud.push_back (pcl::PointXYZ (1, 2, 3));
+  cloud.push_back (pcl::PointXYZ (4, 5, 6));
+  std::string error;
+  for (int kind = 0; kind < 3; ++kind)
+  {
+    const std::string path = writeTemp ("pcl" + std::to_string (kind) + ".pcd", "");
+    ASSERT_EQ (kind == 0   ? pcl::io::savePCDFileASCII (path, cloud)
+               : kind == 1 ? pcl::io::savePCDFileBinary (path, cloud)
+                           : pcl::io::savePCDFileBinaryCompressed (path, cloud),
+               0);
+    EXPECT_TRUE (validatePCDFile (path, error)) << kind << ": " << error;
+    std::remove (path.c_str ());
+  }
+}
+
+// PCL 1.13 goes on parsing header lines after DATA: binary data that reads "SIZE ...\nTYPE ..." redefined the
+// fields behind the validation and crashed PCL's reader (fuzz/corpus/fuzz_pcd_cloud/crash-header-after-data.pcd).
+TEST (PCDValidation, RefusesHeaderLinesAfterData)
+{
+  std::string error;
+  const std::string data = "\nSIZE 4 4 4\nTYPE F N F\nCOUNT 1 1 1\n....";  // 24+ bytes: enough for 2 points
+  const std::string path = writeTemp ("after_data.pcd", kHeader + "DATA binary\n" + data);
+  EXPECT_FALSE (validatePCDFile (path, error));
+  EXPECT_NE (error.find ("after the DATA line"), std::string::npos) << error;
+  // The same bytes as data that does not look like a header line are fine.
+  const std::string ok = writeTemp ("data_ok.pcd", kHeader + "DATA binary\n" + std::string (24, '\x01'));
+  EXPECT_TRUE (validatePCDFile (ok, error)) << error;
+  // Prefixes count, as in PCL: "POINTSX" is a POINTS line; comments are skipped, as PCL skips them.
+  const std::string prefix = writeTemp ("prefix.pcd", kHeader + "DATA ascii\n# comment\nPOINTSX 7\n1 2 3\n4 5 6\n");
+  EXPECT_FALSE (validatePCDFile (prefix, error));
+  for (const std::string &p : {path, ok, prefix})
+    std::remove (p.c_str ());
+}
+
+TEST (PCDValidation, RefusesDataLineAtEndOfFileAndControlCharacters)
+{
+  std::string error;
+  const std::string at_end = writeTemp ("at_end.pcd", kHeader + "DATA binary");
+  EXPECT_FALSE (validatePCDFile (at_end, error));
+  std::string vt = kHeader;
+  vt.replace (vt.find ("x y z"), 5, "x\vy z");
+  const std::string control = writeTemp ("control.pcd", vt + "DATA ascii\n1 2 3\n4 5 6\n");
+  EXPECT_FALSE (validatePCDFile (control, error));
+  for (const std::string &p : {at_end, control})
+    std::remove (p.c_str ());
+}
+
+TEST (PCDValidation, RefusesTheFuzzerReproducers)
+{
+  std::string error;
+  EXPECT_FALSE (validatePCDFile (PCL_SQ_SOURCE_DIR "/fuzz/corpus/fuzz_pcd_cloud/crash-header-after-data.pcd", error));
+}
