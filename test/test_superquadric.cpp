@@ -230,3 +230,12 @@ TEST (SurfaceSampling, EqualDistanceCoversSmallExponentShapes)
   for (const SurfaceSample &probe : sampleSurfaceUniform (cylinder, 500, 9))
     EXPECT_LT ((m.colwise () - probe.point).colwise ().norm ().minCoeff (), 1.5 * spacing);
 }
+
+// A spacing so small that the ring count overflows an int used to give a 2-point "surface" (undefined behaviour;
+// found by the bad-input corpus, pcl_sq_fit -surface -spacing 1e-30): the cap must be reached instead.
+TEST (Superquadric, EqualDistanceSamplingTinySpacingReachesTheCap)
+{
+  const Superquadric sq = posed (Eigen::Vector3d (1.0, 0.6, 1.5), 0.5, 1.2, 3);
+  EXPECT_EQ (sampleSurfaceEqualDistance (sq, 1e-30, 1000).size (), 1000u);
+  EXPECT_EQ (sampleSurfaceEqualDistance (sq, 1e-12, 500).size (), 500u);
+}

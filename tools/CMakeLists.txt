@@ -14,7 +14,7 @@ target_compile_definitions(pcl_sq_make_sets PRIVATE PCL_SQ_SOURCE_DIR="${PROJECT
 # Offscreen PNG rendering of a cloud and its parts; only when the VTK visualization library is built.
 if(TARGET pcl_superquadric_visualization)
   add_executable(pcl_sq_render ${CMAKE_CURRENT_SOURCE_DIR}/pcl_sq_render.cpp)
-  target_link_libraries(pcl_sq_render PRIVATE pcl_superquadric_visualization)
+  target_link_libraries(pcl_sq_render PRIVATE pcl_superquadric_visualization pcl_sq_tool_common)
   target_compile_options(pcl_sq_render PRIVATE -Wall -Wextra)
   install(TARGETS pcl_sq_render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

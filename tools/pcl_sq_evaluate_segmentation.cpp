@@ -143,7 +143,8 @@ main (int argc, char **argv)
   if (!std::isfinite (options.tolerance) || !(options.tolerance > 0.5) || options.tolerance > 1.0)
     return pcl_sq_tools::fail (kTool, "-T must be in (0.5, 1], got " + std::to_string (options.tolerance));
   int min_size = static_cast<int> (options.min_region_size);
-  parse_argument (argc, argv, "-min_size", min_size);
+  if (!pcl_sq_tools::parseOption (argc, argv, "-min_size", min_size))
+    return 1;
   if (min_size < 0)
     return pcl_sq_tools::fail (kTool, "-min_size must be a non-negative integer");
   options.min_region_size = static_cast<std::size_t> (min_size);

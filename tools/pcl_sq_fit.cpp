@@ -72,19 +72,23 @@ main (int argc, char **argv)
     options.cost = sq::FitCost::RADIAL_DISTANCE;
   else if (cost != "sb")
     return pcl_sq_tools::fail (kTool, "-cost must be 'sb' or 'radial'");
-  parse_argument (argc, argv, "-emin", options.min_epsilon);
-  parse_argument (argc, argv, "-emax", options.max_epsilon);
-  parse_argument (argc, argv, "-iterations", options.max_iterations);
+  if (!pcl_sq_tools::parseOption (argc, argv, "-emin", options.min_epsilon) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-emax", options.max_epsilon) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-iterations", options.max_iterations))
+    return 1;
   if (!(options.min_epsilon > 0.0) || !(options.max_epsilon >= options.min_epsilon) || options.max_epsilon > 10.0)
     return pcl_sq_tools::fail (kTool, "need 0 < -emin <= -emax <= 10");
   if (options.max_iterations < 1 || options.max_iterations > 100000)
     return pcl_sq_tools::fail (kTool, "-iterations must be in [1, 100000]");
   int label = -1;
-  const bool by_label = parse_argument (argc, argv, "-label", label) > 0;
+  const bool by_label = find_argument (argc, argv, "-label") >= 0;
+  if (!pcl_sq_tools::parseOption (argc, argv, "-label", label))
+    return 1;
   if (by_label && label < 0)
     return pcl_sq_tools::fail (kTool, "-label must be a non-negative integer");
   double spacing = 0.0;
-  parse_argument (argc, argv, "-spacing", spacing);
+  if (!pcl_sq_tools::parseOption (argc, argv, "-spacing", spacing))
+    return 1;
   if (spacing < 0.0 || !std::isfinite (spacing))
     return pcl_sq_tools::fail (kTool, "-spacing must be positive");
   if (!pcl_sq_tools::checkNotOverwritingInputs (out_path, {in_path}) ||
@@ -126,26 +130,23 @@ main (int argc, char **argv)
   print_info ("  %s\n  rms radial distance %g, volume %g\n", fit.model.toString ().c_str (), fit.rms_distance,
               fit.model.volume ());
 
-  pcl_sq_tools::Stage saving ("Saving", out_path);
-  sq::SuperquadricPart part;
-  part.model = fit.model;
-  part.label = by_label ? static_cast<std::uint32_t> (label) : 1u;
-  part.support = static_cast<std::uint32_t> (points.cols ());
-  part.fit_error = static_cast<float> (fit.rms_distance);
-  std::string error;
-  if (!sq::saveSuperquadricPCD (out_path, {part}, error))
-    return pcl_sq_tools::fail (kTool, error);
+  // The surface first: when it cannot be made, nothing is written.
+  pcl::PointCloud<pcl::PointXYZLNormal> surface;
+  const std::uint32_t part_label = by_label ? static_cast<std::uint32_t> (label) : 1u;
   if (!surface_path.empty ())
   {
+    const std::size_t kMaxSurfacePoints = 2000000;
     const double step = spacing > 0.0 ? spacing : fit.model.getSize ().maxCoeff () / 50.0;
-    const std::vector<sq::SurfaceSample> samples = sq::sampleSurfaceEqualDistance (fit.model, step, 2000000);
-    pcl::PointCloud<pcl::PointXYZLNormal> surface;
+    const std::vector<sq::SurfaceSample> samples = sq::sampleSurfaceEqualDistance (fit.model, step, kMaxSurfacePoints);
+    if (samples.size () >= kMaxSurfacePoints)
+      return pcl_sq_tools::fail (kTool, "-spacing " + std::to_string (step) + " is too small for this superquadric: "
+                                            "the surface would have more than 2,000,000 points");
     for (const sq::SurfaceSample &s : samples)
     {
       pcl::PointXYZLNormal p;
       p.getVector3fMap () = s.point.cast<float> ();
       p.getNormalVector3fMap () = s.normal.cast<float> ();
-      p.label = part.label;
+      p.label = part_label;
       p.curvature = 0.0f;
       surface.push_back (p);
     }
@@ -153,9 +154,19 @@ main (int argc, char **argv)
     surface.height = 1;
     surface.sensor_origin_ = loaded.origin;
     surface.sensor_orientation_ = loaded.orientation;
-    if (!sq::savePCDFileAtomic (surface_path, surface, error))
-      return pcl_sq_tools::fail (kTool, error);
   }
+
+  pcl_sq_tools::Stage saving ("Saving", out_path);
+  sq::SuperquadricPart part;
+  part.model = fit.model;
+  part.label = part_label;
+  part.support = static_cast<std::uint32_t> (points.cols ());
+  part.fit_error = static_cast<float> (fit.rms_distance);
+  std::string error;
+  if (!sq::saveSuperquadricPCD (out_path, {part}, error))
+    return pcl_sq_tools::fail (kTool, error);
+  if (!surface_path.empty () && !sq::savePCDFileAtomic (surface_path, surface, error))
+    return pcl_sq_tools::fail (kTool, error);
   saving.done ();
   return 0;
 }

@@ -407,12 +407,14 @@ main (int argc, char **argv)
   if (g.realism != "realistic" && g.realism != "ideal")
     return pcl_sq_tools::fail (kTool, "-realism must be 'ideal' or 'realistic'");
   int seed = 2004;
-  parse_argument (argc, argv, "-seed", seed);
+  if (!pcl_sq_tools::parseOption (argc, argv, "-seed", seed))
+    return 1;
   if (seed < 0)
     return pcl_sq_tools::fail (kTool, "-seed must be non-negative");
   g.seed = static_cast<std::uint64_t> (seed);
   g.threads = 0;
-  parse_argument (argc, argv, "-threads", g.threads);
+  if (!pcl_sq_tools::parseOption (argc, argv, "-threads", g.threads))
+    return 1;
   if (g.threads < 0 || g.threads > 1024)
     return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
   std::string sets_arg = "isolated,complex,negatives,simple";

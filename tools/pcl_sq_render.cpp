@@ -4,6 +4,8 @@
  *
  * pcl_sq_render: render a (segmented) cloud and its superquadric parts offscreen to a PNG image.
  */
+#include "tool_common.h"
+
 #include <pcl/superquadric/atomic_file.h>
 #include <pcl/superquadric/superquadric_io.h>
 #include <pcl/superquadric/visualization/display.h>
@@ -421,15 +423,17 @@ run (int argc, char **argv)
   tt.tic ();
   print_highlight ("Loading ");
   print_value ("%s ", cloud_path.c_str ());
-  pcl::PCLPointCloud2 cloud;
-  Eigen::Vector4f origin = Eigen::Vector4f::Zero ();
-  Eigen::Quaternionf orientation = Eigen::Quaternionf::Identity ();
-  if (!looksLikePCD (cloud_path, error) || pcl::io::loadPCDFile (cloud_path, cloud, origin, orientation) < 0)
+  // The tools' common loader: PCD validation before PCL's reader (which can crash on garbage), float x y z, at
+  // least one finite point, no absurd coordinates.
+  pcl_sq_tools::LoadedCloud loaded;
+  if (!pcl_sq_tools::loadCloud (cloud_path, loaded))
   {
-    print_info ("\n");
-    print_error ("Cannot read '%s' as a PCD file (malformed or unsupported).\n", cloud_path.c_str ());
+    print_error ("Cannot read '%s' as a PCD file to render (see above).\n", cloud_path.c_str ());
     return 1;
   }
+  const pcl::PCLPointCloud2 &cloud = loaded.blob;
+  const Eigen::Vector4f &origin = loaded.origin;
+  const Eigen::Quaternionf &orientation = loaded.orientation;
   print_info ("[done, ");
   print_value ("%g", tt.toc ());
   print_info (" ms : ");

@@ -52,11 +52,14 @@ main (int argc, char **argv)
   std::string view = "full";
   double noise = 0.0, outliers = 0.0;
   int seed = 1;
-  parse_argument (argc, argv, "-points", points);
   parse_argument (argc, argv, "-view", view);
-  parse_argument (argc, argv, "-noise", noise);
-  parse_argument (argc, argv, "-outliers", outliers);
-  parse_argument (argc, argv, "-seed", seed);
+  if (!pcl_sq_tools::parseOption (argc, argv, "-points", points) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-noise", noise) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-outliers", outliers) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-seed", seed))
+    return 1;
+  if (seed < 0)
+    return pcl_sq_tools::fail (kTool, "-seed must be non-negative");
   if (points < 1 || points > 10000000)
     return pcl_sq_tools::fail (kTool, "-points must be in [1, 10000000]");
   if (view != "full" && view != "one-sided")

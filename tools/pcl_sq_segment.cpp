@@ -19,6 +19,7 @@
 
 #include <climits>
 #include <cmath>
+#include <limits>
 
 using namespace pcl::console;
 namespace sq = pcl::superquadric;
@@ -57,8 +58,10 @@ bool
 parsePositive (int argc, char **argv, const char *option, int &value, int lo, int hi)
 {
   double v = value;
-  if (parse_argument (argc, argv, option, v) < 0)
+  if (find_argument (argc, argv, option) < 0)
     return true;
+  if (parse_argument (argc, argv, option, v) < 0)
+    v = std::numeric_limits<double>::quiet_NaN (); // given, but not a number: refused below
   if (!(v >= lo && v <= hi) || std::floor (v) != v)
   {
     print_error ("[%s] Error: %s must be an integer in [%d, %d].\n", kTool, option, lo, hi);
@@ -117,7 +120,8 @@ main (int argc, char **argv)
 
   sq::RecoverAndSelectParameters parameters;
   double threshold = 0.0;
-  parse_argument (argc, argv, "-threshold", threshold);
+  if (!pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold))
+    return 1;
   if (!(threshold >= 0.0) || !std::isfinite (threshold))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   parameters.distance_threshold = threshold;

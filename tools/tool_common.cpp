@@ -3,10 +3,14 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/input_limits.h>
 #include <pcl/superquadric/pcd_validation.h>
 #include <pcl/io/pcd_io.h>
 
 #include <chrono>
+#include <cmath>
+#include <cstring>
+#include <type_traits>
 #include <sys/stat.h>
 
 namespace pcl_sq_tools
@@ -19,6 +23,45 @@ hasField (const pcl::PCLPointCloud2 &cloud, const std::string &name)
       return true;
   return false;
 }
+
+namespace
+{
+/** Refuses a cloud without any finite point, or with a coordinate beyond +-1e15 (see input_limits.h). */
+bool
+checkCoordinates (const std::string &path, const pcl::PCLPointCloud2 &blob)
+{
+  std::uint32_t offsets[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k)
+    for (const auto &f : blob.fields)
+      if (f.name == std::string (1, static_cast<char> ('x' + k)))
+        offsets[k] = f.offset;
+  const std::size_t n = static_cast<std::size_t> (blob.width) * blob.height;
+  std::size_t finite = 0;
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    float xyz[3];
+    for (int k = 0; k < 3; ++k)
+      std::memcpy (&xyz[k], &blob.data[i * blob.point_step + offsets[k]], sizeof (float));
+    if (!std::isfinite (xyz[0]) || !std::isfinite (xyz[1]) || !std::isfinite (xyz[2]))
+      continue;
+    ++finite;
+    for (float v : xyz)
+      if (!pcl::superquadric::isPlausibleInput (v))
+      {
+        pcl::console::print_error ("Error: '%s': point %zu has a coordinate of %g, beyond +-1e15: refusing a "
+                                   "corrupt or absurdly scaled cloud.\n", path.c_str (), i, static_cast<double> (v));
+        return false;
+      }
+  }
+  if (finite == 0)
+  {
+    pcl::console::print_error ("Error: '%s' has no finite point (%zu points, all NaN or infinite).\n", path.c_str (),
+                               n);
+    return false;
+  }
+  return true;
+}
+} // namespace
 
 bool
 loadCloud (const std::string &path, LoadedCloud &cloud)
@@ -60,7 +103,7 @@ loadCloud (const std::string &path, LoadedCloud &cloud)
     pcl::console::print_error ("Error: '%s': WIDTH x HEIGHT does not match the data.\n", path.c_str ());
     return false;
   }
-  return true;
+  return checkCoordinates (path, cloud.blob);
 }
 
 bool
@@ -115,6 +158,38 @@ Stage::done (const std::string &detail)
   pcl::console::print_info ("[done, ");
   pcl::console::print_value ("%g", nowMs () - start_ms_);
   pcl::console::print_info (detail.empty () ? " ms]\n" : " ms : %s]\n", detail.c_str ());
+}
+
+namespace
+{
+template <typename T>
+bool
+parseOptionImpl (int argc, char **argv, const char *name, T &value)
+{
+  if (pcl::console::find_argument (argc, argv, name) < 0)
+    return true;
+  T parsed = value;
+  if (pcl::console::parse_argument (argc, argv, name, parsed) < 0)
+  {
+    pcl::console::print_error ("Error: %s needs a %s value.\n", name,
+                               std::is_integral<T>::value ? "whole-number (integer)" : "numeric");
+    return false;
+  }
+  value = parsed;
+  return true;
+}
+} // namespace
+
+bool
+parseOption (int argc, char **argv, const char *name, int &value)
+{
+  return parseOptionImpl (argc, argv, name, value);
+}
+
+bool
+parseOption (int argc, char **argv, const char *name, double &value)
+{
+  return parseOptionImpl (argc, argv, name, value);
 }
 
 int

@@ -21,7 +21,8 @@ struct LoadedCloud
   Eigen::Quaternionf orientation {Eigen::Quaternionf::Identity ()};
 };
 
-/** Loads a PCD file that must have float x, y, z; prints a clear error and returns false otherwise. */
+/** Loads a PCD file that must have float x, y, z, at least one finite point and no coordinate beyond +-1e15;
+  * prints a clear error and returns false otherwise. */
 bool
 loadCloud (const std::string &path, LoadedCloud &cloud);
 
@@ -55,6 +56,14 @@ public:
 private:
   double start_ms_;
 };
+
+/** Reads option \a name into \a value. False when the option is given without a valid value (not a number, out
+  * of the type's range): PCL's parse_argument then leaves the default in place, which must not pass silently.
+  * True, with \a value unchanged, when the option is absent. */
+bool
+parseOption (int argc, char **argv, const char *name, int &value);
+bool
+parseOption (int argc, char **argv, const char *name, double &value);
 
 /** Prints "[tool] error: message" to stderr and returns 1, for `return fail (...)`. */
 int

@@ -46,6 +46,7 @@
  * key path and the reason, e.g. "joints[2].child: unknown part 'hand'".
  */
 #include <pcl/superquadric/object_model.h>
+#include <pcl/superquadric/input_limits.h>
 
 #include <nlohmann/json.hpp>
 
@@ -151,6 +152,8 @@ getNumber (const json &j, const std::string &path)
   const double v = j.get<double> ();
   if (!std::isfinite (v))
     fail (path, "must be a finite number");
+  if (!isPlausibleInput (v))
+    fail (path, "must be within +-1e15");
   return v;
 }
 

@@ -4,6 +4,7 @@
  */
 #include <pcl/superquadric/scene_description.h>
 #include <pcl/superquadric/euler_zyz.h>
+#include <pcl/superquadric/input_limits.h>
 
 #include <nlohmann/json.hpp>
 
@@ -77,6 +78,8 @@ struct Parser
     out = j.get<double> ();
     if (!std::isfinite (out))
       return fail (path, "must be finite");
+    if (!isPlausibleInput (out))
+      return fail (path, "must be within +-1e15, got " + num (out));
     return true;
   }
 

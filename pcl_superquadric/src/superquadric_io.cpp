@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/input_limits.h>
 #include <pcl/superquadric/atomic_file.h>
 #include <pcl/superquadric/pcd_validation.h>
 
@@ -46,10 +47,10 @@ fromPoint (const PointSuperquadric &p, SuperquadricPart &part, std::string *why)
 {
   const float values[] = {p.x, p.y, p.z, p.a1, p.a2, p.a3, p.e1, p.e2, p.phi, p.theta, p.psi, p.fit_error};
   for (float v : values)
-    if (!std::isfinite (v))
+    if (!isPlausibleInput (v))
     {
       if (why)
-        *why = "non-finite value";
+        *why = std::isfinite (v) ? "value beyond +-1e15" : "non-finite value";
       return false;
     }
   if (p.model_type > static_cast<std::uint32_t> (PartModelType::PLANE))

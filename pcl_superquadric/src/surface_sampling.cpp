@@ -188,7 +188,13 @@ sampleSurfaceEqualDistance (const Superquadric &model, double spacing, std::size
       step = std::max (step, (model.surfacePoint (e1, w) - model.surfacePoint (e0, w)).norm ());
     return step;
   });
-  const int rings = std::max (1, static_cast<int> (std::ceil (arc.back () / spacing)));
+  // Counts are clamped to the cap in floating point first: a tiny spacing would overflow the int conversion
+  // (undefined behaviour, in practice a negative count and a 2-point "surface").
+  const auto clampedCount = [max_points] (double n) {
+    const double cap = static_cast<double> (std::min<std::size_t> (max_points, 1u << 30));
+    return std::max (1, static_cast<int> (std::min (n, cap)));
+  };
+  const int rings = clampedCount (std::ceil (arc.back () / spacing));
   for (int r = 0; r <= rings && out.size () < max_points; ++r)
   {
     if (r == 0 || r == rings)
@@ -200,7 +206,7 @@ sampleSurfaceEqualDistance (const Superquadric &model, double spacing, std::size
     const std::vector<double> ring = arcLengths (omega_nodes, [&] (double w0, double w1) {
       return (model.surfacePoint (eta, w1) - model.surfacePoint (eta, w0)).norm ();
     });
-    const int count = std::max (1, static_cast<int> (std::round (ring.back () / spacing)));
+    const int count = clampedCount (std::round (ring.back () / spacing));
     for (int k = 0; k < count && out.size () < max_points; ++k)
       out.push_back (makeSample (model, eta, parameterAt (omega_nodes, ring, ring.back () * k / count)));
   }
