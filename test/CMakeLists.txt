@@ -3,7 +3,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data test_object_model
-        test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation)
+        test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation
+        test_pcd_validation)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -71,3 +72,15 @@ if(TARGET pcl_superquadric_visualization)
     endforeach()
   endif()
 endif()
+
+# --- hardening (issue #6) ---
+# Every tool on the bad-input corpus in test/bad_input/: exit status 1, a message, no output written or touched.
+add_test(NAME tools_bad_input_corpus
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_bad_input_corpus.sh $<TARGET_FILE_DIR:pcl_sq_fit>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(tools_bad_input_corpus PROPERTIES TIMEOUT 1800)
+# Byte-identical outputs with 1 and 2 threads for the tools not covered by tools_segment / tools_make_sets.
+add_test(NAME tools_threads_determinism
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_threads_determinism.sh $<TARGET_FILE_DIR:pcl_sq_fit>
+                 ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(tools_threads_determinism PROPERTIES TIMEOUT 900)
