@@ -7,6 +7,7 @@ namespace pcl_sq_fuzz
 void
 silencePCL ()
 {
-  pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS);
+  static const bool done = (pcl::console::setVerbosityLevel (pcl::console::L_ALWAYS), true);
+  (void) done;
 }
 } // namespace pcl_sq_fuzz

@@ -12,13 +12,18 @@
 
 namespace pcl_sq_fuzz
 {
-/** A temporary file holding the given bytes, removed when it goes out of scope. One per process and
-  * call; the name carries the pid so that parallel fuzzing jobs (-jobs=N) do not collide. */
+/** PCL prints every parse error; a fuzzer runs millions of inputs, so keep it quiet (idempotent). */
+void
+silencePCL ();
+
+/** A temporary file holding the given bytes, removed when it goes out of scope (and PCL silenced). One per
+  * process and call; the name carries the pid so that parallel fuzzing jobs (-jobs=N) do not collide. */
 class InputFile
 {
 public:
   InputFile (const std::uint8_t *data, std::size_t size, const char *suffix = ".pcd")
   {
+    silencePCL ();
     const char *dir = std::getenv ("TMPDIR");
     path_ = std::string (dir && *dir ? dir : "/tmp") + "/pcl_sq_fuzz_" + std::to_string (::getpid ()) + suffix;
     if (std::FILE *f = std::fopen (path_.c_str (), "wb"))
@@ -38,8 +43,4 @@ private:
   std::string path_;
   bool ok_ {false};
 };
-
-/** PCL prints every parse error; a fuzzer runs millions of inputs, so keep it quiet. */
-void
-silencePCL ();
 } // namespace pcl_sq_fuzz

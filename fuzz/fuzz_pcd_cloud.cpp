@@ -15,8 +15,6 @@
 extern "C" int
 LLVMFuzzerTestOneInput (const std::uint8_t *data, std::size_t size)
 {
-  static const bool quiet = (pcl_sq_fuzz::silencePCL (), true);
-  (void) quiet;
   const pcl_sq_fuzz::InputFile file (data, size);
   if (!file.ok ())
     return 0;

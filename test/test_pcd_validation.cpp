@@ -84,3 +84,22 @@ TEST (PCDValidation, RefusesTheFuzzerReproducers)
   std::string error;
   EXPECT_FALSE (validatePCDFile (PCL_SQ_SOURCE_DIR "/fuzz/corpus/fuzz_pcd_cloud/crash-header-after-data.pcd", error));
 }
+
+// PCL skips only empty header lines: a line of white space ("\r" of a CRLF file, " ") ends its header, and its
+// reader then crashed (fuzz/corpus/*/crash-blank-header-line*.pcd).
+TEST (PCDValidation, RefusesHeaderLinesOfWhiteSpace)
+{
+  std::string error;
+  for (const std::string blank : {"\r", " ", "\t \r"})
+  {
+    const std::string path = writeTemp ("blank.pcd", "VERSION .7\n" + blank + "\n" + kHeader + "DATA ascii\n1 2 3\n4 5 6\n");
+    EXPECT_FALSE (validatePCDFile (path, error)) << "blank line of " << blank.size () << " characters";
+    std::remove (path.c_str ());
+  }
+  const std::string empty_lines = writeTemp ("empty_lines.pcd", "VERSION .7\n\n\n" + kHeader + "DATA ascii\n1 2 3\n4 5 6\n");
+  EXPECT_TRUE (validatePCDFile (empty_lines, error)) << error;
+  std::remove (empty_lines.c_str ());
+  for (const char *reproducer : {"/fuzz/corpus/fuzz_pcd_cloud/crash-blank-header-line.pcd",
+                                 "/fuzz/corpus/fuzz_superquadric_pcd/crash-blank-header-line.pcd"})
+    EXPECT_FALSE (validatePCDFile (PCL_SQ_SOURCE_DIR + std::string (reproducer), error)) << reproducer;
+}

@@ -102,6 +102,7 @@ validatePCDFile (const std::string &path, std::string &error)
   {
     if (line.size () > 65536)
       break;
+    const bool raw_empty = line.empty ();
     if (!line.empty () && line.back () == '\r')
       line.pop_back ();
     if (hasStrayControlCharacter (line))
@@ -110,6 +111,13 @@ validatePCDFile (const std::string &path, std::string &error)
       return false;
     }
     const std::vector<std::string> t = tokens (line);
+    if (t.empty () && !raw_empty)
+    {
+      // PCL's readHeader skips only truly empty lines; one of white space alone ("\r" in a CRLF file, " ")
+      // ends its header there, before FIELDS or DATA, and its reader then crashed (found by the fuzzers).
+      error = where + "a header line of white space only (PCL's reader stops at it)";
+      return false;
+    }
     if (t.empty () || t[0][0] == '#')
       continue;
     const std::vector<std::string> rest (t.begin () + 1, t.end ());
