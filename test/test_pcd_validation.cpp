@@ -103,3 +103,26 @@ TEST (PCDValidation, RefusesHeaderLinesOfWhiteSpace)
                                  "/fuzz/corpus/fuzz_superquadric_pcd/crash-blank-header-line.pcd"})
     EXPECT_FALSE (validatePCDFile (PCL_SQ_SOURCE_DIR + std::string (reproducer), error)) << reproducer;
 }
+
+// PCL allocates POINTS x the point size before reading: a few bytes must not announce gigabytes.
+TEST (PCDValidation, RefusesSmallFilesAnnouncingHugeClouds)
+{
+  std::string error;
+  const std::string header = "VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 100000000\n"
+                             "HEIGHT 1\nPOINTS 100000000\n";
+  const std::string ascii = writeTemp ("huge_ascii.pcd", header + "DATA ascii\n1 2 3\n");
+  EXPECT_FALSE (validatePCDFile (ascii, error));
+  std::string compressed_bytes = header + "DATA binary_compressed\n";
+  const std::uint32_t sizes[2] = {16, 1200000000u};
+  compressed_bytes.append (reinterpret_cast<const char *> (sizes), 8).append (16, '\0');
+  const std::string compressed = writeTemp ("huge_compressed.pcd", compressed_bytes);
+  EXPECT_FALSE (validatePCDFile (compressed, error));
+  const std::string overflow = writeTemp ("overflow.pcd", "VERSION .7\nFIELDS x\nSIZE 4\nTYPE F\nCOUNT 1\n"
+                                          "WIDTH 4294967297\nHEIGHT 1\nPOINTS 4294967297\nDATA ascii\n1\n");
+  EXPECT_FALSE (validatePCDFile (overflow, error));
+  const std::string float_size = writeTemp ("float2.pcd", "VERSION .7\nFIELDS x\nSIZE 2\nTYPE F\nCOUNT 1\n"
+                                            "WIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1\n");
+  EXPECT_FALSE (validatePCDFile (float_size, error));
+  for (const std::string &p : {ascii, compressed, overflow, float_size})
+    std::remove (p.c_str ());
+}

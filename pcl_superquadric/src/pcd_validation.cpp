@@ -188,9 +188,9 @@ validatePCDFile (const std::string &path, std::string &error)
       error = where + "bad SIZE of field '" + fields[i] + "'";
       return false;
     }
-    if (types[i] != "F" && types[i] != "I" && types[i] != "U")
+    if ((types[i] != "F" && types[i] != "I" && types[i] != "U") || (types[i] == "F" && size != 4 && size != 8))
     {
-      error = where + "bad TYPE of field '" + fields[i] + "'";
+      error = where + "bad TYPE of field '" + fields[i] + "' (F needs SIZE 4 or 8; I and U 1, 2, 4 or 8)";
       return false;
     }
     if (!counts.empty () && (!toUnsigned (counts[i], count) || count == 0 || count > 100000))
@@ -205,6 +205,13 @@ validatePCDFile (const std::string &path, std::string &error)
     error = where + "missing or bad WIDTH";
     return false;
   }
+  // PCL's reader counts points in an int and bytes in 32 bits.
+  const std::uint64_t kMaxCount = 0x7fffffffull;
+  if (width > kMaxCount || height > kMaxCount || points > kMaxCount || point_bytes > kMaxCount)
+  {
+    error = where + "WIDTH, HEIGHT, POINTS or the point size too large for PCL's reader";
+    return false;
+  }
   if (!have_points)
     points = width * height;
   if (width * height != points)
@@ -212,11 +219,34 @@ validatePCDFile (const std::string &path, std::string &error)
     error = where + "WIDTH x HEIGHT does not match POINTS";
     return false;
   }
-  if (data == "ascii")
-    return true;
+  if (points * point_bytes > 0xffffffffull)
+  {
+    error = where + "the data would exceed 4 GiB, too large for PCL's reader";
+    return false;
+  }
   const std::streampos start = data_start;
   in.seekg (0, std::ios::end);
   const std::uint64_t available = static_cast<std::uint64_t> (in.tellg () - start);
+  // PCL allocates POINTS x the point size before it reads any data: a small file must not announce a huge
+  // cloud. In ascii, every value takes at least two bytes (a digit and a separator).
+  if (data == "ascii")
+  {
+    std::uint64_t values = 0;
+    for (std::size_t i = 0; i < fields.size (); ++i)
+    {
+      std::uint64_t count = 1;
+      if (!counts.empty ())
+        toUnsigned (counts[i], count);
+      values += count;
+    }
+    if (points * values * 2 > available + 1)
+    {
+      error = where + "truncated: the header announces " + std::to_string (points) + " points of " +
+              std::to_string (values) + " values but only " + std::to_string (available) + " bytes follow";
+      return false;
+    }
+    return true;
+  }
   if (data == "binary" && available < points * point_bytes)
   {
     error = where + "truncated: the header announces " + std::to_string (points) + " points (" +
@@ -235,7 +265,9 @@ validatePCDFile (const std::string &path, std::string &error)
     std::uint32_t compressed = 0, uncompressed = 0;
     in.read (reinterpret_cast<char *> (&compressed), 4);
     in.read (reinterpret_cast<char *> (&uncompressed), 4);
-    if (!in || compressed + 8ull > available || uncompressed != points * point_bytes)
+    // LZF expands at most about 100-fold (a 3-byte back reference copies at most 264 bytes).
+    if (!in || compressed + 8ull > available || uncompressed != points * point_bytes ||
+        uncompressed > 128ull * compressed + 1024)
     {
       error = where + "truncated or corrupt compressed data";
       return false;
