@@ -159,3 +159,15 @@ TEST (AtomicFile, RefusesInvalidSuperquadric)
   EXPECT_FALSE (saveSuperquadricPCD (path, parts, error));
   EXPECT_FALSE (std::ifstream (path).good ());
 }
+
+// An empty set whose fields do not map one to one (a3 stored as double) made PCL 1.13's fromPCLPointCloud2 index
+// element 0 of the empty cloud (undefined behaviour; fuzz_superquadric_pcd under UBSan).
+TEST (SuperquadricIO, EmptySetWithOddFieldsLoadsWithoutConversion)
+{
+  std::vector<SuperquadricPart> parts (2);
+  std::string error;
+  EXPECT_TRUE (loadSuperquadricPCD (
+      PCL_SQ_SOURCE_DIR "/fuzz/corpus/fuzz_superquadric_pcd/crash-empty-set-with-double-field.pcd", parts, error))
+      << error;
+  EXPECT_TRUE (parts.empty ());
+}

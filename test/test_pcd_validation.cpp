@@ -126,3 +126,21 @@ TEST (PCDValidation, RefusesSmallFilesAnnouncingHugeClouds)
   for (const std::string &p : {ascii, compressed, overflow, float_size})
     std::remove (p.c_str ());
 }
+
+// An unparsable POINTS line used to be ignored (POINTS taken as WIDTH x HEIGHT) while PCL's reader allocated
+// what it says (fuzz/corpus/fuzz_pcd_cloud/crash-bad-points-line.pcd); a missing one is refused as PCL does.
+TEST (PCDValidation, RefusesBadOrMissingPointsLine)
+{
+  std::string error;
+  std::string bad = kHeader;
+  bad.replace (bad.find ("POINTS 2"), 8, "POINTS 222222222222223");
+  const std::string bad_path = writeTemp ("bad_points.pcd", bad + "DATA ascii\n1 2 3\n4 5 6\n");
+  EXPECT_FALSE (validatePCDFile (bad_path, error));
+  std::string missing = kHeader;
+  missing.erase (missing.find ("POINTS 2\n"), 9);
+  const std::string missing_path = writeTemp ("no_points.pcd", missing + "DATA ascii\n1 2 3\n4 5 6\n");
+  EXPECT_FALSE (validatePCDFile (missing_path, error));
+  EXPECT_FALSE (validatePCDFile (PCL_SQ_SOURCE_DIR "/fuzz/corpus/fuzz_pcd_cloud/crash-bad-points-line.pcd", error));
+  for (const std::string &p : {bad_path, missing_path})
+    std::remove (p.c_str ());
+}

@@ -142,7 +142,15 @@ validatePCDFile (const std::string &path, std::string &error)
       }
     }
     else if (t[0] == "POINTS")
+    {
+      // PCL allocates what this line says: it must be valid (not just ignored, as a bad WIDTH is not).
       have_points = rest.size () == 1 && toUnsigned (rest[0], points);
+      if (!have_points)
+      {
+        error = where + "bad POINTS";
+        return false;
+      }
+    }
     else if (t[0] == "DATA")
     {
       data = rest.empty () ? "" : rest[0];
@@ -213,7 +221,10 @@ validatePCDFile (const std::string &path, std::string &error)
     return false;
   }
   if (!have_points)
-    points = width * height;
+  {
+    error = where + "no POINTS line (PCL's reader needs it)";
+    return false;
+  }
   if (width * height != points)
   {
     error = where + "WIDTH x HEIGHT does not match POINTS";

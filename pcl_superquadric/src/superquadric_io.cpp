@@ -140,6 +140,8 @@ loadSuperquadricPCD (const std::string &path, std::vector<SuperquadricPart> &par
     error = "'" + path + "': data size does not match WIDTH x HEIGHT";
     return false;
   }
+  if (blob.data.empty ())
+    return true; // an empty set (PCL 1.13's fromPCLPointCloud2 indexes element 0 even of an empty cloud)
   pcl::PointCloud<PointSuperquadric> cloud;
   pcl::fromPCLPointCloud2 (blob, cloud);
   parts.reserve (cloud.size ());
