@@ -18,8 +18,13 @@ option(BUILD_SHARED_LIBS "Build shared libraries" ON)
 option(PCL_SQ_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PCL_SQ_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; see scripts/fuzz.sh)" OFF)
 
+# Eigen turns off "malloc is already aligned" when it sees __SANITIZE_ADDRESS__ and then frees with its own
+# aligned_free, while the (uninstrumented) PCL libraries allocate Eigen objects with plain malloc: objects that
+# cross the boundary (RANSAC's model coefficients) were reported as heap-buffer-overflows. Keep PCL's setting.
+set(_pcl_sq_eigen_like_pcl EIGEN_MALLOC_ALREADY_ALIGNED=1)
 if(PCL_SQ_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_definitions(${_pcl_sq_eigen_like_pcl})
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(PCL_SQ_BUILD_FUZZERS)
@@ -28,6 +33,7 @@ if(PCL_SQ_BUILD_FUZZERS)
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
                       -fno-omit-frame-pointer -g)
+  add_compile_definitions(${_pcl_sq_eigen_like_pcl})
   add_link_options(-fsanitize=address,undefined)
 endif()
 
