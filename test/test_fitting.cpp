@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <random>
 
 using namespace pcl::superquadric;
@@ -19,6 +21,29 @@ const Eigen::Vector3d kSize (1.0, 0.6, 1.5);
 constexpr double kE1 = 0.5;
 constexpr double kE2 = 1.2;
 constexpr int kPoses = 20;
+
+/** The poses the accuracy tests run: all 20, or the first 5 under the sanitizers (scripts/sanitize.sh sets
+  * PCL_SQ_SANITIZED), where the O(n^2) Chamfer distances of the checks take some 100 s per test. */
+int
+posesToRun ()
+{
+  static const int n = std::getenv ("PCL_SQ_SANITIZED") ? 5 : kPoses;
+  return n;
+}
+
+/** A bar of "at least \a of_20 of 20 poses" scaled to posesToRun () (rounded up). */
+int
+atLeast (int of_20)
+{
+  return (of_20 * posesToRun () + kPoses - 1) / kPoses;
+}
+
+/** A bar of "at most \a of_20 of 20 poses" scaled to posesToRun () (rounded down). */
+int
+atMost (int of_20)
+{
+  return of_20 * posesToRun () / kPoses;
+}
 
 Superquadric
 truthForPose (int k, std::mt19937 &rng)
@@ -38,7 +63,7 @@ posesWithin (double sigma, double outliers, Scenario scenario, bool robust, doub
 {
   std::mt19937 rng (42);
   int good = 0;
-  for (int k = 0; k < kPoses; ++k)
+  for (int k = 0; k < posesToRun (); ++k)
   {
     const Superquadric truth = truthForPose (k, rng);
     Eigen::Matrix3Xd points = scenario == Scenario::ONE_SIDED
@@ -117,53 +142,53 @@ INSTANTIATE_TEST_SUITE_P (BothCosts, DerivativeTest,
 
 TEST (FittingAccuracy, GaussianNoise001)
 {
-  EXPECT_GE (posesWithin (0.01, 0.0, Scenario::NOISE, false, 1.5), 19);
+  EXPECT_GE (posesWithin (0.01, 0.0, Scenario::NOISE, false, 1.5), atLeast (19));
 }
 
 TEST (FittingAccuracy, GaussianNoise005)
 {
-  EXPECT_GE (posesWithin (0.05, 0.0, Scenario::NOISE, false, 1.5), 19);
+  EXPECT_GE (posesWithin (0.05, 0.0, Scenario::NOISE, false, 1.5), atLeast (19));
 }
 
 TEST (FittingAccuracy, RobustWith20PercentOutliers)
 {
-  EXPECT_GE (posesWithin (0.01, 0.2, Scenario::NOISE, true, 1.5), 19);
+  EXPECT_GE (posesWithin (0.01, 0.2, Scenario::NOISE, true, 1.5), atLeast (19));
 }
 
 TEST (FittingAccuracy, RobustWith50PercentOutliers)
 {
-  EXPECT_GE (posesWithin (0.01, 0.5, Scenario::NOISE, true, 1.5), 19);
+  EXPECT_GE (posesWithin (0.01, 0.5, Scenario::NOISE, true, 1.5), atLeast (19));
 }
 
 TEST (FittingAccuracy, RobustWith20PercentOutliersNoise005)
 {
-  EXPECT_GE (posesWithin (0.05, 0.2, Scenario::NOISE, true, 1.5), 19);
+  EXPECT_GE (posesWithin (0.05, 0.2, Scenario::NOISE, true, 1.5), atLeast (19));
 }
 
 TEST (FittingAccuracy, RobustWith50PercentOutliersNoise005)
 {
-  EXPECT_GE (posesWithin (0.05, 0.5, Scenario::NOISE, true, 1.5), 19);
+  EXPECT_GE (posesWithin (0.05, 0.5, Scenario::NOISE, true, 1.5), atLeast (19));
 }
 
 TEST (FittingAccuracy, RobustOneSidedWith20PercentOutliers)
 {
-  EXPECT_GE (posesWithin (0.01, 0.2, Scenario::ONE_SIDED, true, 3.0), 16);
+  EXPECT_GE (posesWithin (0.01, 0.2, Scenario::ONE_SIDED, true, 3.0), atLeast (16));
 }
 
 TEST (FittingAccuracy, RobustModeOnCleanDataLosesNothing)
 {
-  EXPECT_GE (posesWithin (0.01, 0.0, Scenario::NOISE, true, 1.5), 19);
+  EXPECT_GE (posesWithin (0.01, 0.0, Scenario::NOISE, true, 1.5), atLeast (19));
 }
 
 TEST (FittingAccuracy, OneSidedViews)
 {
-  EXPECT_GE (posesWithin (0.01, 0.0, Scenario::ONE_SIDED, false, 3.0), 16);
+  EXPECT_GE (posesWithin (0.01, 0.0, Scenario::ONE_SIDED, false, 3.0), atLeast (16));
 }
 
 TEST (FittingAccuracy, PlainFitIsNotRobust)
 {
   // The reason the robust mode exists: plain least squares is ruined by 50% outliers.
-  EXPECT_LE (posesWithin (0.01, 0.5, Scenario::NOISE, false, 1.5), 2);
+  EXPECT_LE (posesWithin (0.01, 0.5, Scenario::NOISE, false, 1.5), atMost (2));
 }
 
 TEST (Fitting, WarmStartConvergesFromNearbyGuess)
