@@ -4,7 +4,8 @@ include(GoogleTest)
 
 foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data test_object_model
         test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation
-        test_recognition)
+        test_recognition
+        test_pcd_validation)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -60,6 +61,13 @@ if(TARGET pcl_superquadric_visualization)
   # Concurrent xvfb-run -a calls can race for the same display number: never run two X-starting tests at once.
   set_tests_properties(test_render PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300
                        RESOURCE_LOCK xvfb)
+  if(PCL_SQ_SANITIZE)
+    # Known gap (scripts/sanitize.sh, README "Hardening"): two in-process rendering tests (RendersInMultiThreaded-
+    # Process, SurvivesXServerResets) end with ~900 bytes of "indirect leaks" allocated in uninstrumented X/Mesa
+    # code whose stacks LSan cannot unwind (one bogus frame), so no library-named suppression can match. Leak
+    # checking only is off for this one program; ASan and UBSan stay on.
+    set_tests_properties(test_render PROPERTIES ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
+  endif()
 
   if(TARGET pcl_sq_render)
     add_test(NAME tools_render_focus
@@ -87,3 +95,15 @@ if(TARGET pcl_superquadric_visualization)
     endforeach()
   endif()
 endif()
+
+# --- hardening (issue #6) ---
+# Every tool on the bad-input corpus in test/bad_input/: exit status 1, a message, no output written or touched.
+add_test(NAME tools_bad_input_corpus
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_bad_input_corpus.sh $<TARGET_FILE_DIR:pcl_sq_fit>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(tools_bad_input_corpus PROPERTIES TIMEOUT 1800)
+# Byte-identical outputs with 1 and 2 threads for the tools not covered by tools_segment / tools_make_sets.
+add_test(NAME tools_threads_determinism
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_threads_determinism.sh $<TARGET_FILE_DIR:pcl_sq_fit>
+                 ${PROJECT_SOURCE_DIR}/data)
+set_tests_properties(tools_threads_determinism PROPERTIES TIMEOUT 900)

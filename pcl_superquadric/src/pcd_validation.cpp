@@ -26,6 +26,47 @@ tokens (const std::string &line)
   return out;
 }
 
+/** PCL's readHeader splits lines at ' ', '\t' and '\r' only, this tokenizer at any white space: a header line with
+  * another control character (\v, \f, NUL, ...) could be read differently by the two, so it is refused. */
+bool
+hasStrayControlCharacter (const std::string &line)
+{
+  for (char c : line)
+    if (static_cast<unsigned char> (c) < 0x20 && c != '\t' && c != '\r')
+      return true;
+  return false;
+}
+
+/** PCL 1.13's readHeader does not stop at the DATA line: it goes on reading lines as header lines while they are
+  * empty, comments, or start with a header keyword (matched as a prefix: "SIZEx" is SIZE), and stops at the first
+  * other line. Binary data that happens to hold such a line silently redefines the header behind the validation
+  * (found by fuzz/fuzz_pcd_cloud.cpp: a "SIZE ... TYPE ..." pair after "DATA binary" crashed PCL's reader). True
+  * when the lines after DATA (\a in is just past it) hold such a header line. */
+bool
+headerContinuesAfterData (std::istream &in)
+{
+  static const char *const keywords[] = {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH",
+                                         "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  std::string line;
+  for (int n = 0; n < 100000 && std::getline (in, line); ++n)
+  {
+    if (line.empty ())
+      continue;
+    std::istringstream first (line);
+    std::string type;
+    first >> type;
+    if (type.empty ())
+      return false;
+    if (type[0] == '#' || type.compare (0, 7, "VERSION") == 0)
+      continue;
+    for (const char *keyword : keywords)
+      if (type.compare (0, std::char_traits<char>::length (keyword), keyword) == 0)
+        return true;
+    return false;
+  }
+  return in.good (); // 100000 empty or comment lines: refuse rather than guess
+}
+
 bool
 toUnsigned (const std::string &s, std::uint64_t &value)
 {
@@ -61,9 +102,22 @@ validatePCDFile (const std::string &path, std::string &error)
   {
     if (line.size () > 65536)
       break;
+    const bool raw_empty = line.empty ();
     if (!line.empty () && line.back () == '\r')
       line.pop_back ();
+    if (hasStrayControlCharacter (line))
+    {
+      error = where + "control character in a header line";
+      return false;
+    }
     const std::vector<std::string> t = tokens (line);
+    if (t.empty () && !raw_empty)
+    {
+      // PCL's readHeader skips only truly empty lines; one of white space alone ("\r" in a CRLF file, " ")
+      // ends its header there, before FIELDS or DATA, and its reader then crashed (found by the fuzzers).
+      error = where + "a header line of white space only (PCL's reader stops at it)";
+      return false;
+    }
     if (t.empty () || t[0][0] == '#')
       continue;
     const std::vector<std::string> rest (t.begin () + 1, t.end ());
@@ -88,7 +142,15 @@ validatePCDFile (const std::string &path, std::string &error)
       }
     }
     else if (t[0] == "POINTS")
+    {
+      // PCL allocates what this line says: it must be valid (not just ignored, as a bad WIDTH is not).
       have_points = rest.size () == 1 && toUnsigned (rest[0], points);
+      if (!have_points)
+      {
+        error = where + "bad POINTS";
+        return false;
+      }
+    }
     else if (t[0] == "DATA")
     {
       data = rest.empty () ? "" : rest[0];
@@ -105,6 +167,15 @@ validatePCDFile (const std::string &path, std::string &error)
     error = where + "no DATA line in the header";
     return false;
   }
+  in.clear (); // a DATA line at the very end (no newline) leaves eofbit set, and tellg () would say -1
+  const std::streampos data_start = in.tellg ();
+  if (headerContinuesAfterData (in))
+  {
+    error = where + "header lines after the DATA line";
+    return false;
+  }
+  in.clear ();
+  in.seekg (data_start);
   if (data != "ascii" && data != "binary" && data != "binary_compressed")
   {
     error = where + "unknown DATA kind '" + data + "'";
@@ -125,9 +196,9 @@ validatePCDFile (const std::string &path, std::string &error)
       error = where + "bad SIZE of field '" + fields[i] + "'";
       return false;
     }
-    if (types[i] != "F" && types[i] != "I" && types[i] != "U")
+    if ((types[i] != "F" && types[i] != "I" && types[i] != "U") || (types[i] == "F" && size != 4 && size != 8))
     {
-      error = where + "bad TYPE of field '" + fields[i] + "'";
+      error = where + "bad TYPE of field '" + fields[i] + "' (F needs SIZE 4 or 8; I and U 1, 2, 4 or 8)";
       return false;
     }
     if (!counts.empty () && (!toUnsigned (counts[i], count) || count == 0 || count > 100000))
@@ -142,18 +213,51 @@ validatePCDFile (const std::string &path, std::string &error)
     error = where + "missing or bad WIDTH";
     return false;
   }
+  // PCL's reader counts points in an int and bytes in 32 bits.
+  const std::uint64_t kMaxCount = 0x7fffffffull;
+  if (width > kMaxCount || height > kMaxCount || points > kMaxCount || point_bytes > kMaxCount)
+  {
+    error = where + "WIDTH, HEIGHT, POINTS or the point size too large for PCL's reader";
+    return false;
+  }
   if (!have_points)
-    points = width * height;
+  {
+    error = where + "no POINTS line (PCL's reader needs it)";
+    return false;
+  }
   if (width * height != points)
   {
     error = where + "WIDTH x HEIGHT does not match POINTS";
     return false;
   }
-  if (data == "ascii")
-    return true;
-  const std::streampos start = in.tellg ();
+  if (points * point_bytes > 0xffffffffull)
+  {
+    error = where + "the data would exceed 4 GiB, too large for PCL's reader";
+    return false;
+  }
+  const std::streampos start = data_start;
   in.seekg (0, std::ios::end);
   const std::uint64_t available = static_cast<std::uint64_t> (in.tellg () - start);
+  // PCL allocates POINTS x the point size before it reads any data: a small file must not announce a huge
+  // cloud. In ascii, every value takes at least two bytes (a digit and a separator).
+  if (data == "ascii")
+  {
+    std::uint64_t values = 0;
+    for (std::size_t i = 0; i < fields.size (); ++i)
+    {
+      std::uint64_t count = 1;
+      if (!counts.empty ())
+        toUnsigned (counts[i], count);
+      values += count;
+    }
+    if (points * values * 2 > available + 1)
+    {
+      error = where + "truncated: the header announces " + std::to_string (points) + " points of " +
+              std::to_string (values) + " values but only " + std::to_string (available) + " bytes follow";
+      return false;
+    }
+    return true;
+  }
   if (data == "binary" && available < points * point_bytes)
   {
     error = where + "truncated: the header announces " + std::to_string (points) + " points (" +
@@ -172,7 +276,9 @@ validatePCDFile (const std::string &path, std::string &error)
     std::uint32_t compressed = 0, uncompressed = 0;
     in.read (reinterpret_cast<char *> (&compressed), 4);
     in.read (reinterpret_cast<char *> (&uncompressed), 4);
-    if (!in || compressed + 8ull > available || uncompressed != points * point_bytes)
+    // LZF expands at most about 100-fold (a 3-byte back reference copies at most 264 bytes).
+    if (!in || compressed + 8ull > available || uncompressed != points * point_bytes ||
+        uncompressed > 128ull * compressed + 1024)
     {
       error = where + "truncated or corrupt compressed data";
       return false;
