@@ -165,7 +165,7 @@ main (int argc, char **argv)
 
   pcl_sq_tools::Stage loading ("Loading", scene_path);
   pcl_sq_tools::LoadedCloud loaded;
-  if (!pcl_sq_tools::loadCloud (scene_path, loaded))
+  if (!pcl_sq_tools::loadCloud (scene_path, loaded, /*allow_empty=*/ true))
     return 1;
   std::vector<sq::SuperquadricPart> parts;
   pcl::PointCloud<pcl::PointXYZL>::Ptr labelled;

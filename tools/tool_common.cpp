@@ -67,7 +67,7 @@ checkCoordinates (const std::string &path, const pcl::PCLPointCloud2 &blob)
 } // namespace
 
 bool
-loadCloud (const std::string &path, LoadedCloud &cloud)
+loadCloud (const std::string &path, LoadedCloud &cloud, bool allow_empty)
 {
   struct stat st {};
   if (::stat (path.c_str (), &st) != 0)
@@ -106,6 +106,8 @@ loadCloud (const std::string &path, LoadedCloud &cloud)
     pcl::console::print_error ("Error: '%s': WIDTH x HEIGHT does not match the data.\n", path.c_str ());
     return false;
   }
+  if (allow_empty && cloud.blob.data.empty ())
+    return true;
   return checkCoordinates (path, cloud.blob);
 }
 

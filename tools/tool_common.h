@@ -21,10 +21,11 @@ struct LoadedCloud
   Eigen::Quaternionf orientation {Eigen::Quaternionf::Identity ()};
 };
 
-/** Loads a PCD file that must have float x, y, z, at least one finite point and no coordinate beyond +-1e15;
-  * prints a clear error and returns false otherwise. */
+/** Loads a PCD file that must have float x, y, z, at least one finite point (unless \a allow_empty and it has no
+  * point at all, e.g. an empty superquadric set) and no coordinate beyond +-1e15; prints a clear error and returns
+  * false otherwise. */
 bool
-loadCloud (const std::string &path, LoadedCloud &cloud);
+loadCloud (const std::string &path, LoadedCloud &cloud, bool allow_empty = false);
 
 /** True when the cloud has a field of that name. */
 bool
