@@ -150,6 +150,19 @@ TEST (AtomicFile, FailedWriteLeavesExistingFileUntouched)
   std::remove (path.c_str ());
 }
 
+TEST (AtomicFile, TextFileIsWrittenWholeOrNotAtAll)
+{
+  const std::string path = tempPath ("text.json");
+  std::string error;
+  ASSERT_TRUE (writeTextFileAtomically (path, "{\"a\": 1}\n", error)) << error;
+  EXPECT_EQ (readAll (path), "{\"a\": 1}\n");
+  // A destination in a folder that does not exist: an error, nothing written.
+  const std::string bad = tempPath ("no_such_dir/x.json");
+  EXPECT_FALSE (writeTextFileAtomically (bad, "x", error));
+  EXPECT_FALSE (error.empty ());
+  EXPECT_FALSE (std::ifstream (bad).good ());
+}
+
 TEST (AtomicFile, RefusesInvalidSuperquadric)
 {
   const std::string path = tempPath ("invalid.pcd");

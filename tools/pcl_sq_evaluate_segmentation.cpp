@@ -201,15 +201,7 @@ main (int argc, char **argv)
   {
     pcl_sq_tools::Stage saving ("Saving", json_path);
     const std::string text = toJson (result, gt_path, seg_path, options, gt_map);
-    const bool ok = sq::writeFileAtomically (
-        json_path,
-        [&text] (const std::string &tmp) {
-          std::ofstream out (tmp, std::ios::binary);
-          out << text;
-          out.close ();
-          return static_cast<bool> (out);
-        },
-        error);
+    const bool ok = sq::writeTextFileAtomically (json_path, text, error);
     if (!ok)
       return pcl_sq_tools::fail (kTool, error);
     saving.done ();

@@ -145,15 +145,7 @@ main (int argc, char **argv)
   if (!gt_json_path.empty ())
   {
     const std::string text = sq::groundTruthToJson (scene, result);
-    if (!sq::writeFileAtomically (
-            gt_json_path,
-            [&text] (const std::string &tmp) {
-              std::ofstream out (tmp, std::ios::binary);
-              out << text;
-              out.close ();
-              return static_cast<bool> (out);
-            },
-            error))
+    if (!sq::writeTextFileAtomically (gt_json_path, text, error))
       return pcl_sq_tools::fail (kTool, error);
   }
   print_info ("[done, ");

@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -58,6 +59,20 @@ isSameFile (const std::string &a, const std::string &b)
   if (::stat (a.c_str (), &sa) != 0 || ::stat (b.c_str (), &sb) != 0)
     return false;
   return sa.st_dev == sb.st_dev && sa.st_ino == sb.st_ino;
+}
+
+bool
+writeTextFileAtomically (const std::string &path, const std::string &text, std::string &error)
+{
+  return writeFileAtomically (
+      path,
+      [&text] (const std::string &tmp) {
+        std::ofstream out (tmp, std::ios::binary);
+        out << text;
+        out.close ();
+        return static_cast<bool> (out);
+      },
+      error);
 }
 
 bool

@@ -59,15 +59,7 @@ saveDetectionsJson (const std::string &path, const std::vector<RecognitionHypoth
                     std::string &error)
 {
   const std::string text = detectionsToJson (detections);
-  return writeFileAtomically (
-      path,
-      [&text] (const std::string &tmp) {
-        std::ofstream out (tmp, std::ios::binary);
-        out << text;
-        out.close ();
-        return static_cast<bool> (out);
-      },
-      error);
+  return writeTextFileAtomically (path, text, error);
 }
 
 } // namespace superquadric

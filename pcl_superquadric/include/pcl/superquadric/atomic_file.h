@@ -24,6 +24,10 @@ bool
 writeFileAtomically (const std::string &path, const std::function<bool (const std::string &)> &writer,
                      std::string &error);
 
+/** \brief Write a text (e.g. JSON) to a file atomically (see writeFileAtomically()). */
+bool
+writeTextFileAtomically (const std::string &path, const std::string &text, std::string &error);
+
 /** \brief True when the two names refer to the same existing file (same device and inode). */
 bool
 isSameFile (const std::string &a, const std::string &b);
