@@ -141,6 +141,21 @@ expect_fail "evaluate: -gt_map div0" "$t" "$ok" "$ok" -gt_map div0
 expect_fail "evaluate: -gt_map huge" "$t" "$ok" "$ok" -gt_map div99999999999
 expect_fail "evaluate: -json = the ground truth" "$t" "$ok" "$c/unorganized.pcd" -json "$ok"
 
+# --- pcl_sq_recognize scene.pcd model.json -o detections.json [-cloud labels.pcd]
+# (an unorganized labelled cloud is fine for -cloud: verification needs labelled points, not an image)
+t="$bin/pcl_sq_recognize"; model="$work/figurine.json"; cp "$data/models/figurine.json" "$model"
+for f in $bad_clouds $bad_sqs; do expect_fail "recognize: scene $f" "$t" "$c/$f.pcd" "$model" -o "$out/keep.json"; done
+for m in $bad_models; do expect_fail "recognize: $m" "$t" "$ok_sq" "$c/$m.json" -o "$out/keep.json"; done
+for f in $bad_clouds; do
+  expect_fail "recognize: -cloud $f" "$t" "$ok_sq" "$model" -cloud "$c/$f.pcd" -o "$out/new.json"
+done
+for o in "-max_detections 0" "-max_detections many" "-tolerance -1" "-tolerance nan" "-paper_order 2"; do
+  # shellcheck disable=SC2086
+  expect_fail "recognize: $o" "$t" "$ok_sq" "$model" -o "$out/new.json" $o
+done
+expect_fail "recognize: no -o" "$t" "$ok_sq" "$model"
+expect_fail "recognize: -o = the model" "$t" "$ok_sq" "$model" -o "$model"
+
 # --- pcl_sq_render cloud.pcd [sq.pcd] out.png: bad input is rejected before any display is needed
 if [ -x "$bin/pcl_sq_render" ]; then
   t="$bin/pcl_sq_render"; render_case=1
