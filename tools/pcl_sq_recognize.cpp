@@ -179,6 +179,9 @@ main (int argc, char **argv)
   }
   else
   {
+    // Only a superquadric set may be empty (PCL 1.13's fromPCLPointCloud2 also indexes element 0 of an empty cloud).
+    if (loaded.blob.data.empty ())
+      return pcl_sq_tools::fail (kTool, "'" + scene_path + "' has no points and is not a superquadric set");
     pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
     pcl::fromPCLPointCloud2 (loaded.blob, *cloud);
     loading.done (std::to_string (loaded.blob.width) + "x" + std::to_string (loaded.blob.height) +
