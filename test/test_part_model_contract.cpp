@@ -59,14 +59,10 @@ struct FamilyTraits<PlaneFamily>
   static Eigen::Matrix3Xd
   exactSample (std::mt19937 &rng)
   {
-    const Eigen::Matrix3d r = test::randomRotation (rng);
-    std::uniform_real_distribution<double> u (-1.0, 1.0);
-    Eigen::Matrix3Xd m (3, 500);
-    for (Eigen::Index i = 0; i < m.cols (); ++i)
-      m.col (i) = Eigen::Vector3d (0.5, 1.0, 2.0) + r * Eigen::Vector3d (1.5 * u (rng), 0.7 * u (rng), 0.0);
-    return m;
+    return sampleWithNormals (rng).first;
   }
 
+  /** Points of a plane patch in a random pose, and its normal at each. */
   static std::pair<Eigen::Matrix3Xd, Eigen::Matrix3Xd>
   sampleWithNormals (std::mt19937 &rng)
   {

@@ -274,6 +274,52 @@ selectDescriptions (const std::vector<Description> &descs, std::size_t grid_size
   return selected;
 }
 
+/** A seed on a curved surface: every family is fitted to its window widened by seed_refit_margin pixels a side
+  * (the points connected to the window's centre without a depth jump), and the most compact description that
+  * keeps the RMS bar and at least a window's worth of points replaces the seed. */
+void
+refitCurvedSeed (Description &d, const OrganizedPoints &grid,
+                 const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
+                 double max_step, const RecoverAndSelectParameters &p)
+{
+  const int grow = p.seed_refit_margin;
+  const int first = d.region.front ();
+  const int u0 = first % grid.width - grow, v0 = first / grid.width - grow;
+  const int side = p.seed_window + 2 * grow;
+  const int centre = d.region[d.region.size () / 2];
+  std::vector<int> window; // row-major order: sorted
+  for (int dv = 0; dv < side; ++dv)
+    for (int du = 0; du < side; ++du)
+    {
+      const int u = u0 + du, v = v0 + dv;
+      if (u < 0 || v < 0 || u >= grid.width || v >= grid.height)
+        continue;
+      const int j = v * grid.width + u;
+      const int ring = std::max (std::abs (u - centre % grid.width), std::abs (v - centre / grid.width));
+      if (grid.valid[j] && (grid.points[j] - grid.points[centre]).norm () <= max_step * std::max (1, ring))
+        window.push_back (j);
+    }
+  double best_value = -std::numeric_limits<double>::infinity ();
+  Description best;
+  for (std::size_t f = 0; f < families.size (); ++f)
+  {
+    double value = 0.0;
+    Description trial = refit (grid, *families[f], f, nullptr, window, tau, p, value);
+    if (trial.model && trial.rms <= max_rms && value > best_value &&
+        static_cast<int> (trial.region.size ()) >= p.seed_window * p.seed_window)
+    {
+      best_value = value;
+      best = std::move (trial);
+    }
+  }
+  if (best.model)
+  {
+    best.growing = true;
+    best.switch_tried = best.family != 0;
+    d = std::move (best);
+  }
+}
+
 /** Drops selected descriptions whose points are mostly explained by the others as well (a face plane inside the
   * superquadric of its box): among those with less than \a min_fraction of their points their own, repeatedly the
   * one whose own points are worth least (minimum description length: own points less the parameters' cost).
@@ -619,52 +665,13 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
   // a larger window around it (points connected without a depth jump) and the most compact description is kept.
   if (p.seed_refit_ratio > 0.0 && families.size () > 1)
   {
-    const int grow = p.seed_refit_margin;
     std::vector<std::size_t> weak;
     for (std::size_t s = 0; s < descs.size (); ++s)
       if (descs[s].rms > p.seed_refit_ratio * max_rms)
         weak.push_back (s);
 #pragma omp parallel for schedule(dynamic, 1)
     for (std::size_t w = 0; w < weak.size (); ++w)
-    {
-      Description &d = descs[weak[w]];
-      const int first = d.region.front ();
-      const int u0 = first % grid.width - grow, v0 = first / grid.width - grow;
-      const int side = p.seed_window + 2 * grow;
-      const int centre = d.region[d.region.size () / 2];
-      std::vector<int> window;
-      for (int dv = 0; dv < side; ++dv)
-        for (int du = 0; du < side; ++du)
-        {
-          const int u = u0 + du, v = v0 + dv;
-          if (u < 0 || v < 0 || u >= grid.width || v >= grid.height)
-            continue;
-          const int j = v * grid.width + u;
-          const int ring = std::max (std::abs (u - centre % grid.width), std::abs (v - centre / grid.width));
-          if (grid.valid[j] && (grid.points[j] - grid.points[centre]).norm () <= max_step * std::max (1, ring))
-            window.push_back (j);
-        }
-      std::sort (window.begin (), window.end ());
-      double best_value = -std::numeric_limits<double>::infinity ();
-      Description best;
-      for (std::size_t f = 0; f < families.size (); ++f)
-      {
-        double value = 0.0;
-        Description trial = refit (grid, *families[f], f, nullptr, window, tau, p, value);
-        if (trial.model && trial.rms <= max_rms && value > best_value &&
-            static_cast<int> (trial.region.size ()) >= p.seed_window * p.seed_window)
-        {
-          best_value = value;
-          best = std::move (trial);
-        }
-      }
-      if (best.model)
-      {
-        best.growing = true;
-        best.switch_tried = best.family != 0;
-        d = std::move (best);
-      }
-    }
+      refitCurvedSeed (descs[weak[w]], grid, families, tau, max_rms, max_step, p);
   }
   // Seeds that already fit badly (across an edge) are dropped.
   descs.erase (std::remove_if (descs.begin (), descs.end (), [&] (const Description &d) { return d.rms > max_rms; }),
