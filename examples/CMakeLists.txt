@@ -1,5 +1,6 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
-foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine)
+foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
+             make_single_part_model)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -19,4 +20,7 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_recognize_figurine ${PROJECT_SOURCE_DIR}/data/models/figurine.json
                    ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd)
   set_tests_properties(example_recognize_figurine PROPERTIES PASS_REGULAR_EXPRESSION "2 detection\\(s\\)")
+  add_test(NAME example_make_single_part_model
+           COMMAND example_make_single_part_model ${PROJECT_SOURCE_DIR}/data/clouds/superellipsoid_one_sided.pcd)
+  set_tests_properties(example_make_single_part_model PROPERTIES PASS_REGULAR_EXPRESSION "1 detection\\(s\\), centre")
 endif()

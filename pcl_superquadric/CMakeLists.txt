@@ -15,6 +15,7 @@ add_library(pcl_superquadric
   # part-level object models (JSON) and forward kinematics
   src/object_model.cpp
   src/forward_kinematics.cpp
+  src/object_model_from_fit.cpp
   # range-scanner simulator
   src/scene_description.cpp
   src/ray_casting.cpp

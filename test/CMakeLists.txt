@@ -5,7 +5,7 @@ include(GoogleTest)
 foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data test_object_model
         test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation
         test_recognition
-        test_pcd_validation)
+        test_pcd_validation test_object_model_from_fit)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -94,6 +94,15 @@ if(TARGET pcl_superquadric_visualization)
       set_tests_properties(tool_render_${_mode} PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
     endforeach()
   endif()
+endif()
+
+# PCL's correspondence-grouping tutorial, part-level (issue 7): our recognition vs the tutorial's SHOT + GC pipeline
+# on the tutorial's files in ../shared/data/real/pcl; skipped when they are absent.
+if(TARGET pcl_sq_correspondence_grouping AND TARGET pcl_sq_make_model)
+  add_test(NAME pcl_tutorial_comparison
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pcl_tutorial_comparison.sh ${PROJECT_SOURCE_DIR}
+                   $<TARGET_FILE_DIR:pcl_sq_fit>/..)
+  set_tests_properties(pcl_tutorial_comparison PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
 endif()
 
 # --- hardening (issue #6) ---

@@ -156,6 +156,37 @@ done
 expect_fail "recognize: no -o" "$t" "$ok_sq" "$model"
 expect_fail "recognize: -o = the model" "$t" "$ok_sq" "$model" -o "$model"
 
+# --- pcl_sq_make_model fit_sq.pcd model.json [-label L] [options]
+t="$bin/pcl_sq_make_model"
+for f in $bad_clouds $bad_sqs; do expect_fail "make_model: fit $f" "$t" "$c/$f.pcd" "$out/keep.json"; done
+expect_fail "make_model: a plain cloud, not a superquadric set" "$t" "$ok" "$out/new.json"
+for o in "-margin 0" "-margin -1" "-margin nan" "-shape_margin 0" "-extended_distance -1" "-fit_error_factor 0" \
+         "-min_fit_error -1" "-units inch" "-label -3" "-label 99"; do
+  # shellcheck disable=SC2086
+  expect_fail "make_model: $o" "$t" "$ok_sq" "$out/new.json" $o
+done
+expect_fail "make_model: no output" "$t" "$ok_sq"
+expect_fail "make_model: output = the input" "$t" "$ok_sq" "$ok_sq"
+
+# --- pcl_sq_correspondence_grouping model.pcd scene.pcd -o poses.json [-model_sq fit.pcd]
+t="$bin/pcl_sq_correspondence_grouping"
+for f in $bad_clouds; do
+  expect_fail "correspondence_grouping: model $f" "$t" "$c/$f.pcd" "$ok" -o "$out/keep.json"
+  expect_fail "correspondence_grouping: scene $f" "$t" "$ok" "$c/$f.pcd" -o "$out/keep.json"
+done
+for f in $bad_sqs; do
+  expect_fail "correspondence_grouping: -model_sq $f" "$t" "$ok" "$ok" -model_sq "$c/$f.pcd" -o "$out/new.json"
+done
+for o in "-normal_k 0" "-normal_k many" "-model_ss 0" "-scene_ss -1" "-descr_rad nan" "-max_descr_dist2 0" \
+         "-cg_size 0" "-cg_thresh 1" "-threads -1"; do
+  # shellcheck disable=SC2086
+  expect_fail "correspondence_grouping: $o" "$t" "$ok" "$ok" -o "$out/new.json" $o
+done
+expect_fail "correspondence_grouping: no -o" "$t" "$ok" "$ok"
+expect_fail "correspondence_grouping: one cloud" "$t" "$ok" -o "$out/new.json"
+cp "$ok" "$work/scene.pcd"
+expect_fail "correspondence_grouping: -o = the scene" "$t" "$ok" "$work/scene.pcd" -o "$work/scene.pcd"
+
 # --- pcl_sq_render cloud.pcd [sq.pcd] out.png: bad input is rejected before any display is needed
 if [ -x "$bin/pcl_sq_render" ]; then
   t="$bin/pcl_sq_render"; render_case=1

@@ -4,7 +4,7 @@ target_link_libraries(pcl_sq_tool_common PUBLIC pcl_superquadric)
 target_include_directories(pcl_sq_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 foreach(tool pcl_sq_fit pcl_sq_sample pcl_sq_synth pcl_sq_make_sets pcl_sq_segment pcl_sq_evaluate_segmentation
-             pcl_sq_recognize)
+             pcl_sq_recognize pcl_sq_make_model)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE pcl_sq_tool_common)
   install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
@@ -19,3 +19,11 @@ if(TARGET pcl_superquadric_visualization)
   target_compile_options(pcl_sq_render PRIVATE -Wall -Wextra)
   install(TARGETS pcl_sq_render RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()
+# --- pcl_sq_correspondence_grouping (baseline: PCL's correspondence-grouping tutorial) ---
+# Needs PCL's features, keypoints/filters and recognition modules, which the core library does not use.
+find_package(PCL 1.13 REQUIRED COMPONENTS features filters recognition kdtree search)
+add_executable(pcl_sq_correspondence_grouping pcl_sq_correspondence_grouping.cpp)
+target_include_directories(pcl_sq_correspondence_grouping SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(pcl_sq_correspondence_grouping PRIVATE pcl_sq_tool_common pcl_features pcl_filters
+                      pcl_recognition pcl_kdtree pcl_search nlohmann_json::nlohmann_json)
+install(TARGETS pcl_sq_correspondence_grouping RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
