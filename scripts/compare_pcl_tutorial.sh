@@ -52,6 +52,7 @@ if [ -n "${PCL_SQ_SEGMENT_THRESHOLD:-}" ]; then
   start=$(now)
   run segment "$bin/pcl_sq_segment" "$scene" "$out/scene_labels.pcd" "$out/scene_parts.pcd" \
     -threshold "$PCL_SQ_SEGMENT_THRESHOLD"
+  echo "stage_Segmenting $(awk '$1 == "segment" { print $2 }' "$times")" >> "$times"
   run recognize_parts "$bin/pcl_sq_recognize" "$out/scene_parts.pcd" "$out/milk_carton.json" \
     -cloud "$out/scene_labels.pcd" -o "$out/detections.json" -trace
   echo "recognize $(elapsed "$start" "$(now)")" >> "$times"
