@@ -11,7 +11,10 @@
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
+#include <sstream>
 
 using namespace pcl::console;
 namespace sq = pcl::superquadric;
@@ -98,9 +101,28 @@ main (int argc, char **argv)
   if (!sq::makeSinglePartModel (chosen->model, chosen->fit_error, options, model, error))
     return pcl_sq_tools::fail (kTool, error);
   making.done ();
-  const std::string text = sq::toJson (model);
-  if (text.empty ())
+  const std::string json_text = sq::toJson (model);
+  if (json_text.empty ())
     return pcl_sq_tools::fail (kTool, "cannot write the model as JSON");
+  // Where the model came from, as the file's description (after "units"; not kept in memory by the reader).
+  std::ostringstream description;
+  description << "One-part model made by " << kTool << " from " << pcds[0] << ": fit "
+              << chosen->model.toString () << ", RMS radial distance " << chosen->fit_error << "; sizes x/: "
+              << 1.0 + options.size_margin << ", volume x/: (" << 1.0 + options.size_margin << ")^3, shapes +- "
+              << options.shape_margin << ", V' radius " << options.extended_distance_factor
+              << " x the largest semi-axis, E = max (" << options.fit_error_factor << " x RMS, "
+              << options.min_fit_error_fraction << " x the smallest semi-axis), P = 1.";
+  const nlohmann::ordered_json parsed = nlohmann::ordered_json::parse (json_text, nullptr, /*allow_exceptions=*/ false);
+  if (parsed.is_discarded ())
+    return pcl_sq_tools::fail (kTool, "cannot write the model as JSON");
+  nlohmann::ordered_json with_description;
+  for (auto it = parsed.begin (); it != parsed.end (); ++it)
+  {
+    with_description[it.key ()] = it.value ();
+    if (it.key () == "units")
+      with_description["description"] = description.str ();
+  }
+  const std::string text = with_description.dump (2) + "\n";
   print_info ("%s", text.c_str ());
 
   pcl_sq_tools::Stage saving ("Saving", jsons[0]);
