@@ -19,6 +19,7 @@ if [ ! -f "$model_cloud" ] || [ ! -f "$scene" ]; then
   echo "skipped: $model_cloud or $scene is absent"
   exit 77
 fi
+command -v python3 > /dev/null || { echo "error: python3 is needed (scripts/debian-packages.txt)" >&2; exit 1; }
 for t in pcl_sq_fit pcl_sq_make_model pcl_sq_recognize pcl_sq_correspondence_grouping; do
   [ -x "$bin/$t" ] || { echo "error: $bin/$t is not built" >&2; exit 1; }
 done
