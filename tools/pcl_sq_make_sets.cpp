@@ -8,6 +8,8 @@
  *   complex    20 scenes with one or two figurines among 20-60 other parts on the table
  *   negatives  10 scenes of clutter, no figurine (any figurine found there is a false positive)
  *   simple     the H-object among a few other blocks and cylinders (Fig. 5), 4 viewpoints
+ * With -sensor kinect (metre scale, Kinect-like depth noise):
+ *   tabletop   12 scenes of 2-6 boxes, cylinders, spheres and superquadrics (3-12 cm) on a table seen from 1-1.8 m
  */
 #include "tool_common.h"
 
@@ -49,9 +51,14 @@ printHelp (const char *name)
               "                   the tool's source tree, else ./data/models)\n");
   print_info ("  -seed S          base seed; the same seed gives the same sets             (default: 2004)\n");
   print_info ("  -realism L       ideal or realistic parts for isolated/complex/negatives  (default: realistic)\n");
+  print_info ("  -sensor S        structured_light (the sets above, mm) or kinect (metres: 640 x 480 Kinect-like\n"
+              "                   scans, set tabletop)                                 (default: structured_light)\n");
   print_info ("  -threads N       scanner threads, 0 = all cores (output does not depend on it) (default: 0)\n");
   print_info ("  -h               this help\n\n");
-  print_info ("Scans are 450 x 450, range noise 0.2 mm, projector shadows on; the 'simple' set uses ideal parts.\n");
+  print_info ("Scans are 450 x 450, range noise 0.2 mm, projector shadows on; the 'simple' set uses ideal parts.\n"
+              "-sensor kinect: the set 'tabletop' (12 scenes, -sets tabletop), units m, the scene files' \"sensor\":\n"
+              "{\"model\": \"kinect\"} defaults (docs/scene_format.md): depth noise 1.425e-3 z^2, 1/8 px disparity steps,\n"
+              "depth 0.5-4 m, no depth at edges, IR projector shadows.\n");
 }
 
 /** The seven figurine configurations: child part -> ZYZ joint angles in degrees. */
@@ -134,6 +141,8 @@ struct Table
 {
   std::vector<std::pair<Eigen::Vector2d, double>> taken;
   double half_width {110.0};
+  /** Free gap between footprints. */
+  double margin {2.0};
 
   bool
   place (std::mt19937 &rng, double radius, Eigen::Vector2d &at, int tries = 200)
@@ -144,7 +153,7 @@ struct Table
       const Eigen::Vector2d c (u (rng), u (rng));
       bool free = true;
       for (const auto &t : taken)
-        free = free && (c - t.first).norm () > radius + t.second + 2.0;
+        free = free && (c - t.first).norm () > radius + t.second + margin;
       if (free)
       {
         taken.emplace_back (c, radius);
@@ -377,6 +386,94 @@ struct Generator
     return writeIndex ("simple", index, error);
   }
 
+  /** Kinect scale (metres): primitives the size of household objects on a table seen from 1-1.8 m. */
+  bool
+  tabletop (std::string &error)
+  {
+    json index = {{"set", "tabletop"}, {"scans", json::array ()}};
+    std::mt19937 rng (static_cast<std::uint32_t> (seed * 31 + 5));
+    std::uniform_real_distribution<double> unit (0.0, 1.0);
+    auto range = [&] (double lo, double hi) { return lo + (hi - lo) * unit (rng); };
+    for (int s = 0; s < 12; ++s)
+    {
+      const double az = range (0.0, 2.0 * M_PI), el = range (35.0, 60.0) * M_PI / 180.0, dist = range (1.0, 1.8);
+      const Eigen::Vector3d look_at (0.0, 0.0, 0.05);
+      const Eigen::Vector3d position = look_at + dist * Eigen::Vector3d (std::cos (el) * std::sin (az),
+                                                                         -std::cos (el) * std::cos (az), std::sin (el));
+      json scene = {{"format", "pcl_superquadric.scene"},
+                    {"version", 1},
+                    {"units", "m"},
+                    {"objects", json::array ()},
+                    {"superquadrics", json::array ()},
+                    {"boxes", json::array ()},
+                    {"planes", {{{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}},
+                    {"sensor", {{"model", "kinect"}, {"position", vec (position)}, {"look_at", vec (look_at)},
+                                {"up", {0, 0, 1}}}},
+                    {"realism", {{"level", realism}}},
+                    {"seed", seed + 4000 + s}};
+      Table table;
+      table.half_width = 0.3;
+      table.margin = 0.03;
+      const int wanted = 2 + static_cast<int> (unit (rng) * 5.0) % 5;
+      for (int o = 0, failures = 0; o < wanted && failures < 50;)
+      {
+        const double kind = unit (rng);
+        const double yaw = range (-180.0, 180.0);
+        Eigen::Vector2d at;
+        if (kind < 0.4) // box
+        {
+          const Eigen::Vector3d half (range (0.03, 0.12), range (0.03, 0.12), range (0.03, 0.12));
+          if (!table.place (rng, half.head<2> ().norm (), at))
+          {
+            ++failures;
+            continue;
+          }
+          scene["boxes"].push_back ({{"size", vec (half)}, {"t", {at.x (), at.y (), half.z ()}}, {"euler_zyz_deg", {yaw, 0, 0}}});
+        }
+        else
+        {
+          double a1, a2, a3, e1, e2, tilt = 0.0;
+          if (kind < 0.75) // cylinder (a can, a bottle), mostly standing
+          {
+            a1 = a2 = range (0.03, 0.06);
+            a3 = range (0.05, 0.12);
+            e1 = 0.1;
+            e2 = 1.0;
+            tilt = unit (rng) < 0.3 ? 90.0 : 0.0;
+          }
+          else if (kind < 0.85) // ball
+          {
+            a1 = a2 = a3 = range (0.04, 0.08);
+            e1 = e2 = 1.0;
+          }
+          else // other superquadric
+          {
+            a1 = range (0.03, 0.08);
+            a2 = range (0.03, 0.08);
+            a3 = range (0.03, 0.08);
+            e1 = range (0.2, 1.5);
+            e2 = range (0.2, 1.5);
+          }
+          const double radius = tilt > 0.0 ? std::max (a3, a1) : std::max (a1, a2) * 1.42;
+          const double height = tilt > 0.0 ? a1 : a3;
+          if (!table.place (rng, radius, at))
+          {
+            ++failures;
+            continue;
+          }
+          scene["superquadrics"].push_back ({{"a", {a1, a2, a3}}, {"e", {e1, e2}}, {"t", {at.x (), at.y (), height}},
+                                             {"euler_zyz_deg", {yaw, tilt, 0}}});
+        }
+        ++o;
+      }
+      char name[32];
+      std::snprintf (name, sizeof (name), "scene%02d", s + 1);
+      if (!emit ("tabletop", name, scene, index, error))
+        return false;
+    }
+    return writeIndex ("tabletop", index, error);
+  }
+
   bool
   writeIndex (const std::string &set, const json &index, std::string &error)
   {
@@ -417,14 +514,22 @@ main (int argc, char **argv)
     return 1;
   if (g.threads < 0 || g.threads > 1024)
     return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
-  std::string sets_arg = "isolated,complex,negatives,simple";
+  std::string sensor = "structured_light";
+  parse_argument (argc, argv, "-sensor", sensor);
+  if (sensor != "structured_light" && sensor != "kinect")
+    return pcl_sq_tools::fail (kTool, "-sensor must be 'structured_light' or 'kinect'");
+  const bool kinect = sensor == "kinect";
+  std::string sets_arg = kinect ? "tabletop" : "isolated,complex,negatives,simple";
   parse_argument (argc, argv, "-sets", sets_arg);
   std::vector<std::string> sets;
   std::stringstream ss (sets_arg);
   for (std::string s; std::getline (ss, s, ',');)
   {
-    if (s != "isolated" && s != "complex" && s != "negatives" && s != "simple")
-      return pcl_sq_tools::fail (kTool, "unknown set '" + s + "' (isolated, complex, negatives, simple)");
+    if (kinect && s != "tabletop")
+      return pcl_sq_tools::fail (kTool, "unknown set '" + s + "' for -sensor kinect (tabletop)");
+    if (!kinect && s != "isolated" && s != "complex" && s != "negatives" && s != "simple")
+      return pcl_sq_tools::fail (kTool, "unknown set '" + s + "' (isolated, complex, negatives, simple; "
+                                        "tabletop with -sensor kinect)");
     sets.push_back (s);
   }
   std::string error;
@@ -446,6 +551,8 @@ main (int argc, char **argv)
       ok = g.cluttered ("complex", 20, true, error);
     else if (set == "negatives")
       ok = g.cluttered ("negatives", 10, false, error);
+    else if (set == "tabletop")
+      ok = g.tabletop (error);
     else
       ok = g.simple (error);
     if (!ok)

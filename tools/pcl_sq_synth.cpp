@@ -37,6 +37,11 @@ printHelp (const char *name)
               "fov %g deg, max range %g, units mm, no noise, no shadows, ideal parts, seed 1.\n",
               d.width, d.height, d.position.x (), d.position.y (), d.position.z (), d.look_at.x (), d.look_at.y (),
               d.look_at.z (), d.fov_deg, d.max_range);
+  const sq::KinectDepthModel k;
+  print_info ("With \"sensor\": {\"model\": \"kinect\"} (metres): 640x480, fov 57.8 deg, depth noise %g z^2, disparity\n"
+              "quantised to %g px (focal %g px, baseline %g), depth in [%g, %g], edge pixels (jump > %g z) dropped,\n"
+              "projector shadows on.\n",
+              k.sigma_coefficient, k.disparity_step_px, k.focal_px, k.baseline, k.min_depth, k.max_depth, k.edge_jump);
   print_info ("out.pcd is an organized PointXYZL cloud (width x height, NaN = no hit, binary compressed) in world\n"
               "coordinates with the sensor pose in its header; label 0 = background/table, object o part p = o*100+p+1,\n"
               "free superquadric s = 100000+s+1, box b = 200000+b+1. Outputs are written atomically and never over an\n"
@@ -132,8 +137,12 @@ main (int argc, char **argv)
     finite += std::isfinite (p.x) ? 1 : 0;
   print_info ("[done, ");
   print_value ("%g", tt.toc ());
-  print_info (" ms : %ux%u pixels, %zu hits (%zu on planes), %zu shadowed, %zu parts]\n", result.cloud.width,
+  print_info (" ms : %ux%u pixels, %zu hits (%zu on planes), %zu shadowed, %zu parts", result.cloud.width,
               result.cloud.height, finite, result.plane_pixels, result.shadowed_pixels, result.parts.size ());
+  if (scene.sensor.model == sq::SensorModel::KINECT)
+    print_info (", %zu edge pixels and %zu out of depth range dropped", result.edge_pixels,
+                result.out_of_range_pixels);
+  print_info ("]\n");
 
   tt.tic ();
   print_highlight ("Saving ");

@@ -260,7 +260,12 @@ RangeScanner::scan (ScanResult &result, std::string &error, int threads) const
     cloud.height = static_cast<std::uint32_t> (height);
     cloud.is_dense = false;
     cloud.points.resize (static_cast<std::size_t> (width) * height);
-    std::vector<unsigned char> shadowed (cloud.points.size (), 0);
+    const std::size_t n_pixels = cloud.points.size ();
+    std::vector<unsigned char> shadowed (n_pixels, 0), edge (n_pixels, 0), out_of_range (n_pixels, 0);
+    const double nan_d = std::numeric_limits<double>::quiet_NaN ();
+    // Pass 1: the nearest hit of every pixel (NaN: none) and its projector shadow.
+    std::vector<double> hit_t (n_pixels, nan_d);
+    std::vector<std::uint32_t> hit_label (n_pixels, scan_labels::kBackground);
     const Eigen::Vector3d origin = s.position;
     const Eigen::Vector3d projector = s.position + scene_.projector_offset;
     const float nan = std::numeric_limits<float>::quiet_NaN ();
@@ -272,14 +277,13 @@ RangeScanner::scan (ScanResult &result, std::string &error, int threads) const
       for (int u = 0; u < width; ++u)
       {
         const std::size_t idx = static_cast<std::size_t> (v) * width + u;
-        pcl::PointXYZL &pt = cloud.points[idx];
-        pt.x = pt.y = pt.z = nan;
-        pt.label = scan_labels::kBackground;
         const Eigen::Vector3d d = pixelDirection (u, v);
         double t;
         std::uint32_t label = 0;
         if (!castRay (origin, d, 0.0, s.max_range, t, label))
           continue;
+        hit_t[idx] = t;
+        hit_label[idx] = label;
         const Eigen::Vector3d p = origin + t * d;
         if (scene_.shadows)
         {
@@ -289,20 +293,93 @@ RangeScanner::scan (ScanResult &result, std::string &error, int threads) const
           {
             const double eps = 1e-5 * std::max (1.0, t);
             if (dist > 2.0 * eps && occluded (p, to / dist, eps, dist - eps))
-            {
               shadowed[idx] = 1;
-              continue;
-            }
           }
         }
+      }
+    }
+
+    // Kinect: true depth along the optical axis of every hit, for the edge test.
+    const bool kinect = s.model == SensorModel::KINECT;
+    const KinectDepthModel &k = s.kinect;
+    std::vector<double> depth;
+    if (kinect)
+    {
+      depth.assign (n_pixels, nan_d);
+      for (int v = 0; v < height; ++v)
+        for (int u = 0; u < width; ++u)
+        {
+          const std::size_t idx = static_cast<std::size_t> (v) * width + u;
+          if (std::isfinite (hit_t[idx]))
+            depth[idx] = hit_t[idx] * pixelDirection (u, v).dot (camera_rotation_.col (2));
+        }
+    }
+    // The jump threshold is per native pixel: a coarser image (smaller focal length) allows larger jumps.
+    const double edge_jump = k.edge_jump * std::max (1.0, k.focal_px / focal_);
+    const auto nearDepthJump = [&] (int u, int v, double z) {
+      for (int dv = -k.edge_width_px; dv <= k.edge_width_px; ++dv)
+        for (int du = -k.edge_width_px; du <= k.edge_width_px; ++du)
+        {
+          const int uu = u + du, vv = v + dv;
+          if ((du == 0 && dv == 0) || uu < 0 || vv < 0 || uu >= width || vv >= height)
+            continue;
+          const double zn = depth[static_cast<std::size_t> (vv) * width + uu];
+          if (!std::isfinite (zn) || std::abs (zn - z) > edge_jump * std::min (z, zn))
+            return true;
+        }
+      return false;
+    };
+    const std::uint64_t depth_seed = mixHash (scene_.seed ^ 0x4B696E6563744431ull);
+
+    // Pass 2: measured points.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(n_threads)
+    for (int v = 0; v < height; ++v)
+    {
+      for (int u = 0; u < width; ++u)
+      {
+        const std::size_t idx = static_cast<std::size_t> (v) * width + u;
+        pcl::PointXYZL &pt = cloud.points[idx];
+        pt.x = pt.y = pt.z = nan;
+        pt.label = scan_labels::kBackground;
+        const double t = hit_t[idx];
+        if (!std::isfinite (t) || shadowed[idx])
+          continue;
+        const Eigen::Vector3d d = pixelDirection (u, v);
         double tn = t;
+        if (kinect)
+        {
+          const double z = depth[idx];
+          if (z < k.min_depth || z > k.max_depth)
+          {
+            out_of_range[idx] = 1;
+            continue;
+          }
+          if (k.edge_width_px > 0 && nearDepthJump (u, v, z))
+          {
+            edge[idx] = 1;
+            continue;
+          }
+          double zn = z + k.sigma_coefficient * z * z * pixelGaussian (depth_seed, idx);
+          if (k.disparity_step_px > 0.0)
+          {
+            const double fb = k.focal_px * k.baseline;
+            const double disparity = std::round (fb / zn / k.disparity_step_px) * k.disparity_step_px;
+            zn = disparity > 0.0 ? fb / disparity : nan_d;
+          }
+          if (!(zn >= k.min_depth && zn <= k.max_depth))
+          {
+            out_of_range[idx] = 1;
+            continue;
+          }
+          tn = t * (zn / z);
+        }
         if (scene_.range_sigma > 0.0)
           tn += scene_.range_sigma * pixelGaussian (scene_.seed, idx);
         const Eigen::Vector3d q = origin + tn * d;
         pt.x = static_cast<float> (q.x ());
         pt.y = static_cast<float> (q.y ());
         pt.z = static_cast<float> (q.z ());
-        pt.label = label;
+        pt.label = hit_label[idx];
       }
     }
 
@@ -316,6 +393,8 @@ RangeScanner::scan (ScanResult &result, std::string &error, int threads) const
     for (std::size_t i = 0; i < cloud.points.size (); ++i)
     {
       out.shadowed_pixels += shadowed[i];
+      out.edge_pixels += edge[i];
+      out.out_of_range_pixels += out_of_range[i];
       const pcl::PointXYZL &pt = cloud.points[i];
       if (!std::isfinite (pt.x))
         continue;
@@ -398,6 +477,20 @@ groundTruthToJson (const SceneDescription &scene, const ScanResult &result)
                       {"position", vec (scene.sensor.position)}, {"look_at", vec (scene.sensor.look_at)},
                       {"up", vec (scene.sensor.up)},      {"fov_deg", scene.sensor.fov_deg},
                       {"max_range", scene.sensor.max_range}};
+    if (scene.sensor.model == SensorModel::KINECT)
+    {
+      const KinectDepthModel &k = scene.sensor.kinect;
+      root["sensor"]["model"] = "kinect";
+      root["sensor"]["kinect"] = {{"focal_px", k.focal_px},
+                                  {"baseline", k.baseline},
+                                  {"disparity_step_px", k.disparity_step_px},
+                                  {"sigma_coefficient", k.sigma_coefficient},
+                                  {"min_depth", k.min_depth},
+                                  {"max_depth", k.max_depth},
+                                  {"edge_jump", k.edge_jump},
+                                  {"edge_width_px", k.edge_width_px},
+                                  {"projector_shadows", k.projector_shadows}};
+    }
     root["noise"] = {{"range_sigma", scene.range_sigma}};
     if (scene.shadows)
       root["shadows"] = {{"projector_offset", vec (scene.projector_offset)}};
@@ -405,6 +498,11 @@ groundTruthToJson (const SceneDescription &scene, const ScanResult &result)
                            "box b: 200000+b+1";
     root["plane_pixels"] = result.plane_pixels;
     root["shadowed_pixels"] = result.shadowed_pixels;
+    if (scene.sensor.model == SensorModel::KINECT)
+    {
+      root["edge_pixels"] = result.edge_pixels;
+      root["out_of_range_pixels"] = result.out_of_range_pixels;
+    }
     std::unordered_map<std::uint32_t, std::size_t> by_label;
     for (std::size_t i = 0; i < result.parts.size (); ++i)
       by_label[result.parts[i].label] = i;

@@ -190,6 +190,66 @@ struct Parser
     return true;
   }
 
+  /** Kinect defaults (metres) in scene units: \a metre = scene units per metre. */
+  static void
+  setKinectDefaults (SensorDescription &s, double metre)
+  {
+    s.model = SensorModel::KINECT;
+    s.kinect = KinectDepthModel ();
+    s.width = 640;
+    s.height = 480;
+    s.fov_deg = 2.0 * std::atan (320.0 / s.kinect.focal_px) / kDegToRad;
+    s.position = Eigen::Vector3d (0.0, -0.9, 0.8) * metre;
+    s.look_at = Eigen::Vector3d (0.0, 0.0, 0.05) * metre;
+    s.max_range = 10.0 * metre;
+    s.kinect.baseline *= metre;
+    s.kinect.min_depth *= metre;
+    s.kinect.max_depth *= metre;
+    s.kinect.sigma_coefficient /= metre;
+  }
+
+  bool
+  kinect (const json &j, const std::string &path, KinectDepthModel &k)
+  {
+    if (!checkKeys (j, path, {"focal_px", "baseline", "disparity_step_px", "sigma_coefficient", "min_depth",
+                              "max_depth", "edge_jump", "edge_width_px", "projector_shadows"}))
+      return false;
+    if (!optNumber (j, path, "focal_px", k.focal_px) || !optNumber (j, path, "baseline", k.baseline) ||
+        !optNumber (j, path, "disparity_step_px", k.disparity_step_px) ||
+        !optNumber (j, path, "sigma_coefficient", k.sigma_coefficient) ||
+        !optNumber (j, path, "min_depth", k.min_depth) || !optNumber (j, path, "max_depth", k.max_depth) ||
+        !optNumber (j, path, "edge_jump", k.edge_jump))
+      return false;
+    if (!(k.focal_px > 0.0))
+      return fail (key (path, "focal_px"), "must be positive");
+    if (!(k.baseline > 0.0))
+      return fail (key (path, "baseline"), "must be positive");
+    if (!(k.disparity_step_px >= 0.0 && k.disparity_step_px <= 100.0))
+      return fail (key (path, "disparity_step_px"), "must be in [0, 100]");
+    if (!(k.sigma_coefficient >= 0.0))
+      return fail (key (path, "sigma_coefficient"), "must be non-negative");
+    if (!(k.min_depth >= 0.0))
+      return fail (key (path, "min_depth"), "must be non-negative");
+    if (!(k.max_depth > k.min_depth))
+      return fail (key (path, "max_depth"), "must be greater than min_depth");
+    if (!(k.edge_jump > 0.0))
+      return fail (key (path, "edge_jump"), "must be positive");
+    if (j.contains ("edge_width_px"))
+    {
+      if (!j["edge_width_px"].is_number_integer () || j["edge_width_px"].get<long long> () < 0 ||
+          j["edge_width_px"].get<long long> () > 16)
+        return fail (key (path, "edge_width_px"), "must be an integer in [0, 16]");
+      k.edge_width_px = j["edge_width_px"].get<int> ();
+    }
+    if (j.contains ("projector_shadows"))
+    {
+      if (!j["projector_shadows"].is_boolean ())
+        return fail (key (path, "projector_shadows"), "must be true or false");
+      k.projector_shadows = j["projector_shadows"].get<bool> ();
+    }
+    return true;
+  }
+
   bool
   parse (const json &root, const std::string &base_dir, SceneDescription &scene)
   {
@@ -312,9 +372,24 @@ struct Parser
     {
       const json &j = root["sensor"];
       const std::string p = "sensor";
-      if (!checkKeys (j, p, {"width", "height", "position", "look_at", "up", "fov_deg", "max_range"}))
+      if (!checkKeys (j, p, {"width", "height", "position", "look_at", "up", "fov_deg", "max_range", "model", "kinect"}))
         return false;
       SensorDescription &s = scene.sensor;
+      if (j.contains ("model"))
+      {
+        const std::string model = j["model"].is_string () ? j["model"].get<std::string> () : "";
+        if (model == "kinect")
+          setKinectDefaults (s, unit_scale * 1000.0);
+        else if (model != "structured_light")
+          return fail (key (p, "model"), "must be \"structured_light\" (default) or \"kinect\"");
+      }
+      if (j.contains ("kinect"))
+      {
+        if (s.model != SensorModel::KINECT)
+          return fail (key (p, "kinect"), "only with \"model\": \"kinect\"");
+        if (!kinect (j["kinect"], key (p, "kinect"), s.kinect))
+          return false;
+      }
       for (const char *k : {"width", "height"})
         if (j.contains (k))
         {
@@ -356,6 +431,14 @@ struct Parser
         return fail ("shadows.projector_offset", "missing (projector position relative to the sensor)");
       if (!vec3 (j["projector_offset"], "shadows.projector_offset", scene.projector_offset))
         return false;
+      scene.shadows = true;
+    }
+    else if (scene.sensor.model == SensorModel::KINECT && scene.sensor.kinect.projector_shadows)
+    {
+      // The IR projector sits one baseline to the right of the IR camera (camera x axis).
+      const SensorDescription &s = scene.sensor;
+      const Eigen::Vector3d camera_x = (s.look_at - s.position).normalized ().cross (s.up).normalized ();
+      scene.projector_offset = s.kinect.baseline * camera_x;
       scene.shadows = true;
     }
     if (root.contains ("realism"))

@@ -98,12 +98,17 @@ struct ScanResult
   std::size_t plane_pixels {0};
   /** Pixels dropped by projector shadows. */
   std::size_t shadowed_pixels {0};
+  /** KINECT sensor: pixels dropped next to depth jumps, and for depth outside [min_depth, max_depth]. */
+  std::size_t edge_pixels {0};
+  std::size_t out_of_range_pixels {0};
 };
 
 /** \brief Simulated structured-light range scanner: one ray per pixel, nearest hit among all parts
   * (object parts from forwardKinematics() with the scene's deformations, free superquadrics, boxes, planes),
-  * Gaussian range noise along the ray and optional projector shadows. Rows run in parallel with OpenMP; the
-  * output does not depend on the thread count (per-pixel random numbers are seeded from (seed, pixel)).
+  * Gaussian range noise along the ray and optional projector shadows. With a KINECT sensor
+  * (KinectDepthModel) the depth gets depth-dependent noise and disparity quantisation, and pixels at depth
+  * jumps or out of the depth range are dropped. Rows run in parallel with OpenMP; the output does not depend
+  * on the thread count (per-pixel random numbers are seeded from (seed, pixel)).
   */
 class RangeScanner
 {

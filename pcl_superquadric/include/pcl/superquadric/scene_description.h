@@ -48,6 +48,51 @@ struct ScenePlane
   Eigen::Vector3d normal {Eigen::Vector3d::UnitZ ()};
 };
 
+/** \brief Depth model of a Kinect-class (structured-light triangulation, 640 x 480) sensor, used when
+  * SensorDescription::model is KINECT. Lengths in scene units (the defaults below are metres and are scaled
+  * by the parser for "mm" or "cm" scenes). Depth z is measured along the optical axis, not along the ray.
+  *
+  * Per pixel: the true depth z gets Gaussian noise of standard deviation sigma_z = sigma_coefficient * z^2
+  * (the random error grows quadratically with depth: Khoshelham & Oude Elberink, Sensors 12:1437, 2012,
+  * report a few mm at close range and about 4 cm at 5 m; the default gives 1.4 mm at 1 m, 3.6 cm at 5 m),
+  * then the disparity d = focal_px * baseline / z is quantised to multiples of disparity_step_px, so depth
+  * comes in steps of dz = z^2 * disparity_step_px / (focal_px * baseline) (2.9 mm at 1 m, 11.5 mm at 2 m).
+  * Pixels within edge_width_px (Chebyshev distance) of a depth jump (neighbour without a hit, or depth
+  * differing by more than edge_jump * the smaller depth) lose their depth, as do depths outside
+  * [min_depth, max_depth]; the IR projector, baseline to the camera's right, casts shadows.
+  */
+struct KinectDepthModel
+{
+  /** Focal length of the disparity image in pixels (at the native 640-pixel width). */
+  double focal_px {580.0};
+  /** Camera-projector baseline. */
+  double baseline {0.075};
+  /** Disparity quantisation step, pixels (0 = no quantisation). */
+  double disparity_step_px {0.125};
+  /** sigma_z = sigma_coefficient * z^2 (units: 1 / scene unit). */
+  double sigma_coefficient {1.425e-3};
+  /** Valid depth range. */
+  double min_depth {0.5};
+  double max_depth {4.0};
+  /** Relative depth jump between neighbouring pixels that makes an edge (fraction of the smaller depth), at
+    * the native resolution; an image with a smaller focal length than focal_px scales it by focal_px / focal. */
+  double edge_jump {0.02};
+  /** Pixels within this Chebyshev distance of an edge are dropped (0 = none). */
+  int edge_width_px {1};
+  /** Projector shadows with the projector at sensor position + baseline * camera x axis (unless the scene
+    * gives "shadows" explicitly). */
+  bool projector_shadows {true};
+};
+
+/** \brief Sensor models of the simulator. */
+enum class SensorModel
+{
+  /** Today's default: a structured-light scanner with range noise along the ray (noise.range_sigma). */
+  STRUCTURED_LIGHT,
+  /** Kinect-class: 640 x 480, metres, depth-dependent quantised depth, missing depth at edges. */
+  KINECT
+};
+
 /** \brief A perspective range sensor. Defaults: 450 x 450 pixels about 58 cm from the centre of a
   * 25 x 25 x 20 cm work space on a table at z = 0 (x, y in [-125, 125] mm, z in [0, 200] mm), seen obliquely
   * from -y (58 degrees below the horizon), with the field of view chosen so that the work space fills the image:
@@ -65,6 +110,11 @@ struct SensorDescription
   double fov_deg {30.0};
   /** Hits farther than this (along the ray) are dropped. */
   double max_range {2000.0};
+  /** STRUCTURED_LIGHT (default) or KINECT ("sensor": {"model": "kinect"}: defaults 640 x 480, fov 57.8
+    * degrees (focal 580 px), max_range 10 m, about 1.2 m above and in front of the origin). */
+  SensorModel model {SensorModel::STRUCTURED_LIGHT};
+  /** Depth model used when model is KINECT. */
+  KinectDepthModel kinect;
 };
 
 /** \brief A scene file (format "pcl_superquadric.scene", version 1, see docs/scene_format.md). */
