@@ -33,6 +33,10 @@ add_test(NAME tools_recognize
 set_tests_properties(tools_recognize PROPERTIES TIMEOUT 300)
 add_test(NAME tools_make_sets
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
+# Every tool with default options on a small Kinect-mode scan (metres, depth-dependent quantised noise).
+add_test(NAME tools_kinect
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_kinect.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
+set_tests_properties(tools_kinect PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
 add_test(NAME tools_evaluate_segmentation
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_evaluate_segmentation.sh
                  $<TARGET_FILE_DIR:pcl_sq_evaluate_segmentation> ${PROJECT_SOURCE_DIR}/data)

@@ -23,4 +23,9 @@ rc=0; "$bin/pcl_sq_make_sets" "$work/c" -sets nonsense > /dev/null 2>&1 || rc=$?
 [ "$rc" -eq 1 ] || { echo "unknown set: exit $rc"; exit 1; }
 rc=0; "$bin/pcl_sq_make_sets" "$work/c" -realism weird > /dev/null 2>&1 || rc=$?
 [ "$rc" -eq 1 ] || { echo "bad realism: exit $rc"; exit 1; }
+rc=0; "$bin/pcl_sq_make_sets" "$work/c" -sensor sonar > /dev/null 2>&1 || rc=$?
+[ "$rc" -eq 1 ] || { echo "bad sensor: exit $rc"; exit 1; }
+rc=0; "$bin/pcl_sq_make_sets" "$work/c" -sensor kinect -sets simple > /dev/null 2>&1 || rc=$?
+[ "$rc" -eq 1 ] || { echo "kinect with a millimetre set: exit $rc"; exit 1; }
+"$bin/pcl_sq_make_sets" -h | grep -q -- "-sensor"
 echo "tools_make_sets: 1 passed, 0 failed"
