@@ -14,6 +14,7 @@ foreach(name test_superquadric test_fitting test_sac_model test_io test_real_dat
 endforeach()
 # Real data lives beside the checkout (../shared/data); tests skip when it is absent.
 target_compile_definitions(test_real_data PRIVATE PCL_SQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(test_kinect_sensor PRIVATE PCL_SQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
 # Tool tests: bad input gets a clear message and exit status 1, never a crash; outputs never clobbered.
 add_test(NAME tools_bad_input

@@ -6,6 +6,7 @@
 #include <pcl/superquadric/range_scanner.h>
 #include <pcl/superquadric/scene_description.h>
 
+#include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>
 
 #include <gtest/gtest.h>
@@ -14,8 +15,11 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iostream>
 #include <set>
 #include <string>
 
@@ -94,6 +98,33 @@ sameBits (const pcl::PointCloud<pcl::PointXYZL> &a, const pcl::PointCloud<pcl::P
 const char *const kTable = R"("planes": [{"point": [0, 0, 0], "normal": [0, 0, 1]}],
     "boxes": [{"size": [0.08, 0.06, 0.05], "t": [-0.12, 0.05, 0.05], "euler_zyz_deg": [20, 0, 0]}],
     "superquadrics": [{"a": [0.04, 0.04, 0.09], "e": [0.1, 1.0], "t": [0.12, -0.02, 0.09]}])";
+/** Horizontally neighbouring finite pixels: the fraction at equal depth, and the median non-zero |dz| / z^2 (z
+  * along the sensor's optical axis) among the pairs under 0.02 (no depth jump). */
+void
+depthSteps (const pcl::PointCloud<pcl::PointXYZ> &cloud, double &equal_fraction, double &median_step)
+{
+  const Eigen::Vector3f o = cloud.sensor_origin_.head<3> ();
+  const Eigen::Vector3f axis = cloud.sensor_orientation_.toRotationMatrix ().col (2);
+  std::vector<double> steps;
+  std::size_t pairs = 0, equal = 0;
+  for (std::uint32_t v = 0; v < cloud.height; ++v)
+    for (std::uint32_t u = 0; u + 1 < cloud.width; ++u)
+    {
+      const auto &a = cloud.at (u, v), &b = cloud.at (u + 1, v);
+      if (!std::isfinite (a.z) || !std::isfinite (b.z))
+        continue;
+      const double za = (a.getVector3fMap () - o).dot (axis), zb = (b.getVector3fMap () - o).dot (axis);
+      const double step = std::abs (za - zb) / (za * za);
+      ++pairs;
+      if (step < 1e-5)
+        ++equal;
+      else if (step < 0.02)
+        steps.push_back (step);
+    }
+  equal_fraction = pairs ? static_cast<double> (equal) / pairs : 0.0;
+  std::sort (steps.begin (), steps.end ());
+  median_step = steps.empty () ? 0.0 : steps[steps.size () / 2];
+}
 } // namespace
 
 TEST (KinectSensor, DefaultsAndUnits)
@@ -283,5 +314,34 @@ TEST (KinectSensor, StructuredLightScansAreUnchanged)
     pcl::PointCloud<pcl::PointXYZL> committed;
     ASSERT_EQ (pcl::io::loadPCDFile (base + ".pcd", committed), 0);
     EXPECT_TRUE (sameBits (r.cloud, committed)) << name;
+  }
+}
+
+TEST (KinectSensor, RealKinectDepthIsQuantisedLikeTheModel)
+{
+  // The real Kinect clouds (mOSD) come in the model's 1/8 pixel disparity steps: the median non-zero depth
+  // difference of neighbouring pixels is one step, 0.125 / (580 * 0.075) z^2, and most neighbours share a depth.
+  const double model_step = 0.125 / (580.0 * 0.075);
+  pcl::PointCloud<pcl::PointXYZ> simulated;
+  pcl::copyPointCloud (render (kinectScene (kTable, "", "", 640, 480)).cloud, simulated);
+  double sim_equal, sim_step;
+  depthSteps (simulated, sim_equal, sim_step);
+  EXPECT_NEAR (sim_step, model_step, 0.02 * model_step);
+  const std::string dir = std::string (PCL_SQ_SHARED_DATA_DIR) + "/real/mOSD/learn/";
+  for (const char *name : {"learn0.pcd", "learn33.pcd"})
+  {
+    if (!std::ifstream (dir + name).good ())
+      GTEST_SKIP () << "shared data not available: " << dir + name;
+    pcl::PointCloud<pcl::PointXYZ> real;
+    ASSERT_EQ (pcl::io::loadPCDFile (dir + name, real), 0);
+    double equal, step;
+    depthSteps (real, equal, step);
+    std::cout << "  " << name << ": " << 100.0 * equal << "% of neighbours at equal depth, median step " << step
+              << " z^2 (model " << model_step << "); simulated: " << 100.0 * sim_equal << "%, " << sim_step << "\n";
+    EXPECT_NEAR (step, model_step, 0.05 * model_step) << name;
+    EXPECT_GT (equal, 0.5) << name;
+    // Known difference: the simulated random noise (Khoshelham's coefficient) is larger than these clouds', so
+    // fewer simulated neighbours share a depth.
+    EXPECT_LT (sim_equal, equal) << name;
   }
 }

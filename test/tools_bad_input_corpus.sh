@@ -53,7 +53,9 @@ bad_sqs="sq_negative_size sq_e_out_of_range sq_zero_e sq_nan sq_size_1e30 sq_cen
 bad_models="model_cycle model_unknown_part model_negative_size model_e_out_of_range model_unknown_central_part
             model_nan_size model_truncated model_empty model_garbage"
 bad_scenes="scene_missing_model scene_negative_size scene_e_out_of_range scene_coordinates_1e30 scene_size_1e30
-            scene_huge_sensor scene_zero_sensor scene_negative_noise scene_truncated scene_empty scene_garbage"
+            scene_huge_sensor scene_zero_sensor scene_negative_noise scene_truncated scene_empty scene_garbage
+            scene_kinect_unknown_model scene_kinect_negative_baseline scene_kinect_empty_depth_range
+            scene_kinect_options_without_kinect"
 for m in $bad_models; do bad_scenes="$bad_scenes scene_$m"; done
 ok="$c/ok_organized.pcd"; ok_sq="$c/ok_sq.pcd"; scan="$data/scans/simple_h_object_view1.pcd"
 
