@@ -50,7 +50,7 @@ printHelp (const char *name)
   print_info ("  -models DIR      directory with figurine.json and h_object.json (default: data/models beside\n"
               "                   the tool's source tree, else ./data/models)\n");
   print_info ("  -seed S          base seed; the same seed gives the same sets             (default: 2004)\n");
-  print_info ("  -realism L       ideal or realistic parts for isolated/complex/negatives  (default: realistic)\n");
+  print_info ("  -realism L       ideal or realistic parts for isolated/complex/negatives/tabletop (default: realistic)\n");
   print_info ("  -sensor S        structured_light (the sets above, mm) or kinect (metres: 640 x 480 Kinect-like\n"
               "                   scans, set tabletop)                                 (default: structured_light)\n");
   print_info ("  -threads N       scanner threads, 0 = all cores (output does not depend on it) (default: 0)\n");
