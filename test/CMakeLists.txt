@@ -4,7 +4,7 @@ include(GoogleTest)
 
 foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data test_object_model
         test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation
-        test_recognition
+        test_recognition test_kinect_sensor
         test_pcd_validation test_object_model_from_fit)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
@@ -14,6 +14,7 @@ foreach(name test_superquadric test_fitting test_sac_model test_io test_real_dat
 endforeach()
 # Real data lives beside the checkout (../shared/data); tests skip when it is absent.
 target_compile_definitions(test_real_data PRIVATE PCL_SQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(test_kinect_sensor PRIVATE PCL_SQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
 
 # Tool tests: bad input gets a clear message and exit status 1, never a crash; outputs never clobbered.
 add_test(NAME tools_bad_input
@@ -33,6 +34,10 @@ add_test(NAME tools_recognize
 set_tests_properties(tools_recognize PROPERTIES TIMEOUT 300)
 add_test(NAME tools_make_sets
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
+# Every tool with default options on a small Kinect-mode scan (metres, depth-dependent quantised noise).
+add_test(NAME tools_kinect
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_kinect.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
+set_tests_properties(tools_kinect PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
 add_test(NAME tools_evaluate_segmentation
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_evaluate_segmentation.sh
                  $<TARGET_FILE_DIR:pcl_sq_evaluate_segmentation> ${PROJECT_SOURCE_DIR}/data)
