@@ -119,6 +119,27 @@ TEST (RecoverAndSelect, TableIsOnePlaneAndObjectsAreSuperquadrics)
       EXPECT_EQ (result.parts[r.label - 1].model->type (), PartModelType::SUPERQUADRIC);
 }
 
+TEST (RecoverAndSelect, GrowingConvergesBeforeTheStageLimit)
+{
+  // After the first selection a description only takes points it explains at least as well as their current best
+  // description (or a poorer family's smaller one: a face of its box), and stops once a stage adds under 1% of its
+  // points. So the loop ends by itself: allowing more stages changes nothing.
+  const ScanResult scan = twoObjectScan ();
+  const OrganizedPoints grid = toGrid (scan.cloud);
+  RecoverAndSelectParameters p;
+  RecoverAndSelectResult result, longer;
+  std::string error;
+  ASSERT_TRUE (recoverAndSelect (grid, kFamilies, p, result, error)) << error;
+  EXPECT_LT (result.stages, p.max_stages);
+  p.max_stages *= 3;
+  ASSERT_TRUE (recoverAndSelect (grid, kFamilies, p, longer, error)) << error;
+  EXPECT_EQ (longer.stages, result.stages);
+  EXPECT_EQ (longer.labels, result.labels);
+  RecoverAndSelectParameters bad;
+  bad.min_growth_fraction = -0.1;
+  EXPECT_FALSE (recoverAndSelect (grid, kFamilies, bad, result, error));
+}
+
 TEST (RecoverAndSelect, SameResultWhateverTheThreadCount)
 {
   const ScanResult scan = twoObjectScan ();

@@ -18,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <climits>
 #include <cmath>
 #include <limits>
@@ -49,6 +50,9 @@ printHelp (const char *name)
   print_info ("  -seed_window P   side of a seed window, pixels                              (default: %d)\n", d.seed_window);
   print_info ("  -min_size N      smallest part kept, points                                 (default: %d)\n", d.min_region_size);
   print_info ("  -stages N        largest number of growing stages                           (default: %d)\n", d.max_stages);
+  print_info ("  -min_growth F    a part stops growing when a stage adds under this fraction of its\n"
+              "                   points (converged); 0 = while any point is added          (default: %g)\n",
+              d.min_growth_fraction);
   print_info ("  -families F      plane,superquadric or superquadric (the seeds' family first) (default: plane,superquadric)\n");
   print_info ("  -threads N       OpenMP threads, 0 = all cores (the result does not depend on it) (default: 0)\n");
   print_info ("  -render F.png    also write a snapshot with pcl_sq_render (needs an X display or Xvfb)\n");
@@ -141,6 +145,10 @@ main (int argc, char **argv)
   if (!(threshold >= 0.0) || !std::isfinite (threshold))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   parameters.distance_threshold = threshold;
+  if (!pcl_sq_tools::parseOption (argc, argv, "-min_growth", parameters.min_growth_fraction))
+    return 1;
+  if (!(parameters.min_growth_fraction >= 0.0 && parameters.min_growth_fraction < 1.0))
+    return pcl_sq_tools::fail (kTool, "-min_growth must be a fraction in [0, 1)");
   int threads = 0;
   if (!parsePositive (argc, argv, "-seed_spacing", parameters.seed_spacing, 1, 1000) ||
       !parsePositive (argc, argv, "-seed_window", parameters.seed_window, 2, 100) ||
@@ -175,9 +183,12 @@ main (int argc, char **argv)
   print_info ("\n");
   segmentation.setInputCloud (cloud);
   segmentation.setParameters (parameters);
-  segmentation.setProgressCallback ([] (const sq::RecoverAndSelectProgress &p) {
-    std::fprintf (stderr, "  %-10s stage %3d: %6zu descriptions, %8zu points explained\n", p.stage.c_str (),
-                  p.iteration, p.descriptions, p.points_explained);
+  const auto segment_start = std::chrono::steady_clock::now ();
+  segmentation.setProgressCallback ([segment_start] (const sq::RecoverAndSelectProgress &p) {
+    const double ms =
+        std::chrono::duration<double, std::milli> (std::chrono::steady_clock::now () - segment_start).count ();
+    std::fprintf (stderr, "  %-10s stage %3d: %6zu descriptions, %8zu points explained  (%8.1f ms)\n",
+                  p.stage.c_str (), p.iteration, p.descriptions, p.points_explained, ms);
   });
   std::vector<pcl::PointIndices> clusters;
   std::vector<sq::SuperquadricPart> parts;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numeric>
 #include <queue>
 #include <set>
@@ -51,6 +52,54 @@ struct Scratch
       std::fill (stamp.begin (), stamp.end (), 0);
       current = 1;
     }
+  }
+};
+
+/** Which selected description explains each point best (smallest distance among those whose region holds it).
+  * After the first selection a description grows only into points it explains at least as well as their current
+  * best description: it competes for points instead of re-explaining a neighbour's (a box's superquadric creeping
+  * over the table plane next to it). */
+struct Claims
+{
+  std::vector<float> best_sqr_distance;
+  std::vector<int> owner; // -1: no description holds the point
+
+  void
+  compute (const std::vector<Description> &descs, std::size_t grid_size)
+  {
+    best_sqr_distance.assign (grid_size, std::numeric_limits<float>::infinity ());
+    owner.assign (grid_size, -1);
+    size.resize (descs.size ());
+    parameters.resize (descs.size ());
+    for (std::size_t i = 0; i < descs.size (); ++i)
+    {
+      size[i] = descs[i].region.size ();
+      parameters[i] = descs[i].model->parameterCount ();
+    }
+    for (std::size_t i = 0; i < descs.size (); ++i)
+      for (std::size_t k = 0; k < descs[i].region.size (); ++k)
+      {
+        const int idx = descs[i].region[k];
+        if (descs[i].sqr_distance[k] < best_sqr_distance[idx])
+        {
+          best_sqr_distance[idx] = descs[i].sqr_distance[k];
+          owner[idx] = static_cast<int> (i);
+        }
+      }
+  }
+
+  std::vector<std::size_t> size, parameters; // per description
+
+  /** Whether description \a self may take point \a idx at squared distance \a sqr_distance: when it explains the
+    * point at least as well as its owner, or when the owner is of a family with fewer parameters and at most twice
+    * as large (a face plane of the box that \a self describes: the richer model may cover it; see mergeable()). */
+  bool
+  allows (int idx, int self, double sqr_distance) const
+  {
+    if (owner.empty () || owner[idx] < 0 || owner[idx] == self || sqr_distance <= best_sqr_distance[idx])
+      return true;
+    const auto o = static_cast<std::size_t> (owner[idx]), me = static_cast<std::size_t> (self);
+    return !(parameters[o] < parameters[me] && size[o] > 2 * size[me]);
   }
 };
 
@@ -112,7 +161,7 @@ rmsOf (const std::vector<float> &sqr_distance)
   * \a max_step (no jump across a depth discontinuity). */
 std::vector<int>
 neighbourhood (const Description &desc, const OrganizedPoints &grid, const PartModel *model, double tau,
-               double max_step, int depth, Scratch &scratch)
+               double max_step, int depth, Scratch &scratch, const Claims *claims = nullptr, int self = -1)
 {
   scratch.next (grid.points.size ());
   for (int idx : desc.region)
@@ -133,8 +182,14 @@ neighbourhood (const Description &desc, const OrganizedPoints &grid, const PartM
         const int j = q[1] * grid.width + q[0];
         if (!grid.valid[j] || scratch.stamp[j] == scratch.current)
           continue;
-        const bool ok = model ? model->distance (grid.points[j]) < tau
-                              : (grid.points[j] - grid.points[idx]).norm () < max_step;
+        bool ok;
+        if (model)
+        {
+          const double d = model->distance (grid.points[j]);
+          ok = d < tau && (!claims || claims->allows (j, self, d * d));
+        }
+        else
+          ok = (grid.points[j] - grid.points[idx]).norm () < max_step;
         if (!ok)
           continue;
         scratch.stamp[j] = scratch.current;
@@ -175,11 +230,12 @@ refit (const OrganizedPoints &grid, const PartModelFamily &family, std::size_t f
 void
 growDescription (Description &desc, const OrganizedPoints &grid,
                  const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
-                 double max_step, int depth, bool may_switch, const RecoverAndSelectParameters &p, Scratch &scratch)
+                 double max_step, int depth, bool may_switch, const RecoverAndSelectParameters &p, Scratch &scratch,
+                 const Claims *claims, int self)
 {
   if (!desc.growing)
     return;
-  std::vector<int> added = neighbourhood (desc, grid, desc.model.get (), tau, max_step, depth, scratch);
+  std::vector<int> added = neighbourhood (desc, grid, desc.model.get (), tau, max_step, depth, scratch, claims, self);
   if (!added.empty ())
   {
     std::vector<int> candidates = desc.region;
@@ -189,10 +245,13 @@ growDescription (Description &desc, const OrganizedPoints &grid,
     Description grown = refit (grid, *families[desc.family], desc.family, desc.model.get (), candidates, tau, p, value);
     if (grown.model && grown.rms <= max_rms && grown.region.size () > desc.region.size ())
     {
+      const double gained = static_cast<double> (grown.region.size () - desc.region.size ());
+      const bool converged = gained < p.min_growth_fraction * static_cast<double> (desc.region.size ());
       grown.growing = true;
       grown.switch_tried = desc.switch_tried;
       desc = std::move (grown);
-      return;
+      if (!converged)
+        return;
     }
   }
   // Stopped with this family.
@@ -374,20 +433,115 @@ mergeable (const Description &a, const Description &b)
   return poor.region.size () <= 2 * rich.region.size ();
 }
 
-/** Merges adjacent selected descriptions of the same family when one model explains their union at least as
-  * compactly (two planes that grew on the same table, two superquadrics on one part). Pairs are tried in a
-  * deterministic order, largest first; returns the number of merges. */
+/** Merge trials already made and rejected, kept across selection rounds: a pair is tried again only when one of
+  * its models has changed (a description that grew has a new model). The models are kept alive so that their
+  * addresses stay unique. */
+struct MergeMemory
+{
+  std::set<std::pair<const PartModel *, const PartModel *>> rejected;
+  std::vector<std::shared_ptr<const PartModel>> keep_alive;
+
+  bool
+  wasRejected (const Description &a, const Description &b) const
+  {
+    return rejected.count (std::make_pair (a.model.get (), b.model.get ())) > 0;
+  }
+
+  /** Accepted trials made past the first accepted one, by the pair's models. */
+  std::map<std::pair<const PartModel *, const PartModel *>, Description> accepted;
+
+  void
+  keepAccepted (const Description &a, const Description &b, Description &&merged)
+  {
+    keep_alive.push_back (a.model);
+    keep_alive.push_back (b.model);
+    accepted[std::make_pair (a.model.get (), b.model.get ())] = std::move (merged);
+  }
+
+  bool
+  takeAccepted (const Description &a, const Description &b, Description &merged)
+  {
+    const auto it = accepted.find (std::make_pair (a.model.get (), b.model.get ()));
+    if (it == accepted.end ())
+      return false;
+    merged = std::move (it->second);
+    accepted.erase (it);
+    return true;
+  }
+
+  void
+  reject (const Description &a, const Description &b)
+  {
+    if (rejected.emplace (a.model.get (), b.model.get ()).second)
+    {
+      keep_alive.push_back (a.model);
+      keep_alive.push_back (b.model);
+    }
+  }
+};
+
+/** The merge trial of two adjacent descriptions: one model of the richer family (or, for the same family, warm
+  * started from the larger) fitted to their union; returned (with a model) when it explains the union at least as
+  * compactly as the two do together and keeps the RMS bar, else returned without a model. */
+Description
+tryMerge (const Description &a, const Description &b, const OrganizedPoints &grid,
+          const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
+          const RecoverAndSelectParameters &p)
+{
+  std::vector<int> candidates;
+  std::set_union (a.region.begin (), a.region.end (), b.region.begin (), b.region.end (),
+                  std::back_inserter (candidates));
+  // Same family: warm start from the larger; across families: the richer family, from its own model.
+  const Description &base = a.family == b.family
+                                ? (a.region.size () >= b.region.size () ? a : b)
+                                : (a.model->parameterCount () >= b.model->parameterCount () ? a : b);
+  double value = 0.0;
+  Description merged = refit (grid, *families[base.family], base.family, base.model.get (), candidates, tau, p, value);
+  if (a.family != b.family)
+  {
+    // A model grown on one face is a poor start for the whole object: a fresh fit as well, the better kept.
+    double cold_value = 0.0;
+    Description cold = refit (grid, *families[base.family], base.family, nullptr, candidates, tau, p, cold_value);
+    if (cold.model && (!merged.model || cold_value > value))
+    {
+      merged = std::move (cold);
+      value = cold_value;
+    }
+  }
+  // The two descriptions together explain the union (each point by the closer model) at the cost of both
+  // models' parameters.
+  std::vector<float> both;
+  both.reserve (candidates.size ());
+  std::size_t ia = 0, ib = 0;
+  while (ia < a.region.size () || ib < b.region.size ())
+  {
+    if (ib >= b.region.size () || (ia < a.region.size () && a.region[ia] < b.region[ib]))
+      both.push_back (a.sqr_distance[ia++]);
+    else if (ia >= a.region.size () || b.region[ib] < a.region[ia])
+      both.push_back (b.sqr_distance[ib++]);
+    else
+      both.push_back (std::min (a.sqr_distance[ia++], b.sqr_distance[ib++]));
+  }
+  const double separate = descriptionValue (both, a.model->parameterCount () + b.model->parameterCount (), tau, p);
+  if (!(merged.model && merged.rms <= max_rms && value >= separate))
+    return Description ();
+  merged.growing = true;
+  merged.switch_tried = a.switch_tried && b.switch_tried;
+  return merged;
+}
+
+/** Merges adjacent selected descriptions when one model explains their union at least as compactly (two planes
+  * that grew on the same table, two superquadrics on one part, a box face and the box). Pairs are taken in a
+  * deterministic order, largest first, and the first accepted merge is applied before the adjacency is recomputed.
+  * The trials not yet made are evaluated in parallel; the outcome is that of trying them one by one. Returns the
+  * number of merges. */
 int
 mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
                const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
-               const RecoverAndSelectParameters &p)
+               const RecoverAndSelectParameters &p, MergeMemory &memory)
 {
   const std::size_t n = grid.points.size ();
   int merges = 0;
-  // Pairs already tried and rejected: a pair is tried again only when one of its models has changed. The models
-  // are kept alive here so that their addresses stay unique.
-  std::set<std::pair<const PartModel *, const PartModel *>> rejected;
-  std::vector<std::shared_ptr<const PartModel>> keep_alive;
   for (bool changed = true; changed;)
   {
     changed = false;
@@ -411,67 +565,51 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
       }
     std::sort (pairs.begin (), pairs.end ());
     pairs.erase (std::unique (pairs.begin (), pairs.end ()), pairs.end ());
+    pairs.erase (std::remove_if (pairs.begin (), pairs.end (),
+                                 [&] (const auto &x) { return memory.wasRejected (descs[x.first], descs[x.second]); }),
+                 pairs.end ());
     std::sort (pairs.begin (), pairs.end (), [&] (const auto &x, const auto &y) {
       const std::size_t sx = descs[x.first].region.size () + descs[x.second].region.size ();
       const std::size_t sy = descs[y.first].region.size () + descs[y.second].region.size ();
       return sx != sy ? sx > sy : x < y;
     });
-    for (const auto &pair : pairs)
+    // Trials are made in order, a few at a time in parallel, up to the first accepted one; accepted trials past it
+    // are kept for later (valid while both models are unchanged).
+    int threads = 1;
+#ifdef _OPENMP
+    threads = omp_get_max_threads ();
+#endif
+    const std::size_t chunk = static_cast<std::size_t> (std::max (1, threads));
+    for (std::size_t begin = 0; begin < pairs.size () && !changed; begin += chunk)
     {
-      Description &a = descs[pair.first];
-      Description &b = descs[pair.second];
-      const auto key = std::make_pair (a.model.get (), b.model.get ());
-      if (rejected.count (key))
-        continue;
-      std::vector<int> candidates;
-      std::set_union (a.region.begin (), a.region.end (), b.region.begin (), b.region.end (),
-                      std::back_inserter (candidates));
-      // Same family: warm start from the larger; across families: the richer family, from its own model.
-      const Description &base = a.family == b.family
-                                    ? (a.region.size () >= b.region.size () ? a : b)
-                                    : (a.model->parameterCount () >= b.model->parameterCount () ? a : b);
-      double value = 0.0;
-      Description merged = refit (grid, *families[base.family], base.family, base.model.get (), candidates, tau, p, value);
-      if (a.family != b.family)
+      const std::size_t end = std::min (pairs.size (), begin + chunk);
+      std::vector<Description> trials (end - begin);
+      std::vector<std::uint8_t> known (end - begin, 0);
+      for (std::size_t k = begin; k < end; ++k)
+        known[k - begin] = memory.takeAccepted (descs[pairs[k].first], descs[pairs[k].second], trials[k - begin]);
+#pragma omp parallel for schedule(dynamic, 1)
+      for (std::size_t k = begin; k < end; ++k)
+        if (!known[k - begin])
+          trials[k - begin] = tryMerge (descs[pairs[k].first], descs[pairs[k].second], grid, families, tau, max_rms, p);
+      std::size_t first = end;
+      for (std::size_t k = begin; k < end; ++k)
       {
-        // A model grown on one face is a poor start for the whole object: a fresh fit as well, the better kept.
-        double cold_value = 0.0;
-        Description cold = refit (grid, *families[base.family], base.family, nullptr, candidates, tau, p, cold_value);
-        if (cold.model && (!merged.model || cold_value > value))
-        {
-          merged = std::move (cold);
-          value = cold_value;
-        }
-      }
-      // The two descriptions together explain the union (each point by the closer model) at the cost of both
-      // models' parameters.
-      std::vector<float> both;
-      both.reserve (candidates.size ());
-      std::size_t ia = 0, ib = 0;
-      while (ia < a.region.size () || ib < b.region.size ())
-      {
-        if (ib >= b.region.size () || (ia < a.region.size () && a.region[ia] < b.region[ib]))
-          both.push_back (a.sqr_distance[ia++]);
-        else if (ia >= a.region.size () || b.region[ib] < a.region[ia])
-          both.push_back (b.sqr_distance[ib++]);
+        Description &trial = trials[k - begin];
+        const Description &a = descs[pairs[k].first], &b = descs[pairs[k].second];
+        if (!trial.model)
+          memory.reject (a, b);
+        else if (first < end)
+          memory.keepAccepted (a, b, std::move (trial));
         else
-          both.push_back (std::min (a.sqr_distance[ia++], b.sqr_distance[ib++]));
+          first = k;
       }
-      const double separate =
-          descriptionValue (both, a.model->parameterCount () + b.model->parameterCount (), tau, p);
-      if (merged.model && merged.rms <= max_rms && value >= separate)
+      if (first < end)
       {
-        merged.growing = true;
-        merged.switch_tried = a.switch_tried && b.switch_tried;
-        a = std::move (merged);
-        descs.erase (descs.begin () + pair.second);
+        descs[pairs[first].first] = std::move (trials[first - begin]);
+        descs.erase (descs.begin () + pairs[first].second);
         ++merges;
-        changed = true;
-        break; // owners changed: recompute the adjacency
+        changed = true; // the adjacency is recomputed
       }
-      rejected.insert (key);
-      keep_alive.push_back (a.model);
-      keep_alive.push_back (b.model);
     }
   }
   return merges;
@@ -576,7 +714,7 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     return false;
   }
   if (p.seed_spacing < 1 || p.seed_window < 2 || p.stages_per_selection < 1 || p.max_stages < 1 ||
-      p.min_region_size < 1 || p.fit_subsample < 16 || !(p.threshold_noise_factor > 0.0) ||
+      p.min_region_size < 1 || p.fit_subsample < 16 || !(p.min_growth_fraction >= 0.0) || !(p.threshold_noise_factor > 0.0) ||
       !(p.rms_noise_factor > 0.0) || !(p.seed_refit_ratio >= 0.0) || p.seed_refit_margin < 0 || !(p.distance_threshold >= 0.0) ||
       !(p.max_rms_error >= 0.0) || p.growth_depth < 0 || !(p.point_weight > 0.0) || !(p.error_weight >= 0.0) || !(p.overlap_weight >= 0.0) ||
       !(p.min_exclusive_fraction >= 0.0 && p.min_exclusive_fraction <= 1.0) ||
@@ -698,6 +836,8 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
   const int depth = p.growth_depth > 0 ? p.growth_depth : p.seed_spacing;
   int stage = 0;
   bool selected_once = false;
+  MergeMemory merge_memory;
+  Claims claims;
   while (stage < p.max_stages)
   {
     bool any_growing = false;
@@ -708,6 +848,8 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
       threads = omp_get_max_threads ();
 #endif
       std::vector<Scratch> scratch (static_cast<std::size_t> (threads));
+      if (selected_once)
+        claims.compute (descs, n);
 #pragma omp parallel for schedule(dynamic, 4)
       for (std::size_t i = 0; i < descs.size (); ++i)
       {
@@ -715,7 +857,8 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
 #ifdef _OPENMP
         t = omp_get_thread_num ();
 #endif
-        growDescription (descs[i], grid, families, tau, max_rms, max_step, depth, selected_once, p, scratch[t]);
+        growDescription (descs[i], grid, families, tau, max_rms, max_step, depth, selected_once, p, scratch[t],
+                         selected_once ? &claims : nullptr, static_cast<int> (i));
       }
       any_growing = std::any_of (descs.begin (), descs.end (), [] (const Description &d) { return d.growing; });
       report ("growing", stage + 1);
@@ -728,7 +871,7 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     for (std::size_t i : keep)
       survivors.push_back (std::move (descs[i]));
     descs.swap (survivors);
-    if (mergeAdjacent (descs, grid, families, tau, max_rms, p) > 0)
+    if (mergeAdjacent (descs, grid, families, tau, max_rms, p, merge_memory) > 0)
       any_growing = true;
     dropRedundant (descs, n, p);
     selected_once = true;

@@ -56,6 +56,9 @@ struct RecoverAndSelectParameters
   int stages_per_selection {2};
   /** Largest number of growing stages. */
   int max_stages {40};
+  /** A description has converged (stops growing) when a stage adds fewer than this fraction of its points: it then
+    * only picks up stray noise points along its border. 0: grow while any point is added. */
+  double min_growth_fraction {0.01};
   /** Smallest region kept in the result. */
   int min_region_size {50};
   /** A description tries the other families once its region has this many points. */
@@ -111,7 +114,11 @@ struct RecoverAndSelectResult
   * join, the model is refitted), and selection by minimum description length, interleaved until nothing grows;
   * then every point goes to the selected model that explains it best, or to none. Descriptions start as the
   * first family (planes by default) and switch to another family (superquadrics) when that describes the region
-  * more compactly. Growing runs in parallel (OpenMP); the result does not depend on the thread count.
+  * more compactly. After the first selection, descriptions compete for points: one grows only into points it
+  * explains at least as well as the description that explains them best, unless that one is of a poorer family
+  * and at most twice its size (a face of its box); and it stops when a stage adds under min_growth_fraction of its
+  * points. Seeds, growing and the merge trials run in parallel (OpenMP); the result does not depend on the
+  * thread count.
   * \param[in] grid the range image
   * \param[in] families the part model families, the seeds' family first
   * \param[in] parameters the parameters
