@@ -27,6 +27,8 @@ add_library(pcl_superquadric
   src/interpretation_tree_search.cpp
   src/interpretation_tree_recognition.cpp
   src/recognition_io.cpp
+  # learning a model's constraints from labelled examples
+  src/model_learning.cpp
 )
 target_include_directories(pcl_superquadric PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -4,12 +4,13 @@ target_link_libraries(pcl_sq_tool_common PUBLIC pcl_superquadric)
 target_include_directories(pcl_sq_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 
 foreach(tool pcl_sq_fit pcl_sq_sample pcl_sq_synth pcl_sq_make_sets pcl_sq_segment pcl_sq_evaluate_segmentation
-             pcl_sq_recognize)
+             pcl_sq_recognize pcl_sq_learn_model)
   add_executable(${tool} ${tool}.cpp)
   target_link_libraries(${tool} PRIVATE pcl_sq_tool_common)
   install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endforeach()
 target_link_libraries(pcl_sq_make_sets PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(pcl_sq_learn_model PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(pcl_sq_make_sets PRIVATE PCL_SQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # --- pcl_sq_render (visualization) ---
 # Offscreen PNG rendering of a cloud and its parts; only when the VTK visualization library is built.

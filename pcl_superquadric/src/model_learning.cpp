@@ -1,0 +1,486 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl/superquadric/interpretation_verification.h>
+#include <pcl/superquadric/model_learning.h>
+#include <pcl/superquadric/part_match_constraints.h>
+
+#include <pcl/console/print.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace pcl
+{
+namespace superquadric
+{
+namespace
+{
+/** Per recovered part: its finite points (total) and how many of them belong to each model part. */
+struct Overlaps
+{
+  std::vector<int> total;
+  std::vector<std::vector<int>> per_part;
+};
+
+bool
+computeOverlaps (const LearningExample &example, int parts, Overlaps &overlaps)
+{
+  const char *const who = "[pcl::superquadric::ModelLearning]";
+  if (!example.cloud)
+  {
+    PCL_ERROR ("%s example '%s': no cloud\n", who, example.name.c_str ());
+    return false;
+  }
+  if (example.truth.size () != example.cloud->size ())
+  {
+    PCL_ERROR ("%s example '%s': %zu truth entries for %zu points\n", who, example.name.c_str (),
+               example.truth.size (), example.cloud->size ());
+    return false;
+  }
+  std::map<std::uint32_t, std::size_t> index;
+  for (std::size_t k = 0; k < example.parts.size (); ++k)
+    if (!index.emplace (example.parts[k].label, k).second)
+    {
+      PCL_ERROR ("%s example '%s': two recovered parts have the label %u\n", who, example.name.c_str (),
+                 example.parts[k].label);
+      return false;
+    }
+  overlaps.total.assign (example.parts.size (), 0);
+  overlaps.per_part.assign (example.parts.size (), std::vector<int> (parts, 0));
+  for (std::size_t i = 0; i < example.cloud->size (); ++i)
+  {
+    const int t = example.truth[i];
+    if (t < -1 || t >= parts)
+    {
+      PCL_ERROR ("%s example '%s': truth %d at point %zu is not a part index of a %d-part model\n", who,
+                 example.name.c_str (), t, i, parts);
+      return false;
+    }
+    const pcl::PointXYZL &p = (*example.cloud)[i];
+    if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z) || p.label == 0)
+      continue;
+    const auto it = index.find (p.label);
+    if (it == index.end ())
+      continue;
+    ++overlaps.total[it->second];
+    if (t >= 0)
+      ++overlaps.per_part[it->second][t];
+  }
+  return true;
+}
+
+/** Observed values of one quantity. */
+struct Samples
+{
+  std::vector<double> values;
+  void add (double v) { if (std::isfinite (v)) values.push_back (v); }
+};
+
+/** \a value rounded down (up) to 4 significant digits, so that written intervals read well and still contain
+  * what they were computed from. */
+double
+roundOutward (double value, bool up)
+{
+  if (!(value > 0.0) || !std::isfinite (value))
+    return value;
+  const double scale = std::pow (10.0, 3 - std::floor (std::log10 (value)));
+  const double r = (up ? std::ceil (value * scale) : std::floor (value * scale)) / scale;
+  return up ? std::max (r, value) : std::min (r, value);
+}
+
+/** [lo, hi] after trimming; false with too few observations. */
+bool
+observedRange (Samples samples, const LearningOptions &options, double &lo, double &hi)
+{
+  std::vector<double> &v = samples.values;
+  if (static_cast<int> (v.size ()) < std::max (1, options.min_observations))
+    return false;
+  std::sort (v.begin (), v.end ());
+  const std::size_t k = static_cast<std::size_t> (std::floor (options.trim * static_cast<double> (v.size ())));
+  lo = v[k];
+  hi = v[v.size () - 1 - k];
+  return true;
+}
+
+/** Learns an interval, or keeps \a kept (which may be absent). */
+LearnedQuantity
+learnInterval (const std::string &what, const Samples &samples, const LearningOptions &options,
+               std::optional<Interval> &interval)
+{
+  LearnedQuantity q;
+  q.what = what;
+  q.observations = static_cast<int> (samples.values.size ());
+  double lo = 0.0, hi = 0.0;
+  if (observedRange (samples, options, lo, hi))
+  {
+    q.learned = true;
+    q.observed_min = lo;
+    q.observed_max = hi;
+    interval = Interval {roundOutward (std::max (0.0, lo * (1.0 - options.margin)), false),
+                         roundOutward (std::max (0.0, hi * (1.0 + options.margin)), true)};
+  }
+  q.constrained = interval.has_value ();
+  if (interval)
+    q.written = *interval;
+  return q;
+}
+
+/** Learns a threshold (the trimmed maximum times 1 + margin), or keeps \a threshold. */
+LearnedQuantity
+learnThreshold (const std::string &what, const Samples &samples, const LearningOptions &options, double &threshold)
+{
+  LearnedQuantity q;
+  q.what = what;
+  q.observations = static_cast<int> (samples.values.size ());
+  double lo = 0.0, hi = 0.0;
+  if (observedRange (samples, options, lo, hi))
+  {
+    q.learned = true;
+    q.observed_min = lo;
+    q.observed_max = hi;
+    threshold = roundOutward (hi * (1.0 + options.margin), true);
+  }
+  q.written = Interval {0.0, threshold};
+  return q;
+}
+
+/** Range points per recovered part (the recognition's rule: finite points carrying the part's label). */
+std::vector<Eigen::Matrix3Xd>
+regions (const LearningExample &example, const Overlaps &overlaps)
+{
+  std::map<std::uint32_t, std::size_t> index;
+  for (std::size_t k = 0; k < example.parts.size (); ++k)
+    index.emplace (example.parts[k].label, k);
+  std::vector<Eigen::Matrix3Xd> out (example.parts.size ());
+  for (std::size_t k = 0; k < out.size (); ++k)
+    out[k].resize (3, overlaps.total[k]);
+  std::vector<Eigen::Index> filled (out.size (), 0);
+  for (const pcl::PointXYZL &p : *example.cloud)
+  {
+    if (!std::isfinite (p.x) || !std::isfinite (p.y) || !std::isfinite (p.z) || p.label == 0)
+      continue;
+    const auto it = index.find (p.label);
+    if (it != index.end ())
+      out[it->second].col (filled[it->second]++) = Eigen::Vector3d (p.x, p.y, p.z);
+  }
+  return out;
+}
+
+/** Per model part: the observations of every quantity. */
+struct PartSamples
+{
+  Samples volume, extended_volume;
+  std::array<Samples, 3> size;
+  std::array<Samples, 2> shape;
+  std::map<std::string, Samples> distance;
+  Samples refit; // E (parts without D_i) or D_i
+  int recovered {0};
+  int extra {0};
+};
+
+/** Verification model: every threshold open, so that the refit errors of the correct interpretation can be read. */
+ObjectModel
+openVerificationModel (const ObjectModel &model)
+{
+  ObjectModel open = model;
+  open.verification.min_real_matches = 1;
+  open.verification.max_fit_error = 1e12;
+  for (auto &d : open.verification.max_pole_displacement)
+    d.second = 1e12;
+  open.verification.max_rigid_angle = M_PI;
+  for (Joint &j : open.joints)
+    j.limits.reset ();
+  return open;
+}
+} // namespace
+
+std::vector<int>
+truthFromScannerLabels (const std::vector<std::uint32_t> &labels, int object, int parts)
+{
+  std::vector<int> truth (labels.size (), -1);
+  if (object < 0 || parts <= 0)
+    return truth;
+  const std::uint64_t first = 100ull * static_cast<std::uint64_t> (object) + 1;
+  for (std::size_t i = 0; i < labels.size (); ++i)
+    if (labels[i] >= first && labels[i] < first + static_cast<std::uint64_t> (std::min (parts, 99)))
+      truth[i] = static_cast<int> (labels[i] - first);
+  return truth;
+}
+
+bool
+ModelLearning::assign (const LearningExample &example, std::vector<int> &assignment) const
+{
+  const int n = static_cast<int> (model_.parts.size ());
+  Overlaps overlaps;
+  if (!computeOverlaps (example, n, overlaps))
+    return false;
+  assignment.assign (example.parts.size (), -1);
+  for (std::size_t k = 0; k < example.parts.size (); ++k)
+  {
+    const SuperquadricPart &part = example.parts[k];
+    if (part.type != PartModelType::SUPERQUADRIC || !part.model.isValid () || overlaps.total[k] < options_.min_points)
+      continue;
+    const auto &c = overlaps.per_part[k];
+    const int best = static_cast<int> (std::max_element (c.begin (), c.end ()) - c.begin ()); // first of ties
+    if (c[best] > 0 && c[best] >= options_.min_overlap * overlaps.total[k])
+      assignment[k] = best;
+  }
+  return true;
+}
+
+bool
+ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel &learned,
+                      LearningReport &report) const
+{
+  const char *const who = "[pcl::superquadric::ModelLearning::learn]";
+  const LearningOptions &o = options_;
+  if (examples.empty ())
+  {
+    PCL_ERROR ("%s no examples\n", who);
+    return false;
+  }
+  if (model_.parts.empty () || model_.partIndex (model_.central_part) < 0)
+  {
+    PCL_ERROR ("%s the input model has no parts or no central part (load it with loadObjectModel)\n", who);
+    return false;
+  }
+  if (!(o.margin >= 0.0 && o.margin <= 10.0) || !(o.min_overlap > 0.0 && o.min_overlap <= 1.0) ||
+      !(o.trim >= 0.0 && o.trim < 0.5) || !(o.p_quantile >= 0.0 && o.p_quantile <= 1.0) || o.min_points < 1 ||
+      o.min_observations < 1 || o.min_real_matches < 1)
+  {
+    PCL_ERROR ("%s options out of range (margin in [0, 10], min_overlap in (0, 1], trim in [0, 0.5), p_quantile "
+               "in [0, 1], min_points, min_observations and min_real_matches >= 1)\n",
+               who);
+    return false;
+  }
+  const int n = static_cast<int> (model_.parts.size ());
+  const int central = model_.partIndex (model_.central_part);
+  std::vector<int> order_rank (n, 0);
+  for (std::size_t r = 0; r < model_.search_order.size (); ++r)
+    if (model_.partIndex (model_.search_order[r]) >= 0)
+      order_rank[model_.partIndex (model_.search_order[r])] = static_cast<int> (r);
+
+  // The constraint set to learn, per part: the input's, V everywhere, and with all_constraints S, H and D to the
+  // joint parent.
+  std::map<std::string, PartConstraints> constraints = model_.constraints;
+  std::vector<std::array<bool, 3>> learn_size (n, {false, false, false});
+  std::vector<std::array<bool, 2>> learn_shape (n, {false, false});
+  std::vector<std::set<std::string>> added_distance (n);
+  for (int p = 0; p < n; ++p)
+  {
+    PartConstraints &c = constraints[model_.parts[p].name];
+    for (int l = 0; l < 3; ++l)
+      learn_size[p][l] = o.all_constraints || c.size[l].has_value ();
+    for (int m = 0; m < 2; ++m)
+      learn_shape[p][m] = o.all_constraints || c.shape[m].has_value ();
+    const Joint *joint = model_.parentJoint (model_.parts[p].name);
+    if (o.all_constraints && joint && order_rank[model_.partIndex (joint->parent)] < order_rank[p])
+    {
+      const bool present = std::any_of (c.distances.begin (), c.distances.end (),
+                                        [joint] (const DistanceConstraint &d) { return d.other == joint->parent; });
+      if (!present)
+      {
+        c.distances.push_back (DistanceConstraint {joint->parent, Interval {0.0, 0.0}});
+        added_distance[p].insert (joint->parent);
+      }
+    }
+  }
+
+  std::vector<PartSamples> samples (n);
+  report = LearningReport ();
+  report.examples = static_cast<int> (examples.size ());
+  const ObjectModel open = openVerificationModel (model_);
+  VerificationOptions open_options;
+  open_options.centre_tolerance_factor = 1e6;
+  for (const LearningExample &example : examples)
+  {
+    Overlaps overlaps;
+    if (!computeOverlaps (example, n, overlaps))
+      return false;
+    std::vector<int> assignment;
+    assign (example, assignment);
+    // Representatives: per model part the assigned recovered part with the most of its points.
+    std::vector<int> rep (n, -1);
+    for (std::size_t k = 0; k < assignment.size (); ++k)
+    {
+      const int p = assignment[k];
+      if (p < 0)
+        continue;
+      if (rep[p] < 0 || overlaps.per_part[k][p] > overlaps.per_part[rep[p]][p])
+        rep[p] = static_cast<int> (k);
+    }
+    int recovered = 0;
+    for (std::size_t k = 0; k < assignment.size (); ++k)
+      if (assignment[k] >= 0 && rep[assignment[k]] != static_cast<int> (k))
+        ++samples[assignment[k]].extra;
+    // The matcher's per-scene-part quantities.
+    std::vector<Eigen::Vector3d> centres;
+    std::vector<double> volumes;
+    std::vector<bool> usable;
+    for (const SuperquadricPart &part : example.parts)
+    {
+      const bool ok = part.type == PartModelType::SUPERQUADRIC && part.model.isValid ();
+      usable.push_back (ok);
+      centres.push_back (ok ? part.model.getTranslation () : Eigen::Vector3d::Zero ());
+      volumes.push_back (ok ? part.model.volume () : 0.0);
+    }
+    for (int p = 0; p < n; ++p)
+    {
+      if (rep[p] < 0)
+        continue;
+      ++recovered;
+      PartSamples &s = samples[p];
+      ++s.recovered;
+      const SuperquadricPart &part = example.parts[rep[p]];
+      const PartConstraints &c = constraints[model_.parts[p].name];
+      const InertiaOrderedDescriptor d = inertiaOrderedDescriptor (part.model);
+      if (c.extended_volume)
+      {
+        int neighbours = 0;
+        const double sum = extendedVolume (centres, volumes, rep[p], c.extended_distance, usable, neighbours);
+        if (neighbours > 0)
+          s.extended_volume.add (sum);
+        else
+          s.volume.add (volumes[rep[p]]);
+      }
+      else
+        s.volume.add (volumes[rep[p]]);
+      for (int l = 0; l < 3; ++l)
+        s.size[l].add (d.size[l]);
+      for (int m = 0; m < 2; ++m)
+        s.shape[m].add (d.shape[m]);
+      for (const DistanceConstraint &dc : c.distances)
+      {
+        const int q = model_.partIndex (dc.other);
+        if (q >= 0 && rep[q] >= 0)
+          s.distance[dc.other].add ((centres[rep[p]] - centres[rep[q]]).norm ());
+      }
+    }
+    report.recovered_per_example.push_back (recovered);
+    if (o.learn_verification && rep[central] >= 0)
+    {
+      InterpretationVerifier verifier;
+      verifier.setModel (open);
+      verifier.setSceneParts (example.parts);
+      verifier.setRegions (regions (example, overlaps));
+      verifier.setOptions (open_options);
+      const VerificationResult result = verifier.verify (rep);
+      if (result.accepted ())
+      {
+        ++report.verified_examples;
+        for (int p = 0; p < n; ++p)
+          if (rep[p] >= 0 && p < static_cast<int> (result.part_error.size ()) && result.part_error[p] >= 0.0)
+            samples[p].refit.add (result.part_error[p]);
+      }
+    }
+  }
+
+  // Intervals.
+  ObjectModel out = model_;
+  Samples fit_errors; // E: parts without D_i
+  for (int p = 0; p < n; ++p)
+  {
+    const std::string &name = model_.parts[p].name;
+    PartConstraints c = constraints[name];
+    PartSamples &s = samples[p];
+    PartLearningReport pr;
+    pr.part = name;
+    pr.recovered = s.recovered;
+    pr.extra = s.extra;
+    pr.quantities.push_back (learnInterval ("volume", s.volume, o, c.volume));
+    if (c.extended_volume)
+      pr.quantities.push_back (learnInterval ("extended_volume", s.extended_volume, o, c.extended_volume));
+    for (int l = 0; l < 3; ++l)
+      if (learn_size[p][l])
+        pr.quantities.push_back (learnInterval ("size a'_" + std::to_string (l + 1), s.size[l], o, c.size[l]));
+    for (int m = 0; m < 2; ++m)
+      if (learn_shape[p][m])
+        pr.quantities.push_back (learnInterval ("shape e'_" + std::to_string (m + 1), s.shape[m], o, c.shape[m]));
+    std::vector<DistanceConstraint> distances;
+    for (const DistanceConstraint &dc : c.distances)
+    {
+      std::optional<Interval> interval;
+      if (!added_distance[p].count (dc.other))
+        interval = dc.distance;
+      pr.quantities.push_back (learnInterval ("distance to " + dc.other, s.distance[dc.other], o, interval));
+      if (interval)
+        distances.push_back (DistanceConstraint {dc.other, *interval});
+    }
+    c.distances = distances;
+    // Drop constraints that were to be added but could not be learned (no input value to keep).
+    if (!c.volume && !c.extended_volume && std::none_of (c.size.begin (), c.size.end (), [] (const auto &x) { return x.has_value (); }) &&
+        std::none_of (c.shape.begin (), c.shape.end (), [] (const auto &x) { return x.has_value (); }) &&
+        c.distances.empty () && !model_.constraints.count (name))
+      out.constraints.erase (name);
+    else
+      out.constraints[name] = c;
+    const auto d = model_.verification.max_pole_displacement.find (name);
+    if (d != model_.verification.max_pole_displacement.end ())
+    {
+      if (o.learn_verification)
+        pr.quantities.push_back (learnThreshold ("D", s.refit, o, out.verification.max_pole_displacement[name]));
+    }
+    else
+      fit_errors.values.insert (fit_errors.values.end (), s.refit.values.begin (), s.refit.values.end ());
+    report.parts.push_back (pr);
+  }
+  if (o.learn_verification)
+  {
+    PartLearningReport pr;
+    pr.part = "(reliable parts)";
+    pr.quantities.push_back (learnThreshold ("E", fit_errors, o, out.verification.max_fit_error));
+    report.parts.push_back (pr);
+  }
+  // P.
+  std::vector<int> counts = report.recovered_per_example;
+  std::sort (counts.begin (), counts.end ());
+  const std::size_t at = static_cast<std::size_t> (std::floor (o.p_quantile * static_cast<double> (counts.size () - 1)));
+  out.verification.min_real_matches = std::max (1, std::min (n, std::max (o.min_real_matches, counts[at])));
+  report.min_real_matches = out.verification.min_real_matches;
+  report.min_real_matches_learned = true;
+  learned = out;
+  return true;
+}
+
+std::string
+toText (const LearningReport &report)
+{
+  std::ostringstream s;
+  s << report.examples << " examples, " << report.verified_examples
+    << " with the central part recovered and refitted; model parts recovered per example:";
+  for (const int r : report.recovered_per_example)
+    s << " " << r;
+  s << "\n";
+  for (const PartLearningReport &p : report.parts)
+  {
+    if (p.part.empty () || p.part[0] != '(')
+      s << p.part << ": recovered in " << p.recovered << " examples, " << p.extra << " extra parts\n";
+    for (const LearnedQuantity &q : p.quantities)
+    {
+      s << "  " << p.part << " " << q.what << ": " << q.observations << " observations, ";
+      if (q.learned)
+        s << "observed [" << q.observed_min << ", " << q.observed_max << "] -> ";
+      else if (!q.constrained)
+      {
+        s << "too few, not constrained\n";
+        continue;
+      }
+      else
+        s << "too few, kept the input's: ";
+      if (q.what == "E" || q.what == "D")
+        s << q.written.max << "\n";
+      else
+        s << "[" << q.written.min << ", " << q.written.max << "]\n";
+    }
+  }
+  s << "P = " << report.min_real_matches << "\n";
+  return s.str ();
+}
+
+} // namespace superquadric
+} // namespace pcl
