@@ -1,5 +1,6 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
-foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine)
+foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
+             learn_model_constraints)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -19,4 +20,8 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_recognize_figurine ${PROJECT_SOURCE_DIR}/data/models/figurine.json
                    ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd)
   set_tests_properties(example_recognize_figurine PROPERTIES PASS_REGULAR_EXPRESSION "2 detection\\(s\\)")
+  add_test(NAME example_learn_model_constraints
+           COMMAND example_learn_model_constraints ${PROJECT_SOURCE_DIR}/data/models/figurine.json
+                   ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd)
+  set_tests_properties(example_learn_model_constraints PROPERTIES PASS_REGULAR_EXPRESSION "head volume: 1 observations, observed")
 endif()

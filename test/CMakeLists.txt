@@ -31,6 +31,10 @@ set_tests_properties(segmentation_set_script PROPERTIES TIMEOUT 600)
 add_test(NAME tools_recognize
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize.sh $<TARGET_FILE_DIR:pcl_sq_recognize> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(tools_recognize PROPERTIES TIMEOUT 300)
+# Learned constraints vs Table 3 on a dozen scans made in the test (a reduced scripts/compare_learned_model.sh).
+add_test(NAME tools_learn_model
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_learn_model.sh $<TARGET_FILE_DIR:pcl_sq_learn_model> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_learn_model PROPERTIES TIMEOUT 300)
 add_test(NAME tools_make_sets
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
 add_test(NAME tools_evaluate_segmentation

@@ -156,6 +156,9 @@ TEST (ModelLearning, AssignmentRule)
 {
   sq::ModelLearning learning;
   learning.setInputModel (toyModel ());
+  sq::LearningOptions no_offset_test;
+  no_offset_test.max_centre_offset = 0.0; // the points here lie on a line away from the parts' centres
+  learning.setOptions (no_offset_test);
   std::vector<std::pair<std::uint32_t, int>> points;
   add (points, 60, 1, 0); add (points, 40, 1, 1);                        // 60% body -> body
   add (points, 40, 2, 1); add (points, 35, 2, 0); add (points, 25, 2, -1); // 40% arm: below 0.5 -> none
@@ -169,12 +172,33 @@ TEST (ModelLearning, AssignmentRule)
   ASSERT_TRUE (learning.assign (handExample (points, parts), assignment));
   EXPECT_EQ (assignment, (std::vector<int> {0, -1, -1, -1, 1, -1}));
 
-  sq::LearningOptions options;
+  sq::LearningOptions options = no_offset_test;
   options.min_overlap = 0.4;
   options.min_points = 5;
   learning.setOptions (options);
   ASSERT_TRUE (learning.assign (handExample (points, parts), assignment));
   EXPECT_EQ (assignment, (std::vector<int> {0, 1, 1, -1, 1, -1}));
+}
+
+TEST (ModelLearning, AssignmentIgnoresPartsCentredFarFromTheirPoints)
+{
+  const sq::ObjectModel model = toyModel ();
+  sq::ModelLearning learning;
+  learning.setInputModel (model);
+  std::mt19937 rng (23);
+  sq::LearningExample example = toyExample (model, rng, 0.0);
+  std::vector<int> assignment;
+  ASSERT_TRUE (learning.assign (example, assignment));
+  EXPECT_EQ (assignment, (std::vector<int> {0, 1}));
+  // The arm's superquadric moved 1 m away from its points (a wild fit): ignored (default offset 2 RMS radii).
+  example.parts[1].model.setTranslation (example.parts[1].model.getTranslation () + Vector3d (1000, 0, 0));
+  ASSERT_TRUE (learning.assign (example, assignment));
+  EXPECT_EQ (assignment, (std::vector<int> {0, -1}));
+  sq::LearningOptions options;
+  options.max_centre_offset = 0.0;
+  learning.setOptions (options);
+  ASSERT_TRUE (learning.assign (example, assignment));
+  EXPECT_EQ (assignment, (std::vector<int> {0, 1}));
 }
 
 TEST (ModelLearning, RepresentativeIsTheLargestOverlapOthersAreExtra)
@@ -186,6 +210,7 @@ TEST (ModelLearning, RepresentativeIsTheLargestOverlapOthersAreExtra)
   options.min_observations = 1;
   options.learn_verification = false;
   options.margin = 0.0;
+  options.max_centre_offset = 0.0; // hand-made points on a line
   learning.setOptions (options);
   std::vector<std::pair<std::uint32_t, int>> points;
   add (points, 50, 1, 0); // body, small part
@@ -210,6 +235,7 @@ TEST (ModelLearning, IntervalsContainEveryObservationWithTheMargin)
   learning.setInputModel (model);
   sq::LearningOptions options;
   options.trim = 0.0;
+  options.outlier_factor = 0.0;
   options.margin = 0.25;
   learning.setOptions (options);
   std::mt19937 rng (7);
@@ -306,6 +332,8 @@ TEST (ModelLearning, TrimDropsOutliers)
   sq::LearningOptions options;
   options.learn_verification = false;
   options.margin = 0.0;
+  options.max_centre_offset = 0.0; // hand-made points on a line
+  options.outlier_factor = 0.0;
   learning.setOptions (options); // trim 0.05: one of 20 dropped per side
   std::vector<sq::LearningExample> examples;
   for (int i = 0; i < 20; ++i)
@@ -321,11 +349,20 @@ TEST (ModelLearning, TrimDropsOutliers)
   const double v_largest = part (1, 5.19).model.volume ();
   EXPECT_LT (learned.constraints.at ("body").volume->max, v_outlier / 100);
   EXPECT_LE (learned.constraints.at ("body").volume->max, v_largest * 1.001);
-  // Without trimming the outlier sets the bound.
+  // Without trimming the outlier sets the bound...
   options.trim = 0.0;
   learning.setOptions (options);
   ASSERT_TRUE (learning.learn (examples, learned, report));
   EXPECT_GE (learned.constraints.at ("body").volume->max, v_outlier);
+  EXPECT_EQ (quantity (report, "body", "volume")->outliers, 0);
+  // ... unless the far-outlier rule drops it (1000 times the others' volume), and only it.
+  options.outlier_factor = 3.0;
+  learning.setOptions (options);
+  ASSERT_TRUE (learning.learn (examples, learned, report));
+  EXPECT_EQ (quantity (report, "body", "volume")->outliers, 1);
+  EXPECT_LE (learned.constraints.at ("body").volume->max, v_largest * 1.001);
+  EXPECT_GE (learned.constraints.at ("body").volume->max, v_largest);
+  EXPECT_LE (learned.constraints.at ("body").volume->min, part (1, 5.0).model.volume ());
 }
 
 TEST (ModelLearning, MinRealMatchesFromTheRecoveredCounts)
@@ -335,6 +372,7 @@ TEST (ModelLearning, MinRealMatchesFromTheRecoveredCounts)
   learning.setInputModel (model);
   sq::LearningOptions options;
   options.learn_verification = false;
+  options.max_centre_offset = 0.0; // the hand-made example's points lie on a line
   options.min_real_matches = 1;
   options.p_quantile = 0.0;
   learning.setOptions (options);

@@ -156,6 +156,35 @@ done
 expect_fail "recognize: no -o" "$t" "$ok_sq" "$model"
 expect_fail "recognize: -o = the model" "$t" "$ok_sq" "$model" -o "$model"
 
+# --- pcl_sq_learn_model model.json scans... -o learned.json (-gt_parts: no segmentation, so every case is quick)
+t="$bin/pcl_sq_learn_model"; iso="$data/scans/isolated_walking_view1.pcd"
+for f in $bad_clouds label_float; do
+  expect_fail "learn_model: scan $f" "$t" "$model" "$c/$f.pcd" -object 0 -gt_parts -o "$out/keep.json"
+done
+for m in $bad_models; do expect_fail "learn_model: $m" "$t" "$c/$m.json" "$iso" -gt_parts -o "$out/keep.json"; done
+# Bad ground-truth superquadrics beside a good scan.
+mkdir -p "$work/learn"; cp "$iso" "$work/learn/scan.pcd"
+for f in $bad_sqs garbage; do
+  cp "$c/$f.pcd" "$work/learn/scan.gt.pcd"
+  expect_fail "learn_model: -gt_parts $f" "$t" "$model" "$work/learn/scan.pcd" -object 0 -gt_parts -o "$out/new.json"
+done
+expect_fail "learn_model: no .gt.json sidecar and no -object" "$t" "$model" "$work/learn/scan.pcd" -gt_parts -o "$out/new.json"
+printf 'VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 4\nDATA ascii\n0 0 1\n1 0 1\n0 1 1\n1 1 1\n' > "$work/learn/nolabel.pcd"
+cp "$ok_sq" "$work/learn/nolabel.gt.pcd"
+expect_fail "learn_model: scan without a label field" "$t" "$model" "$work/learn/nolabel.pcd" -object 0 -gt_parts -o "$out/new.json"
+expect_fail "learn_model: no instance of the model" "$t" "$model" "$data/scans/simple_h_object_view1.pcd" -gt_parts -o "$out/new.json"
+expect_fail "learn_model: -segmented without the files" "$t" "$model" "$iso" -segmented "$work/nothing" -o "$out/new.json"
+for o in "-margin -1" "-margin nan" "-margin wide" "-trim 0.5" "-min_overlap 0" "-min_overlap 1.5" "-p_quantile 2" \
+         "-min_P 0" "-min_points 0" "-min_observations 0" "-verification 2" "-outlier_factor -1" "-tolerance 0" "-max_centre_offset nan" "-object -1" "-threshold -1" "-threads -2" \
+         "-segmented $work -gt_parts"; do
+  # shellcheck disable=SC2086
+  expect_fail "learn_model: $o" "$t" "$model" "$iso" -gt_parts -o "$out/new.json" $o
+done
+expect_fail "learn_model: no -o" "$t" "$model" "$iso" -gt_parts
+expect_fail "learn_model: no scan" "$t" "$model" -gt_parts -o "$out/new.json"
+expect_fail "learn_model: -o = the model" "$t" "$model" "$iso" -gt_parts -o "$model"
+expect_fail "learn_model: -o = a scan" "$t" "$model" "$work/learn/scan.pcd" -object 0 -gt_parts -o "$work/learn/scan.pcd"
+
 # --- pcl_sq_render cloud.pcd [sq.pcd] out.png: bad input is rejected before any display is needed
 if [ -x "$bin/pcl_sq_render" ]; then
   t="$bin/pcl_sq_render"; render_case=1

@@ -60,8 +60,13 @@ printHelp (const char *name)
   print_info ("  -object O            the model instance's object index in the labels, for scans without X.gt.json\n");
   print_info ("  -margin M            relative margin                                      (default: %g)\n", o.margin);
   print_info ("  -trim T              fraction of observations dropped on each side       (default: %g)\n", o.trim);
+  print_info ("  -outlier_factor K    far outliers: |log v - median| > K robust sigmas and > log 10 dropped, 0 = off (default: %g)\n",
+              o.outlier_factor);
   print_info ("  -min_overlap F       assignment: least fraction of a part's points        (default: %g)\n",
               o.min_overlap);
+  print_info ("  -max_centre_offset F assignment: a part's centre within F RMS radii of its points' centroid,\n"
+              "                       0 = any                                             (default: %g)\n",
+              o.max_centre_offset);
   print_info ("  -min_points N        assignment: recovered parts with fewer points ignored (default: %d)\n",
               o.min_points);
   print_info ("  -min_observations N  fewer observations keep the input's value           (default: %d)\n",
@@ -71,6 +76,8 @@ printHelp (const char *name)
   print_info ("  -min_P N             ... but at least N                                   (default: %d)\n",
               o.min_real_matches);
   print_info ("  -verification 0|1    learn E and D_i from refits of the correct interpretation (default: 1)\n");
+  print_info ("  -tolerance F         verification's configuration check, as pcl_sq_recognize -tolerance (default: %g)\n",
+              o.verification.centre_tolerance_factor);
   print_info ("  -all_constraints     also learn S and H for every part and D to each joint parent\n");
   print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");
   print_info ("  -threads N           segmentation threads, 0 = all cores (no effect on results) (default: 0)\n");
@@ -180,6 +187,9 @@ main (int argc, char **argv)
   if (!pcl_sq_tools::parseOption (argc, argv, "-object", object) ||
       !pcl_sq_tools::parseOption (argc, argv, "-margin", options.margin) ||
       !pcl_sq_tools::parseOption (argc, argv, "-trim", options.trim) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-outlier_factor", options.outlier_factor) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-max_centre_offset", options.max_centre_offset) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-tolerance", options.verification.centre_tolerance_factor) ||
       !pcl_sq_tools::parseOption (argc, argv, "-min_overlap", options.min_overlap) ||
       !pcl_sq_tools::parseOption (argc, argv, "-min_points", options.min_points) ||
       !pcl_sq_tools::parseOption (argc, argv, "-min_observations", options.min_observations) ||
@@ -198,6 +208,12 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-margin must be a number in [0, 10]");
   if (!inRange (options.trim, 0.0, 0.4999))
     return pcl_sq_tools::fail (kTool, "-trim must be a number in [0, 0.5)");
+  if (!inRange (options.max_centre_offset, 0.0, 1e6))
+    return pcl_sq_tools::fail (kTool, "-max_centre_offset must be a non-negative number");
+  if (!inRange (options.outlier_factor, 0.0, 1e6))
+    return pcl_sq_tools::fail (kTool, "-outlier_factor must be a non-negative number");
+  if (!(options.verification.centre_tolerance_factor > 0.0) || !inRange (options.verification.centre_tolerance_factor, 0.0, 1e6))
+    return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
   if (!(options.min_overlap > 0.0) || !inRange (options.min_overlap, 0.0, 1.0))
     return pcl_sq_tools::fail (kTool, "-min_overlap must be a number in (0, 1]");
   if (!inRange (options.p_quantile, 0.0, 1.0))
@@ -216,7 +232,7 @@ main (int argc, char **argv)
     omp_set_num_threads (threads);
 
   std::vector<std::string> scans, models;
-  const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-min_overlap", "-min_points",
+  const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor", "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
                                       "-min_observations", "-p_quantile", "-min_P", "-verification", "-threshold",
                                       "-threads"};
   for (int i = 1; i < argc; ++i)

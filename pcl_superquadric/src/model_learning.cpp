@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -25,6 +26,18 @@ struct Overlaps
 {
   std::vector<int> total;
   std::vector<std::vector<int>> per_part;
+  std::vector<Eigen::Vector3d> sum;  // of the points
+  std::vector<double> sum_squares;   // of their squared norms
+  /** Distance from the part's centre to its points' centroid, in units of their RMS distance from the centroid. */
+  double centreOffset (std::size_t k, const Eigen::Vector3d &centre) const
+  {
+    if (total[k] == 0)
+      return std::numeric_limits<double>::infinity ();
+    const Eigen::Vector3d centroid = sum[k] / total[k];
+    const double rms = std::sqrt (std::max (0.0, sum_squares[k] / total[k] - centroid.squaredNorm ()));
+    const double offset = (centre - centroid).norm ();
+    return rms > 0.0 ? offset / rms : (offset > 0.0 ? std::numeric_limits<double>::infinity () : 0.0);
+  }
 };
 
 bool
@@ -52,6 +65,8 @@ computeOverlaps (const LearningExample &example, int parts, Overlaps &overlaps)
     }
   overlaps.total.assign (example.parts.size (), 0);
   overlaps.per_part.assign (example.parts.size (), std::vector<int> (parts, 0));
+  overlaps.sum.assign (example.parts.size (), Eigen::Vector3d::Zero ());
+  overlaps.sum_squares.assign (example.parts.size (), 0.0);
   for (std::size_t i = 0; i < example.cloud->size (); ++i)
   {
     const int t = example.truth[i];
@@ -68,6 +83,9 @@ computeOverlaps (const LearningExample &example, int parts, Overlaps &overlaps)
     if (it == index.end ())
       continue;
     ++overlaps.total[it->second];
+    const Eigen::Vector3d q (p.x, p.y, p.z);
+    overlaps.sum[it->second] += q;
+    overlaps.sum_squares[it->second] += q.squaredNorm ();
     if (t >= 0)
       ++overlaps.per_part[it->second][t];
   }
@@ -93,13 +111,50 @@ roundOutward (double value, bool up)
   return up ? std::max (r, value) : std::min (r, value);
 }
 
-/** [lo, hi] after trimming; false with too few observations. */
+/** Drops the far outliers: values whose logarithm lies more than outlier_factor robust standard deviations (1.4826
+  * MAD of the logarithms) from the median logarithm and that differ from the median by more than a factor
+  * kMinOutlierRatio. Every learned quantity is positive and the wild ones (a superquadric fitted to a near-flat
+  * patch, metres across) are off by orders of magnitude, so the test is on a log scale, and a value within a
+  * factor 10 of the median is never dropped (pole displacements, for one, are bimodal: a refit that slides along
+  * a limb moves its poles several times more than one that does not). Returns the number dropped. */
+constexpr double kMinOutlierRatio = 10.0;
+
+int
+dropFarOutliers (std::vector<double> &v, double outlier_factor)
+{
+  if (!(outlier_factor > 0.0) || v.size () < 4)
+    return 0;
+  std::vector<double> logs;
+  for (const double x : v)
+    logs.push_back (std::log (std::max (x, 1e-12)));
+  const auto median = [] (std::vector<double> x) {
+    std::sort (x.begin (), x.end ());
+    const std::size_t n = x.size ();
+    return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+  };
+  const double m = median (logs);
+  std::vector<double> deviation;
+  for (const double l : logs)
+    deviation.push_back (std::abs (l - m));
+  const double limit = std::max (outlier_factor * 1.4826 * median (deviation), std::log (kMinOutlierRatio));
+  std::vector<double> kept;
+  for (std::size_t i = 0; i < v.size (); ++i)
+    if (std::abs (logs[i] - m) <= limit)
+      kept.push_back (v[i]);
+  const int dropped = static_cast<int> (v.size () - kept.size ());
+  v = kept;
+  return dropped;
+}
+
+/** [lo, hi] after dropping far outliers and trimming; false with too few observations. */
 bool
-observedRange (Samples samples, const LearningOptions &options, double &lo, double &hi)
+observedRange (Samples samples, const LearningOptions &options, double &lo, double &hi, int &outliers)
 {
   std::vector<double> &v = samples.values;
+  outliers = 0;
   if (static_cast<int> (v.size ()) < std::max (1, options.min_observations))
     return false;
+  outliers = dropFarOutliers (v, options.outlier_factor);
   std::sort (v.begin (), v.end ());
   const std::size_t k = static_cast<std::size_t> (std::floor (options.trim * static_cast<double> (v.size ())));
   lo = v[k];
@@ -116,7 +171,7 @@ learnInterval (const std::string &what, const Samples &samples, const LearningOp
   q.what = what;
   q.observations = static_cast<int> (samples.values.size ());
   double lo = 0.0, hi = 0.0;
-  if (observedRange (samples, options, lo, hi))
+  if (observedRange (samples, options, lo, hi, q.outliers))
   {
     q.learned = true;
     q.observed_min = lo;
@@ -138,7 +193,7 @@ learnThreshold (const std::string &what, const Samples &samples, const LearningO
   q.what = what;
   q.observations = static_cast<int> (samples.values.size ());
   double lo = 0.0, hi = 0.0;
-  if (observedRange (samples, options, lo, hi))
+  if (observedRange (samples, options, lo, hi, q.outliers))
   {
     q.learned = true;
     q.observed_min = lo;
@@ -183,7 +238,8 @@ struct PartSamples
   int extra {0};
 };
 
-/** Verification model: every threshold open, so that the refit errors of the correct interpretation can be read. */
+/** Verification model: P, E and D_i open, so that the refit errors of the correct interpretation can be read (the
+  * structural checks stay as the model has them). */
 ObjectModel
 openVerificationModel (const ObjectModel &model)
 {
@@ -192,9 +248,6 @@ openVerificationModel (const ObjectModel &model)
   open.verification.max_fit_error = 1e12;
   for (auto &d : open.verification.max_pole_displacement)
     d.second = 1e12;
-  open.verification.max_rigid_angle = M_PI;
-  for (Joint &j : open.joints)
-    j.limits.reset ();
   return open;
 }
 } // namespace
@@ -225,6 +278,9 @@ ModelLearning::assign (const LearningExample &example, std::vector<int> &assignm
     const SuperquadricPart &part = example.parts[k];
     if (part.type != PartModelType::SUPERQUADRIC || !part.model.isValid () || overlaps.total[k] < options_.min_points)
       continue;
+    if (options_.max_centre_offset > 0.0 &&
+        overlaps.centreOffset (k, part.model.getTranslation ()) > options_.max_centre_offset)
+      continue;
     const auto &c = overlaps.per_part[k];
     const int best = static_cast<int> (std::max_element (c.begin (), c.end ()) - c.begin ()); // first of ties
     if (c[best] > 0 && c[best] >= options_.min_overlap * overlaps.total[k])
@@ -250,11 +306,11 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     return false;
   }
   if (!(o.margin >= 0.0 && o.margin <= 10.0) || !(o.min_overlap > 0.0 && o.min_overlap <= 1.0) ||
-      !(o.trim >= 0.0 && o.trim < 0.5) || !(o.p_quantile >= 0.0 && o.p_quantile <= 1.0) || o.min_points < 1 ||
-      o.min_observations < 1 || o.min_real_matches < 1)
+      !(o.trim >= 0.0 && o.trim < 0.5) || !(o.outlier_factor >= 0.0) || !(o.p_quantile >= 0.0 && o.p_quantile <= 1.0) || o.min_points < 1 ||
+      o.min_observations < 1 || o.min_real_matches < 1 || !(o.max_centre_offset >= 0.0))
   {
-    PCL_ERROR ("%s options out of range (margin in [0, 10], min_overlap in (0, 1], trim in [0, 0.5), p_quantile "
-               "in [0, 1], min_points, min_observations and min_real_matches >= 1)\n",
+    PCL_ERROR ("%s options out of range (margin in [0, 10], min_overlap in (0, 1], trim in [0, 0.5), outlier_factor "
+               ">= 0, p_quantile in [0, 1], min_points, min_observations and min_real_matches >= 1)\n",
                who);
     return false;
   }
@@ -295,8 +351,7 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
   report = LearningReport ();
   report.examples = static_cast<int> (examples.size ());
   const ObjectModel open = openVerificationModel (model_);
-  VerificationOptions open_options;
-  open_options.centre_tolerance_factor = 1e6;
+  const VerificationOptions verification_options = o.verification;
   for (const LearningExample &example : examples)
   {
     Overlaps overlaps;
@@ -368,13 +423,26 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
       verifier.setModel (open);
       verifier.setSceneParts (example.parts);
       verifier.setRegions (regions (example, overlaps));
-      verifier.setOptions (open_options);
-      const VerificationResult result = verifier.verify (rep);
+      verifier.setOptions (verification_options);
+      // The largest correct interpretation the recognition could accept: from the central part, each recovered
+      // part in search order is kept when the interpretation still passes the structural checks.
+      std::vector<int> consistent (n, -1);
+      consistent[central] = rep[central];
+      for (const std::string &name : model_.search_order)
+      {
+        const int p = model_.partIndex (name);
+        if (p < 0 || p == central || rep[p] < 0)
+          continue;
+        consistent[p] = rep[p];
+        if (!verifier.checkStructure (consistent).accepted ())
+          consistent[p] = -1;
+      }
+      const VerificationResult result = verifier.verify (consistent);
       if (result.accepted ())
       {
         ++report.verified_examples;
         for (int p = 0; p < n; ++p)
-          if (rep[p] >= 0 && p < static_cast<int> (result.part_error.size ()) && result.part_error[p] >= 0.0)
+          if (consistent[p] >= 0 && p < static_cast<int> (result.part_error.size ()) && result.part_error[p] >= 0.0)
             samples[p].refit.add (result.part_error[p]);
       }
     }
@@ -464,7 +532,8 @@ toText (const LearningReport &report)
     {
       s << "  " << p.part << " " << q.what << ": " << q.observations << " observations, ";
       if (q.learned)
-        s << "observed [" << q.observed_min << ", " << q.observed_max << "] -> ";
+        s << (q.outliers ? std::to_string (q.outliers) + " far outliers dropped, " : std::string ())
+          << "observed [" << q.observed_min << ", " << q.observed_max << "] -> ";
       else if (!q.constrained)
       {
         s << "too few, not constrained\n";

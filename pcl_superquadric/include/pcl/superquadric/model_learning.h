@@ -4,6 +4,7 @@
  */
 #pragma once
 
+#include <pcl/superquadric/interpretation_verification.h>
 #include <pcl/superquadric/object_model.h>
 #include <pcl/superquadric/superquadric_io.h>
 
@@ -56,21 +57,34 @@ struct LearningOptions
   /** Assignment: recovered parts with fewer points than this are ignored (the recognition's verification needs
     * as many; VerificationOptions::min_region_points). */
   int min_points {12};
+  /** Assignment: a recovered superquadric whose centre lies farther from the centroid of its points than this many
+    * times their RMS distance from that centroid is ignored (0 = no such test): a superquadric fitted to a
+    * near-flat patch can be metres across with its centre far from the patch, and describes no part. */
+  double max_centre_offset {2.0};
   /** Interval margin M: an observed range [lo, hi] becomes [lo (1 - M), hi (1 + M)] (every quantity is >= 0). */
   double margin {0.2};
   /** Outliers: floor (trim x n) of the n observations are dropped on each side before taking [lo, hi] (0.05
     * drops nothing below 20 observations, one on each side from 20 to 39, ...). */
   double trim {0.05};
+  /** Far outliers: with at least 4 observations, values whose logarithm lies more than this many robust
+    * standard deviations (1.4826 x the median absolute deviation of the logarithms) from the median logarithm,
+    * and that differ from the median by more than a factor 10, are dropped before trimming; 0 keeps all. Segmentations produce wild superquadrics (a near-flat
+    * patch fitted with one metres across) that a part's majority of points still assigns to it. */
+  double outlier_factor {3.0};
   /** A quantity observed fewer times than this keeps the input model's interval (and is reported as such). */
   int min_observations {3};
   /** P: this quantile (the value at index floor (q (n - 1)) of the sorted counts) of the number of model parts
-    * recovered per example... */
-  double p_quantile {0.25};
+    * recovered per example, so that P lets about 1 - q of the examples through... */
+  double p_quantile {0.1};
   /** ... but never below this (nor above the number of parts). */
   int min_real_matches {3};
-  /** Learn E and D_i from the pose-only refit of the correctly assigned parts (InterpretationVerifier with every
-    * threshold open); false keeps the input's verification parameters. */
+  /** Learn E and D_i from the pose-only refit of the correctly assigned parts (InterpretationVerifier with P = 1
+    * and E, D_i open); false keeps the input's verification parameters. */
   bool learn_verification {true};
+  /** The verification options the recognition will use: the correct interpretation of an example gives E and D_i
+    * observations only when it passes the structural checks (configuration within centre_tolerance_factor, the
+    * model's rigid-joint angle and joint limits), as the recognition refits nothing else. */
+  VerificationOptions verification;
   /** Constraint set: false learns exactly the constraints the input model has (its T_i, the paper's choice per
     * part) plus V for parts without one; true also adds size S and shape H for every part and a distance D to
     * the joint parent where the parent comes earlier in the search order. */
@@ -84,7 +98,9 @@ struct LearnedQuantity
   std::string what;
   /** Observations used (before trimming). */
   int observations {0};
-  /** Observed range after trimming (valid when learned). */
+  /** Far outliers dropped (see LearningOptions::outlier_factor). */
+  int outliers {0};
+  /** Observed range after dropping the far outliers and trimming (valid when learned). */
   double observed_min {0.0};
   double observed_max {0.0};
   /** The written interval (or the threshold in max for E and D; min = 0). */
@@ -112,7 +128,8 @@ struct LearningReport
   int examples {0};
   /** Per example: the number of model parts recovered. */
   std::vector<int> recovered_per_example;
-  /** Examples whose correct interpretation could be refitted (gave E / D observations). */
+  /** Examples whose (structurally consistent part of the) correct interpretation was refitted (gave E / D
+    * observations). */
   int verified_examples {0};
   std::vector<PartLearningReport> parts;
   /** P as written, and whether it was learned. */
@@ -124,8 +141,8 @@ struct LearningReport
   * verification parameters (P, E, D_i; Sec. 2.6) from labelled example scans, as the paper set its Table 3 "on
   * the basis of thirty superquadric reconstructions".
   *
-  * Rule, per example: every recovered superquadric (planes excluded) with at least \c min_points points goes
-  * to the model part that holds the most of its points (ties: the lower part index), when that part holds at
+  * Rule, per example: every recovered superquadric (planes excluded) with at least \c min_points points and its
+  * centre within \c max_centre_offset RMS radii of its points' centroid goes to the model part that holds the most of its points (ties: the lower part index), when that part holds at
   * least \c min_overlap of them. A model part's representative is its assigned part with the most points of it
   * (ties: the lower scene index); the other assigned parts count as over-segmentation. The representatives give
   * the observations, computed with the functions the recognition matches with (part_match_constraints.h):
@@ -133,10 +150,13 @@ struct LearningReport
   * the input's S_i (observed for V' when the part has neighbours there, else for V, as the matcher applies
   * them), and the distances between representatives' centres for the D_ij constraints. With
   * \c learn_verification the representatives form the interpretation that is verified (InterpretationVerifier
-  * with the range points of each recovered part, every threshold open): the refit errors of parts without D_i
-  * give E, the pole displacements D_i; the central part must be recovered.
+  * with the range points of each recovered part, P, E and D_i open, the structural checks as the recognition
+  * runs them): from the central part (which must be recovered), each representative in search order joins it
+  * when the interpretation still passes the structural checks, and the pose-only refit of that interpretation
+  * gives the observations: the refit errors of parts without D_i for E, the pole displacements for D_i.
   *
-  * Intervals: the observed values, \c trim of each tail dropped, widened by the relative \c margin; thresholds
+  * Intervals: the observed values, far outliers (\c outlier_factor, on a log scale) and \c trim of each tail
+  * dropped, widened by the relative \c margin; thresholds
   * E and D_i: the trimmed maximum times (1 + margin). P: the \c p_quantile of the per-example number of
   * recovered model parts, within [min_real_matches, number of parts]. A quantity with fewer than
   * \c min_observations observations keeps the input's value; S_i and the rigid-joint angle are kept.
