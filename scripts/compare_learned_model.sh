@@ -12,6 +12,7 @@
 #   LIMIT      at most this many scans of each half (default: all)
 #   MODES      "gt_scan segmented" (default) or "gt_scan" (no segmentation: fast)
 #   THREADS    threads of the tools (default 1: the machine is shared)
+#   SWAP=1     learn from the even viewpoints and hold out the odd ones instead
 #   LEARN_OPTIONS  extra pcl_sq_learn_model options for both learned models (e.g. "-min_P 5 -all_constraints")
 # Segmentations are kept in OUT/seg and reused when present (segmenting one 450 x 450 scan takes 5-20 s).
 set -euo pipefail
@@ -34,7 +35,7 @@ learn=(); test=()
 k=0
 for scan in "$sets"/isolated/*.pcd; do
   case "$scan" in *.gt.pcd) continue ;; esac
-  if [ $((k % 2)) -eq 0 ]; then
+  if [ $(((k + ${SWAP:-0}) % 2)) -eq 0 ]; then
     [ "${#learn[@]}" -lt "$limit" ] && learn+=("$scan")
   else
     [ "${#test[@]}" -lt "$limit" ] && test+=("$scan")

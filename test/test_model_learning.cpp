@@ -194,6 +194,11 @@ TEST (ModelLearning, AssignmentIgnoresPartsCentredFarFromTheirPoints)
   example.parts[1].model.setTranslation (example.parts[1].model.getTranslation () + Vector3d (1000, 0, 0));
   ASSERT_TRUE (learning.assign (example, assignment));
   EXPECT_EQ (assignment, (std::vector<int> {0, -1}));
+  sq::ObjectModel learned;
+  sq::LearningReport report;
+  ASSERT_TRUE (learning.learn ({example}, learned, report));
+  EXPECT_EQ (report.parts[1].recovered, 0);
+  EXPECT_EQ (report.parts[1].off_centre, 1);
   sq::LearningOptions options;
   options.max_centre_offset = 0.0;
   learning.setOptions (options);
@@ -221,6 +226,7 @@ TEST (ModelLearning, RepresentativeIsTheLargestOverlapOthersAreExtra)
   ASSERT_TRUE (learning.learn ({handExample (points, parts)}, learned, report));
   EXPECT_EQ (report.parts[0].recovered, 1);
   EXPECT_EQ (report.parts[0].extra, 1);
+  EXPECT_EQ (report.parts[0].off_centre, 0);
   const double v = parts[1].model.volume ();
   ASSERT_TRUE (learned.constraints.at ("body").volume);
   EXPECT_NEAR (learned.constraints.at ("body").volume->min, v, 1e-3 * v);

@@ -236,6 +236,7 @@ struct PartSamples
   Samples refit; // E (parts without D_i) or D_i
   int recovered {0};
   int extra {0};
+  int off_centre {0};
 };
 
 /** Verification model: P, E and D_i open, so that the refit errors of the correct interpretation can be read (the
@@ -371,8 +372,20 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     }
     int recovered = 0;
     for (std::size_t k = 0; k < assignment.size (); ++k)
+    {
       if (assignment[k] >= 0 && rep[assignment[k]] != static_cast<int> (k))
         ++samples[assignment[k]].extra;
+      // Left out by the centre-offset rule only: counted for the report.
+      const SuperquadricPart &part = example.parts[k];
+      if (assignment[k] < 0 && part.type == PartModelType::SUPERQUADRIC && part.model.isValid () &&
+          overlaps.total[k] >= o.min_points)
+      {
+        const auto &c = overlaps.per_part[k];
+        const int best = static_cast<int> (std::max_element (c.begin (), c.end ()) - c.begin ());
+        if (c[best] > 0 && c[best] >= o.min_overlap * overlaps.total[k])
+          ++samples[best].off_centre;
+      }
+    }
     // The matcher's per-scene-part quantities.
     std::vector<Eigen::Vector3d> centres;
     std::vector<double> volumes;
@@ -460,6 +473,7 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     pr.part = name;
     pr.recovered = s.recovered;
     pr.extra = s.extra;
+    pr.off_centre = s.off_centre;
     pr.quantities.push_back (learnInterval ("volume", s.volume, o, c.volume));
     if (c.extended_volume)
       pr.quantities.push_back (learnInterval ("extended_volume", s.extended_volume, o, c.extended_volume));
@@ -527,7 +541,8 @@ toText (const LearningReport &report)
   for (const PartLearningReport &p : report.parts)
   {
     if (p.part.empty () || p.part[0] != '(')
-      s << p.part << ": recovered in " << p.recovered << " examples, " << p.extra << " extra parts\n";
+      s << p.part << ": recovered in " << p.recovered << " examples, " << p.extra << " extra parts, " << p.off_centre
+        << " left out (centre off its points)\n";
     for (const LearnedQuantity &q : p.quantities)
     {
       s << "  " << p.part << " " << q.what << ": " << q.observations << " observations, ";

@@ -119,6 +119,8 @@ struct PartLearningReport
   int recovered {0};
   /** Further recovered parts assigned to it (over-segmentation), summed over the examples. */
   int extra {0};
+  /** Recovered parts that would have been assigned to it but for LearningOptions::max_centre_offset. */
+  int off_centre {0};
   std::vector<LearnedQuantity> quantities;
 };
 
