@@ -50,7 +50,7 @@ printHelp (const char *name)
   print_info ("Each scan is segmented (recover-and-select, pcl_sq_segment's defaults), every recovered superquadric\n"
               "is assigned to the model part holding most of its points (at least -min_overlap of them), and per\n"
               "model part the best-overlapping one gives the observations; intervals are the observed range with\n"
-              "-trim of each tail dropped, widened to [lo (1 - M), hi (1 + M)].\n\n");
+              "far outliers and -trim of each tail dropped, widened to [lo (1 - M), hi (1 + M)].\n\n");
   print_info ("Options:\n");
   print_info ("  -o F.json            output model (required)\n");
   print_info ("  -gt_parts            use the ground-truth superquadrics X.gt.pcd (labels = the scan's) instead of\n"
@@ -60,7 +60,8 @@ printHelp (const char *name)
   print_info ("  -object O            the model instance's object index in the labels, for scans without X.gt.json\n");
   print_info ("  -margin M            relative margin                                      (default: %g)\n", o.margin);
   print_info ("  -trim T              fraction of observations dropped on each side       (default: %g)\n", o.trim);
-  print_info ("  -outlier_factor K    far outliers: |log v - median| > K robust sigmas and > log 10 dropped, 0 = off (default: %g)\n",
+  print_info ("  -outlier_factor K    far outliers dropped: |log v - median| > K robust sigmas and > log 10,\n"
+              "                       0 = keep all                                        (default: %g)\n",
               o.outlier_factor);
   print_info ("  -min_overlap F       assignment: least fraction of a part's points        (default: %g)\n",
               o.min_overlap);
@@ -76,7 +77,7 @@ printHelp (const char *name)
   print_info ("  -min_P N             ... but at least N                                   (default: %d)\n",
               o.min_real_matches);
   print_info ("  -verification 0|1    learn E and D_i from refits of the correct interpretation (default: 1)\n");
-  print_info ("  -tolerance F         verification's configuration check, as pcl_sq_recognize -tolerance (default: %g)\n",
+  print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
               o.verification.centre_tolerance_factor);
   print_info ("  -all_constraints     also learn S and H for every part and D to each joint parent\n");
   print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");
@@ -212,7 +213,8 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-max_centre_offset must be a non-negative number");
   if (!inRange (options.outlier_factor, 0.0, 1e6))
     return pcl_sq_tools::fail (kTool, "-outlier_factor must be a non-negative number");
-  if (!(options.verification.centre_tolerance_factor > 0.0) || !inRange (options.verification.centre_tolerance_factor, 0.0, 1e6))
+  const double tolerance = options.verification.centre_tolerance_factor;
+  if (!(tolerance > 0.0) || !inRange (tolerance, 0.0, 1e6))
     return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
   if (!(options.min_overlap > 0.0) || !inRange (options.min_overlap, 0.0, 1.0))
     return pcl_sq_tools::fail (kTool, "-min_overlap must be a number in (0, 1]");
@@ -232,7 +234,8 @@ main (int argc, char **argv)
     omp_set_num_threads (threads);
 
   std::vector<std::string> scans, models;
-  const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor", "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
+  const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
+                                      "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
                                       "-min_observations", "-p_quantile", "-min_P", "-verification", "-threshold",
                                       "-threads"};
   for (int i = 1; i < argc; ++i)
@@ -335,7 +338,8 @@ main (int argc, char **argv)
         e.name += " object " + std::to_string (o);
       examples.push_back (e);
     }
-    stage.done (std::to_string (example.parts.size ()) + " parts, " + std::to_string (objects.size ()) + " instance(s)");
+    stage.done (std::to_string (example.parts.size ()) + " parts, " + std::to_string (objects.size ()) +
+                " instance(s)");
   }
   if (examples.empty ())
     return pcl_sq_tools::fail (kTool, "no instance of '" + model.name + "' in the scans (see their .gt.json)");

@@ -307,11 +307,13 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     return false;
   }
   if (!(o.margin >= 0.0 && o.margin <= 10.0) || !(o.min_overlap > 0.0 && o.min_overlap <= 1.0) ||
-      !(o.trim >= 0.0 && o.trim < 0.5) || !(o.outlier_factor >= 0.0) || !(o.p_quantile >= 0.0 && o.p_quantile <= 1.0) || o.min_points < 1 ||
-      o.min_observations < 1 || o.min_real_matches < 1 || !(o.max_centre_offset >= 0.0))
+      !(o.trim >= 0.0 && o.trim < 0.5) || !(o.outlier_factor >= 0.0) ||
+      !(o.p_quantile >= 0.0 && o.p_quantile <= 1.0) || o.min_points < 1 || o.min_observations < 1 ||
+      o.min_real_matches < 1 || !(o.max_centre_offset >= 0.0))
   {
     PCL_ERROR ("%s options out of range (margin in [0, 10], min_overlap in (0, 1], trim in [0, 0.5), outlier_factor "
-               ">= 0, p_quantile in [0, 1], min_points, min_observations and min_real_matches >= 1)\n",
+               "and max_centre_offset >= 0, p_quantile in [0, 1], min_points, min_observations and "
+               "min_real_matches >= 1)\n",
                who);
     return false;
   }
@@ -495,9 +497,10 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     }
     c.distances = distances;
     // Drop constraints that were to be added but could not be learned (no input value to keep).
-    if (!c.volume && !c.extended_volume && std::none_of (c.size.begin (), c.size.end (), [] (const auto &x) { return x.has_value (); }) &&
-        std::none_of (c.shape.begin (), c.shape.end (), [] (const auto &x) { return x.has_value (); }) &&
-        c.distances.empty () && !model_.constraints.count (name))
+    const auto present = [] (const auto &x) { return x.has_value (); };
+    if (!c.volume && !c.extended_volume && std::none_of (c.size.begin (), c.size.end (), present) &&
+        std::none_of (c.shape.begin (), c.shape.end (), present) && c.distances.empty () &&
+        !model_.constraints.count (name))
       out.constraints.erase (name);
     else
       out.constraints[name] = c;
@@ -521,7 +524,8 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
   // P.
   std::vector<int> counts = report.recovered_per_example;
   std::sort (counts.begin (), counts.end ());
-  const std::size_t at = static_cast<std::size_t> (std::floor (o.p_quantile * static_cast<double> (counts.size () - 1)));
+  const std::size_t at =
+      static_cast<std::size_t> (std::floor (o.p_quantile * static_cast<double> (counts.size () - 1)));
   out.verification.min_real_matches = std::max (1, std::min (n, std::max (o.min_real_matches, counts[at])));
   report.min_real_matches = out.verification.min_real_matches;
   report.min_real_matches_learned = true;

@@ -68,8 +68,9 @@ struct LearningOptions
   double trim {0.05};
   /** Far outliers: with at least 4 observations, values whose logarithm lies more than this many robust
     * standard deviations (1.4826 x the median absolute deviation of the logarithms) from the median logarithm,
-    * and that differ from the median by more than a factor 10, are dropped before trimming; 0 keeps all. Segmentations produce wild superquadrics (a near-flat
-    * patch fitted with one metres across) that a part's majority of points still assigns to it. */
+    * and that differ from the median by more than a factor 10, are dropped before trimming; 0 keeps all.
+    * Segmentations produce wild superquadrics (a near-flat patch fitted with one metres across) that a part's
+    * majority of points still assigns to it. */
   double outlier_factor {3.0};
   /** A quantity observed fewer times than this keeps the input model's interval (and is reported as such). */
   int min_observations {3};
@@ -144,8 +145,8 @@ struct LearningReport
   * the basis of thirty superquadric reconstructions".
   *
   * Rule, per example: every recovered superquadric (planes excluded) with at least \c min_points points and its
-  * centre within \c max_centre_offset RMS radii of its points' centroid goes to the model part that holds the most of its points (ties: the lower part index), when that part holds at
-  * least \c min_overlap of them. A model part's representative is its assigned part with the most points of it
+  * centre within \c max_centre_offset RMS radii of its points' centroid goes to the model part that holds the most
+  * of its points (ties: the lower part index), when that part holds at least \c min_overlap of them. A model part's representative is its assigned part with the most points of it
   * (ties: the lower scene index); the other assigned parts count as over-segmentation. The representatives give
   * the observations, computed with the functions the recognition matches with (part_match_constraints.h):
   * volume, the inertia-ordered sizes and shapes, the extended-volume sum over the matchable scene parts within
