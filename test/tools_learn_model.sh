@@ -40,6 +40,13 @@ for scene in "$sets"/*.scene.json; do
 done
 SETS_DIR="$work/sets" MODES=gt_scan THREADS=1 PCL_SQ_BUILD_DIR="$bin/.." bash "$root/scripts/compare_learned_model.sh" "$work/out"
 cat "$work/out/report.md" | sed -n '/^| model/,/^$/p'
+# The same scans in the reverse order give the same bytes (the learning sorts its observations).
+mapfile -t scans < "$work/out/learn_scans.txt"
+reversed=(); for ((i = ${#scans[@]} - 1; i >= 0; i--)); do reversed+=("${scans[$i]}"); done
+"$bin/pcl_sq_learn_model" "$root/data/models/figurine.json" "${reversed[@]}" -gt_parts -o "$work/reversed.json" > /dev/null
+"$bin/pcl_sq_learn_model" "$root/data/models/figurine.json" "${scans[@]}" -gt_parts -o "$work/again.json" > /dev/null
+cmp "$work/again.json" "$work/reversed.json" || { echo "tools_learn_model: the scans' order changed the output"; exit 1; }
+cmp "$work/again.json" "$work/out/learned_gt.json" || { echo "tools_learn_model: two runs differ"; exit 1; }
 python3 - "$work/out/summary.json" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))
