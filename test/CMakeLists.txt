@@ -35,6 +35,9 @@ set_tests_properties(tools_recognize PROPERTIES TIMEOUT 300)
 add_test(NAME tools_learn_model
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_learn_model.sh $<TARGET_FILE_DIR:pcl_sq_learn_model> ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools_learn_model PROPERTIES TIMEOUT 300)
+add_test(NAME tools_learn_model_segmenting
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_learn_model_segmenting.sh $<TARGET_FILE_DIR:pcl_sq_learn_model> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_learn_model_segmenting PROPERTIES TIMEOUT 600)
 add_test(NAME tools_make_sets
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
 add_test(NAME tools_evaluate_segmentation
