@@ -72,6 +72,31 @@ def main():
         print("`%s.json`: P = %s, E = %s, D = %s.\n" % (model, v.get("min_real_matches"), v.get("max_fit_error"),
                                                      json.dumps(v.get("max_pole_displacement", {}))))
         print("```\n" + json.dumps(m.get("constraints", {}), indent=None)[:4000] + "\n```\n")
+    clutter = os.environ.get("CLUTTER_SETS", "").split()
+    if clutter:
+        print("## Scenes with clutter (ground-truth parts; no scan of these sets was learned from)\n")
+        print("| model | set | scans | figurines | detected | good fit | poor fit | false positives |")
+        print("|---|---|---|---|---|---|---|---|")
+        for set_name in clutter:
+            set_path = os.path.join(os.environ["SETS_ROOT"], set_name)
+            names = [s["name"] for s in json.load(open(os.path.join(set_path, "index.json")))["scans"]]
+            for model in models:
+                total = detected = good = fp = 0
+                for name in names:
+                    base = os.path.join(out_dir, "results", model, "gt_scan_" + set_name, name)
+                    gt = json.load(open(os.path.join(set_path, name + ".gt.json")))
+                    det = json.load(open(base + ".det.json"))
+                    figurines, results, _, false_positives, _ = evaluate_scan(gt, det, [], "figurine")
+                    total += len(figurines)
+                    detected += len(results)
+                    good += sum(1 for r in results if r["good"])
+                    fp += false_positives
+                summary.setdefault(model, {})["gt_scan_" + set_name] = {
+                    "figurines": total, "detected": detected, "good": good, "poor": detected - good,
+                    "false_positives": fp}
+                print("| %s | %s | %d | %d | %d | %d | %d | %d |" % (model, set_name, len(names), total, detected,
+                                                                   good, detected - good, fp))
+        print()
     with open(os.path.join(out_dir, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
 

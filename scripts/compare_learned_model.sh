@@ -13,6 +13,8 @@
 #   MODES      "gt_scan segmented" (default) or "gt_scan" (no segmentation: fast)
 #   THREADS    threads of the tools (default 1: the machine is shared)
 #   SWAP=1     learn from the even viewpoints and hold out the odd ones instead
+#   CLUTTER=1  also recognise, on ground-truth parts, in the complex and negatives sets (generated beside the
+#              isolated one unless SETS_DIR has them): none of their scans is learned from
 #   LEARN_OPTIONS  extra pcl_sq_learn_model options for both learned models (e.g. "-min_P 5 -all_constraints")
 # Segmentations are kept in OUT/seg and reused when present (segmenting one 450 x 450 scan takes 5-20 s).
 set -euo pipefail
@@ -83,6 +85,24 @@ for m in $models; do
     done
   done
 done
-python3 "$root/scripts/compare_learned_model.py" "$sets/isolated" "$out" "$models" "$modes" > "$out/report.md.tmp"
+clutter_sets=""
+if [ "${CLUTTER:-0}" = 1 ]; then
+  for set in complex negatives; do
+    if [ ! -f "$sets/$set/index.json" ]; then
+      "$bin/pcl_sq_make_sets" "$sets" -sets "$set" -models "$root/data/models" -threads "$threads" >> "$out/make_sets.log"
+    fi
+    for m in $models; do
+      dir="$out/results/$m/gt_scan_$set"
+      mkdir -p "$dir"
+      for gt in "$sets/$set"/*.gt.pcd; do
+        name="$(basename "$gt" .gt.pcd)"
+        "$bin/pcl_sq_recognize" "$gt" "$out/$m.json" -cloud "$sets/$set/$name.pcd" -o "$dir/$name.det.json" -trace \
+          > "$dir/$name.log.txt" 2> "$dir/$name.trace.txt"
+      done
+    done
+    clutter_sets="$clutter_sets $set"
+  done
+fi
+CLUTTER_SETS="$clutter_sets" SETS_ROOT="$sets" python3 "$root/scripts/compare_learned_model.py" "$sets/isolated" "$out" "$models" "$modes" > "$out/report.md.tmp"
 mv "$out/report.md.tmp" "$out/report.md"
 echo "report: $out/report.md" >&2
