@@ -1,6 +1,6 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
-             make_single_part_model)
+             make_single_part_model learn_model_constraints)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -23,4 +23,8 @@ if(PCL_SQ_BUILD_TESTS)
   add_test(NAME example_make_single_part_model
            COMMAND example_make_single_part_model ${PROJECT_SOURCE_DIR}/data/clouds/superellipsoid_one_sided.pcd)
   set_tests_properties(example_make_single_part_model PROPERTIES PASS_REGULAR_EXPRESSION "1 detection\\(s\\), centre")
+  add_test(NAME example_learn_model_constraints
+           COMMAND example_learn_model_constraints ${PROJECT_SOURCE_DIR}/data/models/figurine.json
+                   ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd)
+  set_tests_properties(example_learn_model_constraints PROPERTIES PASS_REGULAR_EXPRESSION "head volume: 1 observations, observed")
 endif()

@@ -5,7 +5,7 @@ include(GoogleTest)
 foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data test_object_model
         test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation
         test_recognition test_kinect_sensor
-        test_pcd_validation test_object_model_from_fit)
+        test_pcd_validation test_object_model_from_fit test_model_learning)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -32,6 +32,13 @@ set_tests_properties(segmentation_set_script PROPERTIES TIMEOUT 600)
 add_test(NAME tools_recognize
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize.sh $<TARGET_FILE_DIR:pcl_sq_recognize> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(tools_recognize PROPERTIES TIMEOUT 300)
+# Learned constraints vs Table 3 on a dozen scans made in the test (a reduced scripts/compare_learned_model.sh).
+add_test(NAME tools_learn_model
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_learn_model.sh $<TARGET_FILE_DIR:pcl_sq_learn_model> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_learn_model PROPERTIES TIMEOUT 300)
+add_test(NAME tools_learn_model_segmenting
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_learn_model_segmenting.sh $<TARGET_FILE_DIR:pcl_sq_learn_model> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_learn_model_segmenting PROPERTIES TIMEOUT 600)
 add_test(NAME tools_make_sets
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_make_sets.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
 # Every tool with default options on a small Kinect-mode scan (metres, depth-dependent quantised noise).
