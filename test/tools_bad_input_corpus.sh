@@ -158,7 +158,6 @@ done
 expect_fail "recognize: no -o" "$t" "$ok_sq" "$model"
 expect_fail "recognize: -o = the model" "$t" "$ok_sq" "$model" -o "$model"
 
-<<<<<<< HEAD
 # --- pcl_sq_make_model fit_sq.pcd model.json [-label L] [options]
 t="$bin/pcl_sq_make_model"
 for f in $bad_clouds $bad_sqs; do expect_fail "make_model: fit $f" "$t" "$c/$f.pcd" "$out/keep.json"; done
@@ -189,7 +188,7 @@ expect_fail "correspondence_grouping: no -o" "$t" "$ok" "$ok"
 expect_fail "correspondence_grouping: one cloud" "$t" "$ok" -o "$out/new.json"
 cp "$ok" "$work/scene.pcd"
 expect_fail "correspondence_grouping: -o = the scene" "$t" "$ok" "$work/scene.pcd" -o "$work/scene.pcd"
-=======
+
 # --- pcl_sq_learn_model model.json scans... -o learned.json (-gt_parts: no segmentation, so every case is quick)
 t="$bin/pcl_sq_learn_model"; iso="$data/scans/isolated_walking_view1.pcd"
 for f in $bad_clouds label_float; do
@@ -218,7 +217,6 @@ expect_fail "learn_model: no -o" "$t" "$model" "$iso" -gt_parts
 expect_fail "learn_model: no scan" "$t" "$model" -gt_parts -o "$out/new.json"
 expect_fail "learn_model: -o = the model" "$t" "$model" "$iso" -gt_parts -o "$model"
 expect_fail "learn_model: -o = a scan" "$t" "$model" "$work/learn/scan.pcd" -object 0 -gt_parts -o "$work/learn/scan.pcd"
->>>>>>> learn
 
 # --- pcl_sq_render cloud.pcd [sq.pcd] out.png: bad input is rejected before any display is needed
 if [ -x "$bin/pcl_sq_render" ]; then
