@@ -19,6 +19,7 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <string>
 
 namespace sq = pcl::superquadric;
 
@@ -64,6 +65,26 @@ simulated (int width, int objects)
   return cloud;
 }
 
+/** Resets the process's peak resident set size (Linux >= 4.0: /proc/self/clear_refs "5"); false where unsupported. */
+bool
+resetPeakMemory ()
+{
+  std::ofstream clear ("/proc/self/clear_refs");
+  return static_cast<bool> (clear << "5") && static_cast<bool> (clear.flush ());
+}
+
+/** The process's peak resident set size since the last reset, MB (VmHWM of /proc/self/status); -1 if unknown. */
+double
+peakMemoryMB ()
+{
+  std::ifstream status ("/proc/self/status");
+  std::string line;
+  while (std::getline (status, line))
+    if (line.rfind ("VmHWM:", 0) == 0)
+      return std::stod (line.substr (6)) / 1024.0; // kB
+  return -1.0;
+}
+
 void
 segment (benchmark::State &state, const pcl::PointCloud<pcl::PointXYZ>::Ptr &cloud, double threshold)
 {
@@ -73,6 +94,7 @@ segment (benchmark::State &state, const pcl::PointCloud<pcl::PointXYZ>::Ptr &clo
     return;
   }
   std::size_t parts_found = 0;
+  const bool peak_known = resetPeakMemory ();
   for (auto _ : state)
   {
     sq::SuperquadricSegmentation<pcl::PointXYZ> seg;
@@ -89,6 +111,9 @@ segment (benchmark::State &state, const pcl::PointCloud<pcl::PointXYZ>::Ptr &clo
   }
   state.counters["parts"] = static_cast<double> (parts_found);
   state.counters["pixels"] = static_cast<double> (cloud->size ());
+  // Peak resident memory of the whole process during the run (the input cloud included).
+  if (peak_known)
+    state.counters["peak_MB"] = peakMemoryMB ();
 }
 
 void
