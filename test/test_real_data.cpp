@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <map>
 
@@ -144,4 +145,36 @@ TEST (RealScanSegmentation, MOSDObjectsDetectedAndTableIsPlanes)
   std::cout << "  mOSD: " << correct << " of " << objects << " objects correctly detected\n";
   ASSERT_GT (objects, 0u);
   EXPECT_GE (static_cast<double> (correct), 0.8 * static_cast<double> (objects));
+}
+
+#include <pcl/superquadric/depth_quantisation.h>
+
+// The mOSD clouds' depth is quantised (Kinect: 1/8-pixel disparity steps): the detection finds it in every scan and
+// its step model is the Kinect's, 1/8 px / (f b) with f about 580 px and b about 7.5 cm (0.0029 per metre), within 20%.
+TEST (RealScanSegmentation, MOSDDepthIsQuantisedInKinectSteps)
+{
+  for (const char *name : {"learn0.pcd", "learn17.pcd", "learn25.pcd", "learn33.pcd", "learn40.pcd"})
+  {
+    const std::string path = scanPath (name);
+    if (!std::ifstream (path).good ())
+      GTEST_SKIP () << "shared data not available: " << path;
+    pcl::PointCloud<pcl::PointXYZ> cloud;
+    ASSERT_EQ (pcl::io::loadPCDFile (path, cloud), 0);
+    OrganizedPoints grid;
+    grid.width = static_cast<int> (cloud.width);
+    grid.height = static_cast<int> (cloud.height);
+    grid.points.resize (cloud.size ());
+    grid.valid.assign (cloud.size (), 0);
+    for (std::size_t i = 0; i < cloud.size (); ++i)
+      if (std::isfinite (cloud[i].z))
+      {
+        grid.points[i] = cloud[i].getVector3fMap ().cast<double> ();
+        grid.valid[i] = 1;
+      }
+    const DepthQuantisation q = estimateDepthQuantisation (grid, 0.02); // 2 cm: no depth jump
+    std::cout << "  " << name << ": equal-depth pairs " << q.equal_fraction << ", step " << q.coefficient
+              << " z^2, " << q.step << " m at the median depth " << q.median_depth << " m\n";
+    EXPECT_TRUE (q.quantised) << name;
+    EXPECT_NEAR (q.coefficient, 0.125 / (580.0 * 0.075), 0.2 * 0.125 / (580.0 * 0.075)) << name;
+  }
 }

@@ -43,9 +43,11 @@ printHelp (const char *name)
               "              superquadric, 1 a plane patch (normal = the rotation's local z, half extents a1 a2).\n\n");
   print_info ("Options:\n");
   print_info ("  -threshold D     largest point-to-model distance, cloud units; 0 = %g x the image's noise\n"
-              "                   (median RMS residual of local quadric fits to 9x9 windows); Kinect-class\n"
-              "                   clouds in metres need about 0.01 (see the README)            (default: 0)\n",
-              d.threshold_noise_factor);
+              "                   (median RMS residual of local quadric fits to 9x9 windows); when the depth\n"
+              "                   is quantised (Kinect disparity steps, detected from the cloud along the\n"
+              "                   sensor's z axis) the noise is at least %g x the depth step at the median\n"
+              "                   depth (mOSD: 3.9-4.6 mm, 10 of 14 objects; see the README)   (default: 0)\n",
+              d.threshold_noise_factor, d.depth_step_noise_factor);
   print_info ("  -seed_spacing P  distance between seed windows, pixels                      (default: %d)\n", d.seed_spacing);
   print_info ("  -seed_window P   side of a seed window, pixels                              (default: %d)\n", d.seed_window);
   print_info ("  -min_size N      smallest part kept, points                                 (default: %d)\n", d.min_region_size);
@@ -172,6 +174,8 @@ main (int argc, char **argv)
     return 1;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
   pcl::fromPCLPointCloud2 (loaded.blob, *cloud);
+  cloud->sensor_origin_ = loaded.origin; // the depth (for the quantisation detection) is along the sensor's z axis
+  cloud->sensor_orientation_ = loaded.orientation;
   loading.done (std::to_string (loaded.blob.width) + "x" + std::to_string (loaded.blob.height) + " points");
   if (cloud->empty ())
     return pcl_sq_tools::fail (kTool, "'" + in_path + "' has no points");
@@ -200,7 +204,10 @@ main (int argc, char **argv)
   segmenting.done (std::to_string (parts.size ()) + " parts (" + std::to_string (superquadrics) +
                    " superquadrics, " + std::to_string (parts.size () - superquadrics) + " planes), threshold " +
                    std::to_string (segmentation.getUsedDistanceThreshold ()) + ", noise " +
-                   std::to_string (segmentation.getNoiseEstimate ()));
+                   std::to_string (segmentation.getNoiseEstimate ()) +
+                   (segmentation.getDepthStep () > 0.0
+                        ? ", quantised depth: step " + std::to_string (segmentation.getDepthStep ()) + " at the median depth"
+                        : std::string ()));
 
   pcl_sq_tools::Stage saving ("Saving", labels_path + " " + parts_path);
   // labels.pcd: every input field, an existing 'label' renamed, plus the new 'label'.

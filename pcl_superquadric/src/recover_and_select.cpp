@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl/superquadric/recover_and_select.h>
+#include <pcl/superquadric/depth_quantisation.h>
 
 #include <algorithm>
 #include <cmath>
@@ -723,6 +724,11 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     error = "invalid segmentation parameters (non-positive window, spacing, stage counts or weights)";
     return false;
   }
+  if (!(p.depth_step_noise_factor >= 0.0) || !std::isfinite (p.depth_step_noise_factor))
+  {
+    error = "invalid segmentation parameters (depth_step_noise_factor must be a non-negative number)";
+    return false;
+  }
   std::size_t valid_count = 0;
   for (std::size_t i = 0; i < n; ++i)
     valid_count += grid.valid[i] != 0;
@@ -783,12 +789,21 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
   const std::vector<double> window_noise = windowNoise (grid, 4, 8, max_step);
   const double sigma = window_noise.empty () ? residual : window_noise[window_noise.size () / 2];
   result.noise = sigma;
+  // Quantised depth (a Kinect's disparity steps): the local noise is then below the step, the noise is at least a
+  // fraction of the step.
+  double effective_sigma = sigma;
+  if (p.distance_threshold <= 0.0 && p.depth_step_noise_factor > 0.0)
+  {
+    result.depth_step = estimateDepthQuantisation (grid, max_step).step;
+    effective_sigma = std::max (sigma, p.depth_step_noise_factor * result.depth_step);
+  }
+  result.effective_noise = effective_sigma;
   double tau = p.distance_threshold, max_rms = p.max_rms_error;
   if (tau <= 0.0)
   {
-    tau = p.threshold_noise_factor * sigma;
+    tau = p.threshold_noise_factor * effective_sigma;
     if (max_rms <= 0.0)
-      max_rms = p.rms_noise_factor * sigma;
+      max_rms = p.rms_noise_factor * effective_sigma;
   }
   if (max_rms <= 0.0)
     max_rms = 0.7 * tau;

@@ -24,6 +24,11 @@ struct OrganizedPoints
   int height {0};
   std::vector<Eigen::Vector3d> points;
   std::vector<std::uint8_t> valid;
+  /** Sensor position and viewing direction (optical axis) in the points' frame: a point's depth is
+    * (p - sensor_origin) . sensor_axis. Only the detection of quantised depth uses them (see
+    * depth_quantisation.h); the defaults are a cloud in the sensor's frame (origin 0, looking along +z). */
+  Eigen::Vector3d sensor_origin {Eigen::Vector3d::Zero ()};
+  Eigen::Vector3d sensor_axis {Eigen::Vector3d::UnitZ ()};
 };
 
 /** \brief Parameters of recover-and-select segmentation. Lengths are in the cloud's units; 0 means "estimate from
@@ -35,7 +40,8 @@ struct RecoverAndSelectParameters
   /** Side of a seed window, pixels (all its points must be valid). */
   int seed_window {5};
   /** Largest point-to-model distance for a point to join a description (tau). 0: threshold_noise_factor x the
-    * image's noise (the median RMS residual of local quadric surfaces fitted to 9 x 9 pixel windows). */
+    * image's noise (the median RMS residual of local quadric surfaces fitted to 9 x 9 pixel windows), or of the
+    * effective noise when the depth is quantised (see depth_step_noise_factor). */
   double distance_threshold {0.0};
   /** Largest RMS distance of a description's points for it to keep growing. 0: rms_noise_factor x the noise when
     * the threshold is estimated, 0.7 x distance_threshold when it is set. */
@@ -44,6 +50,11 @@ struct RecoverAndSelectParameters
   double threshold_noise_factor {5.0};
   /** The estimated RMS bar in units of the noise. */
   double rms_noise_factor {2.0};
+  /** When the depth is quantised (a Kinect's disparity steps; estimateDepthQuantisation), the estimated threshold
+    * and RMS bar use the effective noise max(noise, depth_step_noise_factor x the depth step at the median depth):
+    * a sample rounded to its step is up to half a step off, so the noise is at least half a step (tau = 2.5
+    * steps, RMS bar 1 step with the default factors). 0: off (the local noise alone). */
+  double depth_step_noise_factor {0.5};
   /** Seeds on curved surfaces: a seed whose first-family RMS exceeds this fraction of the RMS bar is refitted with
     * every family on its window widened by seed_refit_margin pixels a side, and the most compact description
     * kept (a plane seed on a thin cylinder becomes a superquadric seed). 0: off. */
@@ -106,6 +117,10 @@ struct RecoverAndSelectResult
   double max_rms_error {0.0};
   /** The noise estimate of the image (cloud units). */
   double noise {0.0};
+  /** The depth step at the median depth when the depth is quantised, else 0 (cloud units). */
+  double depth_step {0.0};
+  /** The noise the estimated thresholds used: max(noise, depth_step_noise_factor x depth_step). */
+  double effective_noise {0.0};
   int stages {0};
 };
 

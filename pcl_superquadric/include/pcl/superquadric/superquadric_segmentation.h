@@ -91,6 +91,11 @@ public:
     * surfaces fitted to 9 x 9 pixel windows). */
   double getNoiseEstimate () const { return noise_; }
 
+  /** \brief After segment (): the depth step at the median depth when the cloud's depth is quantised (a Kinect's
+    * disparity steps, measured along the sensor's z axis from sensor_origin_ / sensor_orientation_; see
+    * depth_quantisation.h), else 0. The estimated threshold is then at least 5 x half this step. */
+  double getDepthStep () const { return depth_step_; }
+
 protected:
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
@@ -105,6 +110,7 @@ private:
   std::vector<std::uint32_t> labels_;
   double used_threshold_ {0.0};
   double noise_ {0.0};
+  double depth_step_ {0.0};
 };
 
 } // namespace superquadric

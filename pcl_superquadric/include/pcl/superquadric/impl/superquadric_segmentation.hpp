@@ -45,6 +45,9 @@ SuperquadricSegmentation<PointT>::segment (std::vector<pcl::PointIndices> &clust
   grid.height = static_cast<int> (input_->height);
   grid.points.resize (input_->size ());
   grid.valid.assign (input_->size (), 0);
+  // The sensor pose: depth is measured along the sensor's z axis (for the detection of quantised depth).
+  grid.sensor_origin = input_->sensor_origin_.template head<3> ().template cast<double> ();
+  grid.sensor_axis = (input_->sensor_orientation_.template cast<double> () * Eigen::Vector3d::UnitZ ());
   auto take = [&] (std::size_t i) {
     const PointT &p = (*input_)[i];
     if (pcl::isXYZFinite (p))
@@ -70,6 +73,7 @@ SuperquadricSegmentation<PointT>::segment (std::vector<pcl::PointIndices> &clust
   }
   used_threshold_ = result.distance_threshold;
   noise_ = result.noise;
+  depth_step_ = result.depth_step;
   labels_ = std::move (result.labels);
   for (std::size_t k = 0; k < result.parts.size (); ++k)
   {
