@@ -38,7 +38,7 @@ struct DepthQuantisation
   * two neighbours either have exactly the same depth or differ by whole steps, |z1 - z2| = k c z1 z2 with c = the
   * disparity step / (f b). The image is called quantised when
   *  - at least 30% of the pairs have equal depth (to 1e-6 of the coordinates' magnitude: float rounding of world
-  *    coordinates is far smaller; continuous noise gives about 1%, Kinect-class clouds 50-75%), and
+  *    coordinates is far smaller; continuous noise gives about 0.2%, Kinect-class clouds about 50%), and
   *  - the non-zero steps keep away from zero: their 5th percentile of |z1 - z2| / (z1 z2) is at least 0.4 x c
   *    (continuous values, e.g. a noiseless fronto-parallel plane beside other surfaces, have no such gap).
   * c is the median of |z1 - z2| / (z1 z2) over the non-zero pairs up to 1.5 x their 20th percentile (the one-step
