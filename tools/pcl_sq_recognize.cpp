@@ -190,6 +190,8 @@ main (int argc, char **argv)
       return pcl_sq_tools::fail (kTool, "'" + scene_path + "' is neither a superquadric set nor an organized range "
                                         "image (WIDTH x HEIGHT, NaN where nothing was seen)");
     pcl_sq_tools::Stage segmenting ("Segmenting", "(recover-and-select)");
+    cloud->sensor_origin_ = loaded.origin; // the depth (quantisation detection) is along the sensor's z axis
+    cloud->sensor_orientation_ = loaded.orientation;
     sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
     segmentation.setInputCloud (cloud);
     std::vector<pcl::PointIndices> clusters;
