@@ -10,6 +10,9 @@
  *   simple     the H-object among a few other blocks and cylinders (Fig. 5), 4 viewpoints
  * With -sensor kinect (metre scale, Kinect-like depth noise):
  *   tabletop   12 scenes of 2-6 boxes, cylinders, spheres and superquadrics (3-12 cm) on a table seen from 1-1.8 m
+ *   people_learn  40 scenes of 1-3 people (data/models/human.json: standing, walking, gesturing) on a floor
+ *   people     20 scenes of 1-5 people among furniture-like boxes and poles, with X.people.json: which people are
+ *              fully visible
  */
 #include "tool_common.h"
 
@@ -27,6 +30,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -47,18 +51,21 @@ printHelp (const char *name)
               "Usage: %s out_dir [options]\n\n", name);
   print_info ("Options:\n");
   print_info ("  -sets a,b,...    any of isolated, complex, negatives, simple   (default: all four)\n");
-  print_info ("  -models DIR      directory with figurine.json and h_object.json (default: data/models beside\n"
-              "                   the tool's source tree, else ./data/models)\n");
+  print_info ("  -models DIR      directory with figurine.json, h_object.json (and human.json for the people sets)\n"
+              "                   (default: data/models beside the tool's source tree, else ./data/models)\n");
   print_info ("  -seed S          base seed; the same seed gives the same sets             (default: 2004)\n");
   print_info ("  -realism L       ideal or realistic parts for isolated/complex/negatives/tabletop (default: realistic)\n");
   print_info ("  -sensor S        structured_light (the sets above, mm) or kinect (metres: 640 x 480 Kinect-like\n"
-              "                   scans, set tabletop)                                 (default: structured_light)\n");
+              "                   scans, sets tabletop, people_learn, people)          (default: structured_light)\n");
+  print_info ("  -scenes N        only the first N scenes of each people set (the same scenes)  (default: all)\n");
   print_info ("  -threads N       scanner threads, 0 = all cores (output does not depend on it) (default: 0)\n");
   print_info ("  -h               this help\n\n");
   print_info ("Scans are 450 x 450, range noise 0.2 mm, projector shadows on; the 'simple' set uses ideal parts.\n"
               "-sensor kinect: the set 'tabletop' (12 scenes, -sets tabletop), units m, the scene files' \"sensor\":\n"
               "{\"model\": \"kinect\"} defaults (docs/scene_format.md): depth noise 1.425e-3 z^2, 1/8 px disparity steps,\n"
-              "depth 0.5-4 m, no depth at edges, IR projector shadows.\n");
+              "depth 0.5-4 m, no depth at edges, IR projector shadows. people_learn (40 scans) and people (20 scenes, 1-5\n"
+              "people, clutter): the human model (human.json in -models) 2.4-3.8 m from a sensor 1-1.6 m high; people\n"
+              "also writes X.people.json (per person and part: pixels in the scan, pixels when alone; fully_visible).\n");
 }
 
 /** The seven figurine configurations: child part -> ZYZ joint angles in degrees. */
@@ -246,7 +253,9 @@ struct Generator
   std::string realism;
   std::uint64_t seed;
   int threads;
+  int max_scenes {-1};
   sq::ObjectModel figurine;
+  sq::ObjectModel human;
 
   /** Writes scene.json, scan .pcd, ground truth .gt.pcd and .gt.json; appends to the set's index. */
   bool
@@ -474,6 +483,263 @@ struct Generator
     return writeIndex ("tabletop", index, error);
   }
 
+  /** Ground-truth visibility of the people of a scan: for each person, its part pixels in the scan against the
+    * pixels it would have alone (the other people moved out of sight, clutter removed) in an image twice as
+    * wide and high at the same focal length with no depth limit, so that leaving the frame, the 4 m depth limit
+    * and occlusion all count. Fully visible: every part with at least kMinExpected pixels alone keeps at least
+    * kMinVisibleFraction of them. */
+  bool
+  peopleVisibility (const fs::path &dir, const std::string &name, const json &scene,
+                    const std::vector<std::string> &pose_names, json &people, std::string &error)
+  {
+    const double kMinVisibleFraction = 0.8;
+    const unsigned kMinExpected = 30;
+    sq::SceneDescription description;
+    if (!sq::loadSceneDescription ((dir / (name + ".scene.json")).string (), description, error))
+      return false;
+    sq::ScanResult scan;
+    if (!sq::renderScene (description, scan, error, threads))
+      return false;
+    std::map<std::uint32_t, unsigned> seen;
+    for (const auto &part : scan.parts)
+      seen[part.label] = part.support;
+    people = json::array ();
+    for (std::size_t o = 0; o < scene["objects"].size (); ++o)
+    {
+      json alone = scene;
+      alone["boxes"] = json::array ();
+      alone["superquadrics"] = json::array ();
+      for (std::size_t k = 0; k < alone["objects"].size (); ++k)
+        if (k != o)
+          alone["objects"][k]["pose"]["t"] = {0.0, -1000.0, 0.0}; // far behind the sensor: same labels, out of sight
+      alone["sensor"]["width"] = 1280;
+      alone["sensor"]["height"] = 960;
+      alone["sensor"]["fov_deg"] = 2.0 * std::atan (640.0 / 580.0) * 180.0 / M_PI;
+      alone["sensor"]["kinect"] = {{"max_depth", 1000.0}, {"min_depth", 0.01}};
+      alone["sensor"]["max_range"] = 1000.0;
+      sq::SceneDescription wide;
+      if (!sq::parseSceneDescription (alone.dump (), dir.string (), wide, error))
+        return false;
+      sq::ScanResult expected;
+      if (!sq::renderScene (wide, expected, error, threads))
+        return false;
+      json parts = json::array ();
+      bool fully = true;
+      unsigned total_expected = 0, total_seen = 0;
+      for (std::size_t p = 0; p < human.parts.size (); ++p)
+      {
+        const std::uint32_t label = static_cast<std::uint32_t> (100 * o + p + 1);
+        unsigned exp = 0;
+        for (const auto &part : expected.parts)
+          if (part.label == label)
+            exp = part.support;
+        const unsigned vis = seen.count (label) ? seen[label] : 0u;
+        total_expected += exp;
+        total_seen += std::min (vis, exp);
+        if (exp >= kMinExpected && vis < kMinVisibleFraction * exp)
+          fully = false;
+        parts.push_back ({{"name", human.parts[p].name}, {"label", label}, {"expected_pixels", exp},
+                          {"visible_pixels", vis}});
+      }
+      const json &obj = scene["objects"][o];
+      people.push_back ({{"object", o}, {"pose", o < pose_names.size () ? pose_names[o] : ""}, {"t", obj["pose"]["t"]},
+                         {"fully_visible", fully}, {"expected_pixels", total_expected},
+                         {"visible_pixels", total_seen}, {"parts", parts}});
+    }
+    return true;
+  }
+
+  /** Joint angles (degrees, ZYZ) tilting a limb away from its parent's main axis by theta towards the horizontal
+    * direction alpha (degrees, parent frame; 0 = +x, -90 = -y = the person's front) with no roll: the limb's
+    * body, which hangs from its joint along -z, then points towards alpha. */
+  static json
+  tilt (double alpha_deg, double theta_deg)
+  {
+    const double phi = std::remainder (alpha_deg + 180.0, 360.0);
+    return {phi, theta_deg, -phi};
+  }
+
+  /** A random standing, walking or gesturing pose within the model's joint limits; family in [0, 3). */
+  static json
+  humanPose (std::mt19937 &rng, int family, std::string &pose_name)
+  {
+    std::uniform_real_distribution<double> unit (0.0, 1.0);
+    auto range = [&] (double lo, double hi) { return lo + (hi - lo) * unit (rng); };
+    const double front = -90.0, back = 90.0, out_1 = 0.0, out_2 = 180.0;
+    json a = json::object ();
+    a["head"] = tilt (range (-180.0, 180.0), range (0.0, 15.0));
+    // Standing: arms hanging a little away from the body, elbows and knees nearly straight.
+    a["upper_arm_1"] = tilt (out_1 + range (-40.0, 40.0), range (3.0, 15.0));
+    a["upper_arm_2"] = tilt (out_2 + range (-40.0, 40.0), range (3.0, 15.0));
+    a["forearm_1"] = tilt (front, range (0.0, 25.0));
+    a["forearm_2"] = tilt (front, range (0.0, 25.0));
+    a["thigh_1"] = tilt (out_1 + range (-60.0, 60.0), range (0.0, 8.0));
+    a["thigh_2"] = tilt (out_2 + range (-60.0, 60.0), range (0.0, 8.0));
+    a["shank_1"] = tilt (back, range (0.0, 6.0));
+    a["shank_2"] = tilt (back, range (0.0, 6.0));
+    if (family == 0)
+      pose_name = "standing";
+    else if (family == 1)
+    {
+      // Walking: one thigh forward, the other back, the swing knee bent, arms swinging against the legs.
+      pose_name = "walking";
+      const double stride = range (0.4, 1.0);
+      const bool first_forward = unit (rng) < 0.5;
+      const std::string fwd = first_forward ? "1" : "2", bwd = first_forward ? "2" : "1";
+      a["thigh_" + fwd] = tilt (front, 30.0 * stride);
+      a["thigh_" + bwd] = tilt (back, 15.0 * stride);
+      a["shank_" + fwd] = tilt (back, range (5.0, 20.0));
+      a["shank_" + bwd] = tilt (back, range (10.0, 60.0) * stride);
+      a["upper_arm_" + fwd] = tilt (back, range (10.0, 30.0) * stride);
+      a["upper_arm_" + bwd] = tilt (front, range (10.0, 30.0) * stride);
+      a["forearm_" + fwd] = tilt (front, range (5.0, 25.0));
+      a["forearm_" + bwd] = tilt (front, range (15.0, 50.0));
+    }
+    else
+    {
+      // Gesturing: one arm (or both) raised forwards or sideways, elbow bent (pointing, waving, reaching).
+      pose_name = "gesturing";
+      const int arms = unit (rng) < 0.3 ? 2 : 1;
+      const bool first = unit (rng) < 0.5;
+      for (int k = 0; k < arms; ++k)
+      {
+        const std::string s = (first != (k == 1)) ? "1" : "2";
+        const double side = s == "1" ? out_1 : out_2;
+        const double direction = front + (side - front) * range (0.0, 1.0); // between front and its side
+        a["upper_arm_" + s] = tilt (direction, range (50.0, 160.0));
+        a["forearm_" + s] = tilt (front, range (0.0, 110.0));
+      }
+    }
+    return a;
+  }
+
+  /** Kinect scale (metres): people standing, walking and gesturing on a floor, 2.4-3.8 m from a sensor at
+    * 1.0-1.6 m height; with clutter, furniture-like boxes and poles at 1.5-4 m. */
+  bool
+  people (const std::string &set, int count, bool clutter, std::string &error)
+  {
+    json index = {{"set", set}, {"scans", json::array ()}};
+    std::mt19937 rng (static_cast<std::uint32_t> (seed * 31 + (clutter ? 7 : 6)));
+    std::uniform_real_distribution<double> unit (0.0, 1.0);
+    auto range = [&] (double lo, double hi) { return lo + (hi - lo) * unit (rng); };
+    const fs::path dir = fs::path (out_dir) / set;
+    if (max_scenes >= 0)
+      count = std::min (count, max_scenes);
+    for (int s = 0; s < count; ++s)
+    {
+      const double height = range (1.0, 1.6);
+      const Eigen::Vector3d position (0.0, 0.0, height);
+      const Eigen::Vector3d look_at (0.0, 3.0, range (0.8, 1.0));
+      json scene = {{"format", "pcl_superquadric.scene"},
+                    {"version", 1},
+                    {"units", "m"},
+                    {"objects", json::array ()},
+                    {"superquadrics", json::array ()},
+                    {"boxes", json::array ()},
+                    {"planes", {{{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}},
+                    {"sensor", {{"model", "kinect"}, {"position", vec (position)}, {"look_at", vec (look_at)},
+                                {"up", {0, 0, 1}}}},
+                    {"realism", {{"level", realism}}},
+                    {"seed", seed + (clutter ? 6000 : 5000) + s}};
+      // Footprints on the floor (centre, radius), sampled by distance and bearing from the sensor.
+      std::vector<std::pair<Eigen::Vector2d, double>> taken;
+      std::vector<std::string> pose_names;
+      auto place = [&] (double dmin, double dmax, double bearing, double radius, Eigen::Vector2d &at) {
+        for (int k = 0; k < 200; ++k)
+        {
+          const double d = range (dmin, dmax), b = range (-bearing, bearing) * M_PI / 180.0;
+          const Eigen::Vector2d c (d * std::sin (b), d * std::cos (b));
+          bool free = true;
+          for (const auto &t : taken)
+            free = free && (c - t.first).norm () > radius + t.second + 0.05;
+          if (free)
+          {
+            taken.emplace_back (c, radius);
+            at = c;
+            return true;
+          }
+        }
+        return false;
+      };
+      const int wanted = clutter ? 1 + s % 5 : 1 + static_cast<int> (unit (rng) * 3.0) % 3;
+      for (int k = 0; k < wanted; ++k)
+      {
+        Eigen::Vector2d at;
+        if (!place (2.4, 3.8, 22.0, 0.35, at))
+          continue;
+        std::string pose_name;
+        const json angles = humanPose (rng, static_cast<int> (unit (rng) * 3.0) % 3, pose_name);
+        const double facing = std::atan2 (-at.x (), -at.y ()) * 180.0 / M_PI; // the person's front (-y) at the sensor
+        const double yaw = facing + 180.0 + range (-100.0, 100.0);
+        const double lift = 0.068 - lowestPoint (human, angles); // the ankles (no feet) 0.039 H above the floor
+        scene["objects"].push_back ({{"model", (fs::path (models_dir) / "human.json").string ()},
+                                     {"pose", {{"t", {at.x (), at.y (), lift}},
+                                               {"euler_zyz_deg", {std::remainder (yaw, 360.0), 0, 0}}}},
+                                     {"joint_angles_deg", angles}});
+        pose_names.push_back (pose_name);
+      }
+      if (clutter)
+      {
+        const int items = 2 + static_cast<int> (unit (rng) * 5.0) % 5;
+        for (int k = 0, failures = 0; k < items && failures < 50;)
+        {
+          const double kind = unit (rng), yaw = range (-180.0, 180.0);
+          Eigen::Vector2d at;
+          if (kind < 0.6) // furniture-like box: a table, a cabinet, a chair-sized block, a low bench
+          {
+            const Eigen::Vector3d half (range (0.2, 0.6), range (0.2, 0.45), range (0.2, 0.6));
+            if (!place (1.5, 4.0, 26.0, half.head<2> ().norm (), at))
+            {
+              ++failures;
+              continue;
+            }
+            scene["boxes"].push_back ({{"size", vec (half)}, {"t", {at.x (), at.y (), half.z ()}},
+                                       {"euler_zyz_deg", {yaw, 0, 0}}});
+          }
+          else // pole: a thin standing cylinder (a lamp, a coat stand)
+          {
+            const double r = range (0.015, 0.05), h = range (0.5, 1.0);
+            if (!place (1.5, 4.0, 26.0, 0.1, at))
+            {
+              ++failures;
+              continue;
+            }
+            scene["superquadrics"].push_back ({{"a", {r, r, h}}, {"e", {0.1, 1.0}}, {"t", {at.x (), at.y (), h}},
+                                               {"euler_zyz_deg", {yaw, 0, 0}}});
+          }
+          ++k;
+        }
+      }
+      char name[32];
+      std::snprintf (name, sizeof (name), "scene%02d", s + 1);
+      if (!emit (set, name, scene, index, error))
+        return false;
+      if (!clutter)
+        continue; // the learning set needs no visibility ground truth
+      json people_truth;
+      if (!peopleVisibility (dir, name, scene, pose_names, people_truth, error))
+        return false;
+      int fully = 0;
+      for (const auto &p : people_truth)
+        fully += p["fully_visible"].get<bool> ();
+      index["scans"].back ()["people"] = people_truth.size ();
+      index["scans"].back ()["fully_visible_people"] = fully;
+      if (!sq::writeFileAtomically ((dir / (std::string (name) + ".people.json")).string (), [&] (const std::string &tmp) {
+            std::ofstream out (tmp);
+            out << json ({{"format", "pcl_superquadric.people_ground_truth"}, {"version", 1},
+                          {"fully_visible_rule", "every part with >= 30 pixels when the person is alone in a "
+                                                 "2x wider and higher image (same focal, no depth limit) keeps "
+                                                 ">= 80% of them in the scan"},
+                          {"people", people_truth}}).dump (2)
+                << "\n";
+            return static_cast<bool> (out);
+          }, error))
+        return false;
+      print_info ("    %zu people, %d fully visible\n", people_truth.size (), fully);
+    }
+    return writeIndex (set, index, error);
+  }
+
   bool
   writeIndex (const std::string &set, const json &index, std::string &error)
   {
@@ -514,6 +780,10 @@ main (int argc, char **argv)
     return 1;
   if (g.threads < 0 || g.threads > 1024)
     return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
+  if (!pcl_sq_tools::parseOption (argc, argv, "-scenes", g.max_scenes))
+    return 1;
+  if (find_argument (argc, argv, "-scenes") >= 0 && (g.max_scenes < 1 || g.max_scenes > 1000))
+    return pcl_sq_tools::fail (kTool, "-scenes must be in [1, 1000]");
   std::string sensor = "structured_light";
   parse_argument (argc, argv, "-sensor", sensor);
   if (sensor != "structured_light" && sensor != "kinect")
@@ -525,8 +795,8 @@ main (int argc, char **argv)
   std::stringstream ss (sets_arg);
   for (std::string s; std::getline (ss, s, ',');)
   {
-    if (kinect && s != "tabletop")
-      return pcl_sq_tools::fail (kTool, "unknown set '" + s + "' for -sensor kinect (tabletop)");
+    if (kinect && s != "tabletop" && s != "people_learn" && s != "people")
+      return pcl_sq_tools::fail (kTool, "unknown set '" + s + "' for -sensor kinect (tabletop, people_learn, people)");
     if (!kinect && s != "isolated" && s != "complex" && s != "negatives" && s != "simple")
       return pcl_sq_tools::fail (kTool, "unknown set '" + s + "' (isolated, complex, negatives, simple; "
                                         "tabletop with -sensor kinect)");
@@ -535,6 +805,10 @@ main (int argc, char **argv)
   std::string error;
   if (!sq::loadObjectModel ((fs::path (g.models_dir) / "figurine.json").string (), g.figurine, error))
     return pcl_sq_tools::fail (kTool, error);
+  for (const std::string &set : sets)
+    if (set.rfind ("people", 0) == 0 && g.human.parts.empty () &&
+        !sq::loadObjectModel ((fs::path (g.models_dir) / "human.json").string (), g.human, error))
+      return pcl_sq_tools::fail (kTool, error);
   g.models_dir = fs::absolute (g.models_dir).string ();
   for (const std::string &set : sets)
   {
@@ -553,6 +827,10 @@ main (int argc, char **argv)
       ok = g.cluttered ("negatives", 10, false, error);
     else if (set == "tabletop")
       ok = g.tabletop (error);
+    else if (set == "people_learn")
+      ok = g.people ("people_learn", 40, false, error);
+    else if (set == "people")
+      ok = g.people ("people", 20, true, error);
     else
       ok = g.simple (error);
     if (!ok)

@@ -1,0 +1,77 @@
+#!/usr/bin/env bash
+# The human model (data/models/human.json) on the synthetic Kinect-scale people sets: regenerates the sets
+# (pcl_sq_make_sets -sensor kinect -sets people_learn,people), learns the constraints from the ground-truth
+# superquadrics of people_learn (pcl_sq_learn_model -gt_parts), checks that this reproduces the committed model,
+# recognises people (pcl_sq_recognize) in the 20 test scenes on their ground-truth parts with the committed model
+# and with the default learning options, and, unless SEGMENTED=0, end to end: each test scan segmented with
+# pcl_sq_segment -threshold 0.01 -threads 1 (about 20-30 s a scan on the shared 2-core machine), then recognised
+# on the segmented parts. Scores with scripts/evaluate_people.py; writes OUT/report.md.
+#
+# Usage: scripts/evaluate_people.sh OUT        env: BUILD (default build), SEGMENTED (1), THREADS (scanner, 2)
+set -euo pipefail
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+bin="${BUILD:-$root/build}/tools"
+out="${1:?usage: evaluate_people.sh OUT}"
+model="$root/data/models/human.json"
+mkdir -p "$out"
+sets="$out/sets"
+start=$(date +%s)
+"$bin/pcl_sq_make_sets" "$sets" -sensor kinect -sets people_learn,people -threads "${THREADS:-2}" > "$out/make_sets.log"
+learn=("$sets"/people_learn/scene??.pcd)
+# The committed model's options, and the tool's defaults (p_quantile 0.1) for comparison.
+"$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts -p_quantile 0.02 -o "$out/learned_gt.json" > "$out/learned_gt.log" 2>&1
+"$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts -o "$out/learned_gt_default.json" > "$out/learned_gt_default.log" 2>&1
+same=$(python3 - "$model" "$out/learned_gt.json" <<'PY'
+import json, sys
+def norm(x):
+    if isinstance(x, dict): return {k: norm(v) for k, v in x.items() if k != "description"}
+    if isinstance(x, list): return [norm(v) for v in x]
+    if isinstance(x, float): return round(x, 9)
+    return x
+a, b = (norm(json.load(open(p))) for p in sys.argv[1:3])
+print("yes" if a == b else "NO")
+PY
+)
+summary=()
+run_gt () { # name model
+  local dir="$out/det_$1"; mkdir -p "$dir"
+  for gt in "$sets"/people/scene??.gt.pcd; do
+    local n; n="$(basename "$gt" .gt.pcd)"
+    "$bin/pcl_sq_recognize" "$gt" "$2" -cloud "$sets/people/$n.pcd" -o "$dir/$n.det.json" > "$dir/$n.log" 2>&1
+  done
+  summary+=("| $1 | ground truth | $(python3 "$root/scripts/evaluate_people.py" "$sets/people" "$dir" gt -json "$dir/score.json") |")
+}
+run_gt committed "$model"
+run_gt learned_default "$out/learned_gt_default.json"
+if [ "${SEGMENTED:-1}" != 0 ]; then
+  seg="$out/seg"; mkdir -p "$seg"
+  for scan in "$sets"/people/scene??.pcd; do
+    n="$(basename "$scan" .pcd)"
+    [ -s "$seg/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$seg/$n.labels.pcd" "$seg/$n.parts.pcd" \
+        -threshold 0.01 -threads 1 > "$seg/$n.log" 2>&1
+  done
+  for m in committed learned_default; do
+    mf="$model"; [ "$m" = committed ] || mf="$out/learned_gt_default.json"
+    dir="$out/det_seg_$m"; mkdir -p "$dir"
+    for parts in "$seg"/scene??.parts.pcd; do
+      n="$(basename "$parts" .parts.pcd)"
+      "$bin/pcl_sq_recognize" "$parts" "$mf" -cloud "$seg/$n.labels.pcd" -o "$dir/$n.det.json" > "$dir/$n.log" 2>&1
+    done
+    summary+=("| $m | segmented | $(python3 "$root/scripts/evaluate_people.py" "$sets/people" "$dir" segmented -json "$dir/score.json") |")
+  done
+fi
+{
+  echo "# Human model on the synthetic people sets"
+  echo
+  echo "Model: data/models/human.json; learning set: $sets/people_learn (${#learn[@]} scans); test: $sets/people (20 scenes)."
+  echo "Relearning with -gt_parts -p_quantile 0.02 reproduces the committed model: $same"
+  echo "P learned: committed $(grep -o '"min_real_matches": [0-9]*' "$model"), default options $(grep -o '"min_real_matches": [0-9]*' "$out/learned_gt_default.json")"
+  echo
+  echo "| model | parts | result |"
+  echo "|---|---|---|"
+  printf '%s\n' "${summary[@]}"
+  echo
+  echo "Elapsed: $(( $(date +%s) - start )) s"
+} > "$out/report.md"
+cat "$out/report.md"
+[ "$same" = yes ]
