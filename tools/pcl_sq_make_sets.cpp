@@ -669,8 +669,12 @@ struct Generator
           continue;
         std::string pose_name;
         const json angles = humanPose (rng, static_cast<int> (unit (rng) * 3.0) % 3, pose_name);
-        const double facing = std::atan2 (-at.x (), -at.y ()) * 180.0 / M_PI; // the person's front (-y) at the sensor
-        const double yaw = facing + 180.0 + range (-100.0, 100.0);
+        // Heading: with b = atan2 (-x, -y) (180 deg straight ahead), yaw = 180 - b turns the front (-y) to the
+        // sensor; yaw = b + 180 does so only straight ahead, so the heading relative to facing the sensor is twice
+        // the person's bearing from the optical axis (at most 22 deg) plus U(-100, 100) deg. Kept as it is: the
+        // sets are defined by this formula.
+        const double b = std::atan2 (-at.x (), -at.y ()) * 180.0 / M_PI;
+        const double yaw = b + 180.0 + range (-100.0, 100.0);
         const double lift = 0.068 - lowestPoint (human, angles); // the ankles (no feet) 0.039 H above the floor
         scene["objects"].push_back ({{"model", (fs::path (models_dir) / "human.json").string ()},
                                      {"pose", {{"t", {at.x (), at.y (), lift}},
