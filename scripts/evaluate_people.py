@@ -3,7 +3,8 @@
 -sets people): a detection finds a person when its torso lies within MATCH_DISTANCE of that person's ground-truth
 torso centre (X.gt.json) and the person was not found already; every other detection is a false positive, and
 one whose matched scene parts are mostly clutter (ground-truth labels >= 100001: free superquadrics = poles,
-boxes = furniture; only meaningful on ground-truth parts) counts as a false positive on clutter.
+boxes = furniture) counts as a false positive on clutter; on segmented parts (whose labels say nothing about
+the truth), one whose torso lies more than AWAY from the centre of every person part.
 Fully visible people: X.people.json (pcl_sq_make_sets' rule, stored in the file).
 
 Usage: evaluate_people.py SET_DIR DET_DIR MODE [-json out.json]
@@ -17,6 +18,7 @@ import os
 import sys
 
 MATCH_DISTANCE = 0.25  # metres: about the torso's half length
+AWAY = 0.5  # metres: segmented mode, a false positive whose torso is this far from every person part is on clutter
 
 
 def main():
@@ -36,6 +38,7 @@ def main():
         name = os.path.basename(people_path)[: -len(".people.json")]
         people = json.load(open(people_path))["people"]
         gt = json.load(open(os.path.join(set_dir, name + ".gt.json")))
+        person_parts = [p["t"] for obj in gt["objects"] for p in obj["parts"]]
         torsos = []
         for obj in gt["objects"]:
             torsos.append([p["t"] for p in obj["parts"] if p["name"] == "torso"][0])
@@ -58,8 +61,10 @@ def main():
                 continue
             fp += 1
             labels = [m["scene_part"] for m in d["matches"] if m["scene_part"] is not None]
-            if mode == "gt" and sum(1 for l in labels if l > 100000) * 2 >= len(labels):
-                fp_clutter += 1
+            if mode == "gt":
+                fp_clutter += sum(1 for l in labels if l > 100000) * 2 >= len(labels)
+            else:  # segmented labels say nothing about the truth: away from every person part = on clutter
+                fp_clutter += all(math.dist(torso, q) > AWAY for q in person_parts)
         row = {"scan": name, "people": len(people), "fully_visible": 0, "fully_visible_found": 0,
                "partly_visible_found": 0, "false_positives": fp, "false_positives_on_clutter": fp_clutter}
         for k, p in enumerate(people):
@@ -82,7 +87,7 @@ def main():
           "%s" % (mode, t["fully_visible_found"], t["fully_visible"],
                   100.0 * t["fully_visible_found"] / max(1, t["fully_visible"]), t["partly_visible_found"],
                   t["partly_visible"], t["detections"], t["false_positives"],
-                  (", on clutter %d" % t["false_positives_on_clutter"]) if mode == "gt" else ""))
+                  ", on clutter %d" % t["false_positives_on_clutter"]))
     return 0
 
 

@@ -5,7 +5,9 @@
 # recognises people (pcl_sq_recognize) in the 20 test scenes on their ground-truth parts with the committed model
 # and with the default learning options, and, unless SEGMENTED=0, end to end: each test scan segmented with
 # pcl_sq_segment -threshold 0.01 -threads 1 (about 20-30 s a scan on the shared 2-core machine), then recognised
-# on the segmented parts. Scores with scripts/evaluate_people.py; writes OUT/report.md.
+# on the segmented parts, and the constraints learned from the segmentation of the 40 learning scans
+# (pcl_sq_learn_model -segmented) on both. Scores with scripts/evaluate_people.py; writes OUT/report.md.
+# Segmentations already in OUT/seg and OUT/seg_learn are reused.
 #
 # Usage: scripts/evaluate_people.sh OUT        env: BUILD (default build), SEGMENTED (1), THREADS (scanner, 2)
 set -euo pipefail
@@ -50,8 +52,17 @@ if [ "${SEGMENTED:-1}" != 0 ]; then
     [ -s "$seg/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$seg/$n.labels.pcd" "$seg/$n.parts.pcd" \
         -threshold 0.01 -threads 1 > "$seg/$n.log" 2>&1
   done
-  for m in committed learned_default; do
-    mf="$model"; [ "$m" = committed ] || mf="$out/learned_gt_default.json"
+  # Constraints learned from the segmentation of the learning scans (-segmented; default options).
+  segl="$out/seg_learn"; mkdir -p "$segl"
+  for scan in "${learn[@]}"; do
+    n="$(basename "$scan" .pcd)"
+    [ -s "$segl/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$segl/$n.labels.pcd" "$segl/$n.parts.pcd" \
+        -threshold 0.01 -threads 1 > "$segl/$n.log" 2>&1
+  done
+  "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -segmented "$segl" -o "$out/learned_seg.json" > "$out/learned_seg.log" 2>&1
+  run_gt learned_seg "$out/learned_seg.json"
+  for m in committed learned_default learned_seg; do
+    mf="$model"; [ "$m" = committed ] || mf="$out/$m.json"; [ "$m" = learned_default ] && mf="$out/learned_gt_default.json"
     dir="$out/det_seg_$m"; mkdir -p "$dir"
     for parts in "$seg"/scene??.parts.pcd; do
       n="$(basename "$parts" .parts.pcd)"
