@@ -112,6 +112,14 @@ expect_fail "make_sets: negative -threads" "$t" "$out/sets" -sets simple -thread
 expect_fail "make_sets: non-numeric -seed" "$t" "$out/sets" -sets simple -seed abc
 expect_fail "make_sets: non-numeric -threads" "$t" "$out/sets" -sets simple -threads all
 expect_fail "make_sets: bad -realism" "$t" "$out/sets" -sets simple -realism perfect
+expect_fail "make_sets: -scenes 0" "$t" "$out/sets" -sensor kinect -sets people -scenes 0
+expect_fail "make_sets: non-numeric -scenes" "$t" "$out/sets" -sensor kinect -sets people -scenes few
+expect_fail "make_sets: people without -sensor kinect" "$t" "$out/sets" -sets people
+for m in $bad_models; do
+  mkdir -p "$work/models_human_$m" && cp "$data/models/figurine.json" "$work/models_human_$m/figurine.json" &&
+    cp "$c/$m.json" "$work/models_human_$m/human.json"
+  expect_fail "make_sets: $m as human.json" "$t" "$out/sets" -sensor kinect -sets people -models "$work/models_human_$m"
+done
 
 # --- pcl_sq_segment in.pcd labels.pcd parts.pcd
 t="$bin/pcl_sq_segment"

@@ -803,7 +803,7 @@ main (int argc, char **argv)
       return pcl_sq_tools::fail (kTool, "unknown set '" + s + "' for -sensor kinect (tabletop, people_learn, people)");
     if (!kinect && s != "isolated" && s != "complex" && s != "negatives" && s != "simple")
       return pcl_sq_tools::fail (kTool, "unknown set '" + s + "' (isolated, complex, negatives, simple; "
-                                        "tabletop with -sensor kinect)");
+                                        "tabletop, people_learn, people with -sensor kinect)");
     sets.push_back (s);
   }
   std::string error;
