@@ -238,21 +238,9 @@ main (int argc, char **argv)
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
                                       "-min_observations", "-p_quantile", "-min_P", "-verification", "-threshold",
                                       "-threads"};
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string arg = argv[i];
-    if (valued.count (arg))
-    {
-      ++i;
-      continue;
-    }
-    if (arg.size () > 4 && arg.substr (arg.size () - 4) == ".pcd")
-      scans.push_back (arg);
-    else if (arg.size () > 5 && arg.substr (arg.size () - 5) == ".json")
-      models.push_back (arg);
-    else if (arg != "-gt_parts" && arg != "-all_constraints")
-      return pcl_sq_tools::fail (kTool, "unexpected argument '" + arg + "' (see -h)");
-  }
+  std::string unexpected;
+  if (!pcl_sq_tools::splitPositional (argc, argv, valued, {"-gt_parts", "-all_constraints"}, scans, models, unexpected))
+    return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
   if (models.size () != 1)
     return pcl_sq_tools::fail (kTool, "expected one model .json file (see -h)");
   if (scans.empty ())

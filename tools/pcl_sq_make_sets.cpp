@@ -172,6 +172,72 @@ struct Table
   }
 };
 
+/** The mix and sizes of random primitives standing (or lying) on a table. */
+struct PrimitiveMix
+{
+  /** A draw kind in [0, 1) below box_below is a box, then a cylinder, then a ball; the rest random superquadrics. */
+  double box_below, cylinder_below, ball_below;
+  /** Ranges (lo, hi) of: the box's half extents in x and y, and in z. */
+  double box_xy[2], box_z[2];
+  /** The cylinder's radius, half height, and the probability that it lies on its side. */
+  double cylinder_radius[2], cylinder_half_height[2], lying_probability;
+  double ball_radius[2];
+  /** The random superquadric's a1 and a2, a3, and e1 and e2. */
+  double other_a12[2], other_a3[2], other_e[2];
+};
+
+/** Clutter of the figurine sets (mm). */
+const PrimitiveMix kClutterMix {0.4, 0.65, 0.8, {4, 16}, {3, 14}, {3, 10}, {6, 22}, 0.5, {4, 14}, {4, 14}, {4, 16}, {0.1, 1.9}};
+/** Objects of the Kinect tabletop set (m): cans, bottles, balls, boxes. */
+const PrimitiveMix kTabletopMix {0.4, 0.75, 0.85, {0.03, 0.12}, {0.03, 0.12}, {0.03, 0.06}, {0.05, 0.12}, 0.3,
+                                 {0.04, 0.08}, {0.03, 0.08}, {0.03, 0.08}, {0.2, 1.5}};
+
+/** Draws one primitive of \a mix for the draw \a kind and puts it on the table; false when it does not fit. */
+bool
+addPrimitive (json &scene, Table &table, std::mt19937 &rng, double kind, double yaw, const PrimitiveMix &mix)
+{
+  std::uniform_real_distribution<double> unit (0.0, 1.0);
+  auto range = [&] (const double (&r)[2]) { return r[0] + (r[1] - r[0]) * unit (rng); };
+  Eigen::Vector2d at;
+  if (kind < mix.box_below)
+  {
+    const Eigen::Vector3d half (range (mix.box_xy), range (mix.box_xy), range (mix.box_z));
+    if (!table.place (rng, half.head<2> ().norm (), at))
+      return false;
+    scene["boxes"].push_back ({{"size", vec (half)}, {"t", {at.x (), at.y (), half.z ()}}, {"euler_zyz_deg", {yaw, 0, 0}}});
+    return true;
+  }
+  double a1, a2, a3, e1, e2, tilt = 0.0;
+  if (kind < mix.cylinder_below)
+  {
+    a1 = a2 = range (mix.cylinder_radius);
+    a3 = range (mix.cylinder_half_height);
+    e1 = 0.1;
+    e2 = 1.0;
+    tilt = unit (rng) < mix.lying_probability ? 90.0 : 0.0;
+  }
+  else if (kind < mix.ball_below)
+  {
+    a1 = a2 = a3 = range (mix.ball_radius);
+    e1 = e2 = 1.0;
+  }
+  else
+  {
+    a1 = range (mix.other_a12);
+    a2 = range (mix.other_a12);
+    a3 = range (mix.other_a3);
+    e1 = range (mix.other_e);
+    e2 = range (mix.other_e);
+  }
+  const double radius = tilt > 0.0 ? std::max (a3, a1) : std::max (a1, a2) * 1.42;
+  const double height = tilt > 0.0 ? a1 : a3;
+  if (!table.place (rng, radius, at))
+    return false;
+  scene["superquadrics"].push_back ({{"a", {a1, a2, a3}}, {"e", {e1, e2}}, {"t", {at.x (), at.y (), height}},
+                                     {"euler_zyz_deg", {yaw, tilt, 0}}});
+  return true;
+}
+
 /** Adds 1..n clutter items (boxes, cylinders, spheres, random superquadrics, H-objects) until \a parts parts. */
 int
 addClutter (json &scene, Table &table, std::mt19937 &rng, int parts, const std::string &h_model)
@@ -197,49 +263,10 @@ addClutter (json &scene, Table &table, std::mt19937 &rng, int parts, const std::
       added += 3;
       continue;
     }
-    if (kind < 0.4)
+    if (!addPrimitive (scene, table, rng, kind, yaw, kClutterMix))
     {
-      const Eigen::Vector3d half (range (4, 16), range (4, 16), range (3, 14));
-      if (!table.place (rng, half.head<2> ().norm (), at))
-      {
-        ++failures;
-        continue;
-      }
-      scene["boxes"].push_back ({{"size", vec (half)}, {"t", {at.x (), at.y (), half.z ()}}, {"euler_zyz_deg", {yaw, 0, 0}}});
-    }
-    else
-    {
-      double a1, a2, a3, e1, e2, tilt = 0.0;
-      if (kind < 0.65) // cylinder, standing or lying
-      {
-        a1 = a2 = range (3, 10);
-        a3 = range (6, 22);
-        e1 = 0.1;
-        e2 = 1.0;
-        tilt = unit (rng) < 0.5 ? 90.0 : 0.0;
-      }
-      else if (kind < 0.8) // sphere
-      {
-        a1 = a2 = a3 = range (4, 14);
-        e1 = e2 = 1.0;
-      }
-      else // random superquadric
-      {
-        a1 = range (4, 14);
-        a2 = range (4, 14);
-        a3 = range (4, 16);
-        e1 = range (0.1, 1.9);
-        e2 = range (0.1, 1.9);
-      }
-      const double radius = tilt > 0.0 ? std::max (a3, a1) : std::max (a1, a2) * 1.42;
-      const double height = tilt > 0.0 ? a1 : a3;
-      if (!table.place (rng, radius, at))
-      {
-        ++failures;
-        continue;
-      }
-      scene["superquadrics"].push_back ({{"a", {a1, a2, a3}}, {"e", {e1, e2}}, {"t", {at.x (), at.y (), height}},
-                                         {"euler_zyz_deg", {yaw, tilt, 0}}});
+      ++failures;
+      continue;
     }
     ++added;
   }
@@ -428,50 +455,10 @@ struct Generator
       {
         const double kind = unit (rng);
         const double yaw = range (-180.0, 180.0);
-        Eigen::Vector2d at;
-        if (kind < 0.4) // box
+        if (!addPrimitive (scene, table, rng, kind, yaw, kTabletopMix))
         {
-          const Eigen::Vector3d half (range (0.03, 0.12), range (0.03, 0.12), range (0.03, 0.12));
-          if (!table.place (rng, half.head<2> ().norm (), at))
-          {
-            ++failures;
-            continue;
-          }
-          scene["boxes"].push_back ({{"size", vec (half)}, {"t", {at.x (), at.y (), half.z ()}}, {"euler_zyz_deg", {yaw, 0, 0}}});
-        }
-        else
-        {
-          double a1, a2, a3, e1, e2, tilt = 0.0;
-          if (kind < 0.75) // cylinder (a can, a bottle), mostly standing
-          {
-            a1 = a2 = range (0.03, 0.06);
-            a3 = range (0.05, 0.12);
-            e1 = 0.1;
-            e2 = 1.0;
-            tilt = unit (rng) < 0.3 ? 90.0 : 0.0;
-          }
-          else if (kind < 0.85) // ball
-          {
-            a1 = a2 = a3 = range (0.04, 0.08);
-            e1 = e2 = 1.0;
-          }
-          else // other superquadric
-          {
-            a1 = range (0.03, 0.08);
-            a2 = range (0.03, 0.08);
-            a3 = range (0.03, 0.08);
-            e1 = range (0.2, 1.5);
-            e2 = range (0.2, 1.5);
-          }
-          const double radius = tilt > 0.0 ? std::max (a3, a1) : std::max (a1, a2) * 1.42;
-          const double height = tilt > 0.0 ? a1 : a3;
-          if (!table.place (rng, radius, at))
-          {
-            ++failures;
-            continue;
-          }
-          scene["superquadrics"].push_back ({{"a", {a1, a2, a3}}, {"e", {e1, e2}}, {"t", {at.x (), at.y (), height}},
-                                             {"euler_zyz_deg", {yaw, tilt, 0}}});
+          ++failures;
+          continue;
         }
         ++o;
       }

@@ -122,22 +122,10 @@ main (int argc, char **argv)
 
   // Positional arguments: the scene (.pcd, not an option's value) and the models (.json).
   std::vector<std::string> pcds, models;
-  const std::set<std::string> valued {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance"};
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string arg = argv[i];
-    if (valued.count (arg))
-    {
-      ++i;
-      continue;
-    }
-    if (arg.size () > 4 && arg.substr (arg.size () - 4) == ".pcd")
-      pcds.push_back (arg);
-    else if (arg.size () > 5 && arg.substr (arg.size () - 5) == ".json")
-      models.push_back (arg);
-    else if (arg != "-trace")
-      return pcl_sq_tools::fail (kTool, "unexpected argument '" + arg + "' (see -h)");
-  }
+  std::string unexpected;
+  if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance"},
+                                      {"-trace"}, pcds, models, unexpected))
+    return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
   if (pcds.size () != 1)
     return pcl_sq_tools::fail (kTool, "expected one scene .pcd file (see -h)");
   if (models.empty ())

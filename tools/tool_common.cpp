@@ -197,6 +197,31 @@ parseOption (int argc, char **argv, const char *name, double &value)
   return parseOptionImpl (argc, argv, name, value);
 }
 
+bool
+splitPositional (int argc, char **argv, const std::set<std::string> &valued, const std::set<std::string> &flags,
+                 std::vector<std::string> &pcds, std::vector<std::string> &jsons, std::string &unexpected)
+{
+  auto ends_with = [] (const std::string &s, const std::string &suffix) {
+    return s.size () > suffix.size () && s.compare (s.size () - suffix.size (), suffix.size (), suffix) == 0;
+  };
+  for (int i = 1; i < argc; ++i)
+  {
+    const std::string arg = argv[i];
+    if (valued.count (arg))
+      ++i;
+    else if (ends_with (arg, ".pcd"))
+      pcds.push_back (arg);
+    else if (ends_with (arg, ".json"))
+      jsons.push_back (arg);
+    else if (!flags.count (arg))
+    {
+      unexpected = arg;
+      return false;
+    }
+  }
+  return true;
+}
+
 int
 fail (const std::string &tool, const std::string &message)
 {

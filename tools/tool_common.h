@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -70,6 +71,14 @@ bool
 parseOption (int argc, char **argv, const char *name, int &value);
 bool
 parseOption (int argc, char **argv, const char *name, double &value);
+
+/** Splits the positional arguments of a tool taking clouds and model files in any order: every `.pcd` into
+  * \a pcds and every `.json` into \a jsons, in order, skipping the value after each option of \a valued and
+  * accepting the options of \a flags (no value). False, with the offending argument in \a unexpected, for anything
+  * else. */
+bool
+splitPositional (int argc, char **argv, const std::set<std::string> &valued, const std::set<std::string> &flags,
+                 std::vector<std::string> &pcds, std::vector<std::string> &jsons, std::string &unexpected);
 
 /** Prints "[tool] error: message" to stderr and returns 1, for `return fail (...)`. */
 int
