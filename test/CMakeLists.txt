@@ -73,14 +73,6 @@ if(TARGET pcl_superquadric_visualization)
   # Concurrent xvfb-run -a calls can race for the same display number: never run two X-starting tests at once.
   set_tests_properties(test_render PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300
                        RESOURCE_LOCK xvfb)
-  if(PCL_SQ_SANITIZE)
-    # Known gap (scripts/sanitize.sh, README "Hardening"): two in-process rendering tests (RendersInMultiThreaded-
-    # Process, SurvivesXServerResets) end with ~900 bytes of "indirect leaks" allocated in uninstrumented X/Mesa
-    # code whose stacks LSan cannot unwind (one bogus frame), so no library-named suppression can match. Leak
-    # checking only is off for this one program; ASan and UBSan stay on.
-    set_tests_properties(test_render PROPERTIES ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
-  endif()
-
   if(TARGET pcl_sq_render)
     add_test(NAME tools_render_focus
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_render_focus.sh $<TARGET_FILE_DIR:pcl_sq_render>

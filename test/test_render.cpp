@@ -25,6 +25,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -660,4 +661,47 @@ TEST (SceneRenderer, RendersInMultiThreadedProcess)
     for (int col = 0; col < image.width; ++col)
       drawn += image.at (col, row) != kWhite ? 1 : 0;
   EXPECT_GT (drawn, 100u);
+}
+
+/** The files mapped into this process whose names contain \a part (from /proc/self/maps). */
+std::set<std::string>
+mappedFilesContaining (const std::string &part)
+{
+  std::set<std::string> files;
+  std::ifstream maps ("/proc/self/maps");
+  std::string line;
+  while (std::getline (maps, line))
+  {
+    const std::string::size_type slash = line.find ('/');
+    if (slash == std::string::npos)
+      continue;
+    const std::string file = line.substr (slash);
+    if (file.find (part) != std::string::npos)
+      files.insert (file);
+  }
+  return files;
+}
+
+/** Mesa's GLX unloads its DRI driver when the display is closed; the driver's process-wide state (e.g. a 10 MB
+  * executable-memory heap) was then orphaned by every in-process render. The library keeps the driver loaded:
+  * it must still be mapped after the render, whose X connection is closed by then. */
+TEST (SceneRenderer, KeepsMesaDriverLoadedAfterInProcessRender)
+{
+  SKIP_WITHOUT_DISPLAY ();
+  sqv::RenderOptions options;
+  options.width = 48;
+  options.height = 32;
+  sqv::SceneRenderer renderer (options);
+  renderer.addParts (makeParts ());
+  sqv::Image image;
+  std::string error;
+  bool ok = false;
+  {
+    ExtraThread extra; // render in this process, not in a child
+    ok = renderer.renderToImage (image, error);
+  }
+  ASSERT_TRUE (ok) << error;
+  if (mappedFilesContaining ("/libGLX_mesa.so").empty ())
+    GTEST_SKIP () << "the display's GLX vendor is not Mesa";
+  EXPECT_FALSE (mappedFilesContaining ("_dri.so").empty ()) << "Mesa's DRI driver was unloaded after the render";
 }

@@ -14,7 +14,10 @@
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
+#include <dlfcn.h>
+#include <link.h>
 #include <sys/stat.h>
 
 // Xlib defines macros (Bool, Status, None, Success, ...) that clash with PCL, Eigen and VTK: keep it last and
@@ -273,6 +276,38 @@ checkGLX (Display *display, const std::string &name, std::string &why)
   XSync (display, False);
   return true;
 }
+/** The loaded Mesa DRI drivers (file names ending in "_dri.so"), found with dl_iterate_phdr (). */
+int
+collectDriDriver (struct dl_phdr_info *info, std::size_t, void *data)
+{
+  const std::string name = info->dlpi_name != nullptr ? info->dlpi_name : "";
+  const std::string suffix = "_dri.so";
+  if (name.size () > suffix.size () && name.compare (name.size () - suffix.size (), suffix.size (), suffix) == 0)
+    static_cast<std::vector<std::string> *> (data)->push_back (name);
+  return 0;
+}
+
+/** Keep the Mesa DRI driver that GLX loaded for this connection loaded until the process exits.
+  *
+  * Mesa's GLX unloads (dlclose) the driver when the last display using it is closed, and loads it again on the
+  * next connection. The driver (Mesa 22.3, swrast_dri.so) keeps process-wide state that it never frees, e.g.
+  * the heap of executable memory for its generated vertex-translation code (a 10 MB read-write-execute mapping
+  * and its bookkeeping, allocated on the first draw): each unload orphaned that state, so every render in this
+  * process leaked it, and LeakSanitizer reported the bookkeeping (2 x 56 bytes per render) with stacks inside a
+  * library no longer loaded. Marked RTLD_NODELETE, the driver stays loaded and its state reachable; it is
+  * loaded once per process. RTLD_NOLOAD: only drivers already loaded are touched. */
+void
+pinLoadedDriDrivers ()
+{
+  std::vector<std::string> drivers;
+  dl_iterate_phdr (collectDriDriver, &drivers); // dlopen () only after the iteration (loader locks)
+  for (const std::string &driver : drivers)
+  {
+    void *handle = ::dlopen (driver.c_str (), RTLD_NOW | RTLD_NOLOAD | RTLD_NODELETE);
+    if (handle != nullptr)
+      ::dlclose (handle); // drops our reference; RTLD_NODELETE stays
+  }
+}
 } // namespace
 
 namespace detail
@@ -303,6 +338,7 @@ XConnection::open (std::string &why)
   }
   if (!usable)
     return nullptr;
+  pinLoadedDriDrivers (); // checkGLX () created a context: GLX has loaded the driver
   std::lock_guard<std::mutex> lock (state_mutex);
   connections[display] = ConnectionState ();
   connections[display].probing = false;
