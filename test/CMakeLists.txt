@@ -115,6 +115,11 @@ add_test(NAME tools_bad_input_corpus
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_bad_input_corpus.sh $<TARGET_FILE_DIR:pcl_sq_fit>
                  ${CMAKE_CURRENT_SOURCE_DIR}/bad_input ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(tools_bad_input_corpus PROPERTIES TIMEOUT 1800)
+# Tools with several outputs write all of them or none (sq::AtomicFileSet).
+add_test(NAME tools_all_or_nothing
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_all_or_nothing.sh $<TARGET_FILE_DIR:pcl_sq_fit>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input)
+set_tests_properties(tools_all_or_nothing PROPERTIES TIMEOUT 600)
 # Byte-identical outputs with 1 and 2 threads for the tools not covered by tools_segment / tools_make_sets.
 add_test(NAME tools_threads_determinism
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_threads_determinism.sh $<TARGET_FILE_DIR:pcl_sq_fit>

@@ -10,7 +10,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <unistd.h>
 
@@ -161,6 +163,93 @@ TEST (AtomicFile, TextFileIsWrittenWholeOrNotAtAll)
   EXPECT_FALSE (writeTextFileAtomically (bad, "x", error));
   EXPECT_FALSE (error.empty ());
   EXPECT_FALSE (std::ifstream (bad).good ());
+}
+
+namespace
+{
+/** A new empty folder for one AtomicFileSet test. */
+std::string
+freshDir (const std::string &name)
+{
+  const std::string dir = tempPath (name);
+  std::filesystem::remove_all (dir);
+  std::filesystem::create_directories (dir);
+  return dir + "/";
+}
+
+/** The names in \a dir. */
+std::set<std::string>
+listDir (const std::string &dir)
+{
+  std::set<std::string> names;
+  for (const auto &entry : std::filesystem::directory_iterator (dir))
+    names.insert (entry.path ().filename ().string ());
+  return names;
+}
+} // namespace
+
+TEST (AtomicFileSet, CommitReplacesEveryOutputAndLeavesNoTemporaries)
+{
+  const std::string dir = freshDir ("set_ok");
+  std::ofstream (dir + "a.pcd") << "old a";
+  AtomicFileSet set;
+  const std::string a = set.add (dir + "a.pcd");
+  const std::string b = set.add (dir + "b.json");
+  EXPECT_EQ (a.substr (a.size () - 4), ".pcd"); // tools select files by extension
+  std::ofstream (a) << "new a";
+  std::ofstream (b) << "new b";
+  std::string error;
+  ASSERT_TRUE (set.commit (error)) << error;
+  EXPECT_EQ (readAll (dir + "a.pcd"), "new a");
+  EXPECT_EQ (readAll (dir + "b.json"), "new b");
+  EXPECT_EQ (listDir (dir), (std::set<std::string> {"a.pcd", "b.json"}));
+  std::filesystem::remove_all (dir);
+}
+
+TEST (AtomicFileSet, DirectoryAsSecondOutputChangesNothing)
+{
+  const std::string dir = freshDir ("set_dir");
+  std::ofstream (dir + "a.pcd") << "old a";
+  std::filesystem::create_directory (dir + "b.pcd");
+  AtomicFileSet set;
+  std::ofstream (set.add (dir + "a.pcd")) << "new a";
+  std::ofstream (set.add (dir + "b.pcd")) << "new b";
+  std::string error;
+  EXPECT_FALSE (set.commit (error));
+  EXPECT_NE (error.find ("directory"), std::string::npos) << error;
+  EXPECT_EQ (readAll (dir + "a.pcd"), "old a");
+  EXPECT_EQ (listDir (dir), (std::set<std::string> {"a.pcd", "b.pcd"}));
+  std::filesystem::remove_all (dir);
+}
+
+TEST (AtomicFileSet, FailedRenameMidwayRestoresTheOutputsReplacedBefore)
+{
+  const std::string dir = freshDir ("set_rollback");
+  std::ofstream (dir + "b.pcd") << "old b";
+  AtomicFileSet set;
+  std::ofstream (set.add (dir + "a.pcd")) << "new a"; // did not exist: must be removed again
+  std::ofstream (set.add (dir + "b.pcd")) << "new b"; // existed: must get its old content back
+  set.add (dir + "c.pcd");                            // its temporary is never written: renaming it fails
+  std::string error;
+  EXPECT_FALSE (set.commit (error));
+  EXPECT_NE (error.find ("c.pcd"), std::string::npos) << error;
+  EXPECT_EQ (readAll (dir + "b.pcd"), "old b");
+  EXPECT_EQ (listDir (dir), (std::set<std::string> {"b.pcd"}));
+  std::filesystem::remove_all (dir);
+}
+
+TEST (AtomicFileSet, UncommittedSetRemovesItsTemporaries)
+{
+  const std::string dir = freshDir ("set_discard");
+  std::ofstream (dir + "a.pcd") << "old a";
+  {
+    AtomicFileSet set;
+    std::ofstream (set.add (dir + "a.pcd")) << "new a";
+    std::ofstream (set.add (dir + "b.pcd")) << "new b";
+  }
+  EXPECT_EQ (readAll (dir + "a.pcd"), "old a");
+  EXPECT_EQ (listDir (dir), (std::set<std::string> {"a.pcd"}));
+  std::filesystem::remove_all (dir);
 }
 
 TEST (AtomicFile, RefusesInvalidSuperquadric)

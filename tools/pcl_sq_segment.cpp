@@ -15,12 +15,14 @@
 #include <pcl/point_types.h>
 
 #include <omp.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <climits>
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 using namespace pcl::console;
@@ -109,8 +111,16 @@ writeLabelImage (const std::string &path, const pcl::PointCloud<pcl::PointXYZ> &
   return sq::writeFileAtomically (
       path,
       [&] (const std::string &tmp) {
+        // PCL's PNG writer reports no failure, and VTK's behind it leaks its libpng state when it cannot open
+        // the file: create the file first, and check that something was written.
+        if (!std::ofstream (tmp, std::ios::binary))
+        {
+          error = "cannot create " + tmp;
+          return false;
+        }
         pcl::io::saveRgbPNGFile (tmp, rgb.data (), static_cast<int> (cloud.width), static_cast<int> (cloud.height));
-        return true;
+        struct stat written {};
+        return ::stat (tmp.c_str (), &written) == 0 && written.st_size > 0;
       },
       error);
 }
@@ -219,22 +229,31 @@ main (int argc, char **argv)
   pcl::toPCLPointCloud2 (label_cloud, label_blob);
   if (!pcl::concatenateFields (input, label_blob, output))
     return pcl_sq_tools::fail (kTool, "cannot add the label field to the input's fields");
+  // All outputs or none: each is written to a temporary beside it (the snapshot is rendered from the temporary
+  // labels and parts), then all are renamed over their destinations; on any failure the temporaries are removed
+  // and every previous output is left as it was.
   std::string error;
-  if (!sq::savePCDFileAtomic (labels_path, output, loaded.origin, loaded.orientation, error) ||
-      !sq::saveSuperquadricPCD (parts_path, parts, error))
+  sq::AtomicFileSet written;
+  const std::string labels_tmp = written.add (labels_path);
+  const std::string parts_tmp = written.add (parts_path);
+  if (!sq::savePCDFileAtomic (labels_tmp, output, loaded.origin, loaded.orientation, error) ||
+      !sq::saveSuperquadricPCD (parts_tmp, parts, error))
     return pcl_sq_tools::fail (kTool, error);
-  if (!label_image_path.empty () && !writeLabelImage (label_image_path, *cloud, labels, error))
-    return pcl_sq_tools::fail (kTool, error);
+  if (!label_image_path.empty () && !writeLabelImage (written.add (label_image_path), *cloud, labels, error))
+    return pcl_sq_tools::fail (kTool, "cannot write " + label_image_path + ": " + error);
   saving.done ();
 
   if (!render_path.empty ())
   {
     pcl_sq_tools::Stage rendering ("Rendering", render_path);
     print_info ("\n");
-    if (pcl_sq_tools::runSiblingRenderer (labels_path, parts_path, render_path, "all") != 0)
+    if (pcl_sq_tools::runSiblingRenderer (labels_tmp, parts_tmp, written.add (render_path), "all") != 0)
       return pcl_sq_tools::fail (kTool, "pcl_sq_render could not write " + render_path +
-                                            " (labels and parts are written)");
+                                            "; no output was written (the names above are temporaries): run again "
+                                            "with a usable display, or without -render");
     rendering.done ();
   }
+  if (!written.commit (error))
+    return pcl_sq_tools::fail (kTool, error);
   return 0;
 }

@@ -147,16 +147,20 @@ main (int argc, char **argv)
   tt.tic ();
   print_highlight ("Saving ");
   print_value ("%s ", out_path.c_str ());
-  if (!sq::savePCDFileAtomic (out_path, result.cloud, error))
+  // All outputs or none: written to temporaries beside them, then all renamed (see sq::AtomicFileSet).
+  sq::AtomicFileSet written;
+  if (!sq::savePCDFileAtomic (written.add (out_path), result.cloud, error))
     return pcl_sq_tools::fail (kTool, error);
-  if (!gt_path.empty () && !sq::saveSuperquadricPCD (gt_path, result.parts, error))
+  if (!gt_path.empty () && !sq::saveSuperquadricPCD (written.add (gt_path), result.parts, error))
     return pcl_sq_tools::fail (kTool, error);
   if (!gt_json_path.empty ())
   {
     const std::string text = sq::groundTruthToJson (scene, result);
-    if (!sq::writeTextFileAtomically (gt_json_path, text, error))
+    if (!sq::writeTextFileAtomically (written.add (gt_json_path), text, error))
       return pcl_sq_tools::fail (kTool, error);
   }
+  if (!written.commit (error))
+    return pcl_sq_tools::fail (kTool, error);
   print_info ("[done, ");
   print_value ("%g", tt.toc ());
   print_info (" ms]\n");

@@ -9,6 +9,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace pcl
 {
@@ -31,6 +32,53 @@ writeTextFileAtomically (const std::string &path, const std::string &text, std::
 /** \brief True when the two names refer to the same existing file (same device and inode). */
 bool
 isSameFile (const std::string &a, const std::string &b);
+
+/** \brief Several output files replaced all-or-nothing: either every destination gets its new content or none
+  * changes.
+  *
+  * Each output is written to the temporary file that add() returns (beside its destination, same extension);
+  * commit() then renames them all over their destinations. A destination that is a directory fails the commit
+  * before anything is replaced; a rename that fails mid-way restores the destinations replaced so far (kept as
+  * hard links, or moved aside where the file system has none) and removes those that did not exist before. On
+  * any failure, and when the set is destroyed uncommitted, the temporaries are removed.
+  */
+class AtomicFileSet
+{
+public:
+  AtomicFileSet () = default;
+  AtomicFileSet (const AtomicFileSet &) = delete;
+  AtomicFileSet &
+  operator= (const AtomicFileSet &) = delete;
+
+  /** \brief Removes the temporaries unless commit() succeeded. */
+  ~AtomicFileSet ();
+
+  /** \brief Register an output.
+    * \param[in] path destination
+    * \return the temporary file to write it to
+    */
+  std::string
+  add (const std::string &path);
+
+  /** \brief Replace every destination by its temporary (see the class description).
+    * \param[out] error the reason on failure
+    * \return true when every destination was replaced; false when none was
+    */
+  bool
+  commit (std::string &error);
+
+  /** \brief Remove the temporaries, leaving every destination untouched. */
+  void
+  discard ();
+
+private:
+  struct Entry
+  {
+    std::string path;
+    std::string tmp;
+  };
+  std::vector<Entry> entries_;
+};
 
 /** \brief Save a cloud as a binary PCD file atomically, keeping its sensor origin and orientation. */
 template <typename PointT>
