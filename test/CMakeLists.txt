@@ -77,14 +77,6 @@ if(TARGET pcl_superquadric_visualization)
   # Concurrent xvfb-run -a calls can race for the same display number: never run two X-starting tests at once.
   set_tests_properties(test_render PROPERTIES SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]" TIMEOUT 300
                        RESOURCE_LOCK xvfb)
-  if(PCL_SQ_SANITIZE)
-    # Known gap (scripts/sanitize.sh, README "Hardening"): two in-process rendering tests (RendersInMultiThreaded-
-    # Process, SurvivesXServerResets) end with ~900 bytes of "indirect leaks" allocated in uninstrumented X/Mesa
-    # code whose stacks LSan cannot unwind (one bogus frame), so no library-named suppression can match. Leak
-    # checking only is off for this one program; ASan and UBSan stay on.
-    set_tests_properties(test_render PROPERTIES ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
-  endif()
-
   if(TARGET pcl_sq_render)
     add_test(NAME tools_render_focus
              COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_render_focus.sh $<TARGET_FILE_DIR:pcl_sq_render>
@@ -127,6 +119,11 @@ add_test(NAME tools_bad_input_corpus
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_bad_input_corpus.sh $<TARGET_FILE_DIR:pcl_sq_fit>
                  ${CMAKE_CURRENT_SOURCE_DIR}/bad_input ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(tools_bad_input_corpus PROPERTIES TIMEOUT 1800)
+# Tools with several outputs write all of them or none (sq::AtomicFileSet).
+add_test(NAME tools_all_or_nothing
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_all_or_nothing.sh $<TARGET_FILE_DIR:pcl_sq_fit>
+                 ${CMAKE_CURRENT_SOURCE_DIR}/bad_input)
+set_tests_properties(tools_all_or_nothing PROPERTIES TIMEOUT 600)
 # Byte-identical outputs with 1 and 2 threads for the tools not covered by tools_segment / tools_make_sets.
 add_test(NAME tools_threads_determinism
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_threads_determinism.sh $<TARGET_FILE_DIR:pcl_sq_fit>
