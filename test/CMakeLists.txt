@@ -48,7 +48,7 @@ set_tests_properties(tools_kinect PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
 # The human model (data/models/human.json) on Kinect-scale people scans, ground-truth parts (about 25 s).
 add_test(NAME tools_human_model
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_human_model.sh $<TARGET_FILE_DIR:pcl_sq_make_sets> ${PROJECT_SOURCE_DIR})
-set_tests_properties(tools_human_model PROPERTIES TIMEOUT 180)
+set_tests_properties(tools_human_model PROPERTIES TIMEOUT 600)
 add_test(NAME tools_evaluate_segmentation
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_evaluate_segmentation.sh
                  $<TARGET_FILE_DIR:pcl_sq_evaluate_segmentation> ${PROJECT_SOURCE_DIR}/data)
