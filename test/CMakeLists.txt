@@ -69,7 +69,14 @@ if(TARGET pcl_superquadric_visualization)
   target_link_libraries(test_render PRIVATE pcl_superquadric_visualization GTest::gtest_main
                         VTK::CommonCore VTK::CommonDataModel VTK::IOImage)
   vtk_module_autoinit(TARGETS test_render MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOImage)
-  if(PCL_SQ_XVFB_RUN)
+  if(PCL_SQ_XVFB_RUN AND PCL_SQ_SANITIZE)
+    # Under the sanitizers: one more run only when LeakSanitizer's tracer itself crashed at exit (an intermittent
+    # runtime fault with this many GL and X threads; leak reports still fail at once). Mesa's llvmpipe renders in
+    # the calling thread (LP_NUM_THREADS=0), which leaves the tracer fewer threads to stop.
+    add_test(NAME test_render COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/retry_lsan_tracer_crash.sh
+                                      ${PCL_SQ_XVFB_RUN} -a $<TARGET_FILE:test_render>)
+    set_tests_properties(test_render PROPERTIES ENVIRONMENT "LP_NUM_THREADS=0")
+  elseif(PCL_SQ_XVFB_RUN)
     add_test(NAME test_render COMMAND ${PCL_SQ_XVFB_RUN} -a $<TARGET_FILE:test_render>)
   else()
     add_test(NAME test_render COMMAND test_render)
@@ -111,6 +118,15 @@ if(TARGET pcl_sq_correspondence_grouping AND TARGET pcl_sq_make_model)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pcl_tutorial_comparison.sh ${PROJECT_SOURCE_DIR}
                    $<TARGET_FILE_DIR:pcl_sq_fit>/..)
   set_tests_properties(pcl_tutorial_comparison PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RESOURCE_LOCK xvfb)
+  if(PCL_SQ_SANITIZE)
+    # PCL 1.13 (Debian) is built as C++14, where PCL_MAKE_ALIGNED_OPERATOR_NEW gives pcl::PointCloud Eigen's aligned
+    # operator new; this project is C++17, where the macro is empty. GeometricConsistencyGrouping allocates a cloud
+    # inside libpcl_recognition (Eigen's aligned_malloc = malloc here) and the shared_ptr deleter instantiated in the
+    # tool frees it with the plain sized operator delete: ASan's alloc-dealloc-mismatch, harmless at run time
+    # (malloc / free either way) and outside this project's code. Only that one check is off, only for this test.
+    set_tests_properties(pcl_tutorial_comparison PROPERTIES
+                         ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::alloc_dealloc_mismatch=0")
+  endif()
 endif()
 
 # --- hardening (issue #6) ---
