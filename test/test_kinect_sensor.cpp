@@ -11,6 +11,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scene_rendering.h"
 #include "test_paths.h"
 
 #include <omp.h>
@@ -37,12 +38,7 @@ parse (const std::string &text, sq::SceneDescription &scene, std::string &error)
 sq::ScanResult
 render (const std::string &text, int threads = 0)
 {
-  sq::SceneDescription scene;
-  std::string error;
-  EXPECT_TRUE (parse (text, scene, error)) << error;
-  sq::ScanResult result;
-  EXPECT_TRUE (sq::renderScene (scene, result, error, threads)) << error;
-  return result;
+  return sq::test::renderSceneText (text, "/tmp", threads);
 }
 
 /** A metre-scale scene with a Kinect sensor of \a width x \a height pixels and the given extra members

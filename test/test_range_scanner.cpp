@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "scene_rendering.h"
 #include "test_paths.h"
 
 using pcl::superquadric::test::sourceDir;
@@ -67,12 +68,7 @@ parse (const std::string &text, sq::SceneDescription &scene, std::string &error)
 sq::ScanResult
 render (const std::string &text, int threads = 0)
 {
-  sq::SceneDescription scene;
-  std::string error;
-  EXPECT_TRUE (parse (text, scene, error)) << error;
-  sq::ScanResult result;
-  EXPECT_TRUE (sq::renderScene (scene, result, error, threads)) << error;
-  return result;
+  return sq::test::renderSceneText (text, tempDir (), threads);
 }
 
 /** Bitwise equality of x, y, z and label of every point (the padding of PointXYZL is not compared). */

@@ -638,24 +638,30 @@ TEST (SceneRenderer, LostDisplayIsAnErrorNotACrash)
   EXPECT_EXIT (lostDisplayScenario (), ::testing::ExitedWithCode (0), "render\\(s\\) finished");
 }
 
+namespace
+{
+/** Renders makeParts () at \a width x \a height in this process (an extra thread is alive, so no fork ()). */
+bool
+renderPartsInThisProcess (int width, int height, sqv::Image &image, std::string &error)
+{
+  sqv::RenderOptions options;
+  options.width = width;
+  options.height = height;
+  sqv::SceneRenderer renderer (options);
+  renderer.addParts (makeParts ());
+  ExtraThread extra;
+  return renderer.renderToImage (image, error);
+}
+} // namespace
+
 // With other threads running, rendering happens in this process (no fork ()): it must work there too.
 TEST (SceneRenderer, RendersInMultiThreadedProcess)
 {
   SKIP_WITHOUT_DISPLAY ();
-  sqv::RenderOptions options;
-  options.width = 160;
-  options.height = 120;
-  sqv::SceneRenderer renderer (options);
-  renderer.addParts (makeParts ());
   sqv::Image image;
   std::string error;
-  bool ok = false;
-  {
-    ExtraThread extra;
-    ok = renderer.renderToImage (image, error);
-  }
-  ASSERT_TRUE (ok) << error;
-  ASSERT_EQ (image.width, options.width);
+  ASSERT_TRUE (renderPartsInThisProcess (160, 120, image, error)) << error;
+  ASSERT_EQ (image.width, 160);
   std::size_t drawn = 0;
   for (int row = 0; row < image.height; ++row)
     for (int col = 0; col < image.width; ++col)
@@ -688,19 +694,9 @@ mappedFilesContaining (const std::string &part)
 TEST (SceneRenderer, KeepsMesaDriverLoadedAfterInProcessRender)
 {
   SKIP_WITHOUT_DISPLAY ();
-  sqv::RenderOptions options;
-  options.width = 48;
-  options.height = 32;
-  sqv::SceneRenderer renderer (options);
-  renderer.addParts (makeParts ());
   sqv::Image image;
   std::string error;
-  bool ok = false;
-  {
-    ExtraThread extra; // render in this process, not in a child
-    ok = renderer.renderToImage (image, error);
-  }
-  ASSERT_TRUE (ok) << error;
+  ASSERT_TRUE (renderPartsInThisProcess (48, 32, image, error)) << error;
   if (mappedFilesContaining ("/libGLX_mesa.so").empty ())
     GTEST_SKIP () << "the display's GLX vendor is not Mesa";
   EXPECT_FALSE (mappedFilesContaining ("_dri.so").empty ()) << "Mesa's DRI driver was unloaded after the render";

@@ -143,6 +143,23 @@ sceneSkeleton (const json &sensor, const std::string &realism, std::uint64_t see
           {"seed", seed}};
 }
 
+/** The skeleton of a metre-scale scene seen by the Kinect-like sensor (its own noise and shadows): a floor or table
+  * plane z = 0, nothing on it. */
+json
+kinectScene (const Eigen::Vector3d &position, const Eigen::Vector3d &look_at, const std::string &realism, std::uint64_t seed)
+{
+  return {{"format", "pcl_superquadric.scene"},
+          {"version", 1},
+          {"units", "m"},
+          {"objects", json::array ()},
+          {"superquadrics", json::array ()},
+          {"boxes", json::array ()},
+          {"planes", {{{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}},
+          {"sensor", {{"model", "kinect"}, {"position", vec (position)}, {"look_at", vec (look_at)}, {"up", {0, 0, 1}}}},
+          {"realism", {{"level", realism}}},
+          {"seed", seed}};
+}
+
 /** Footprints already on the table, for placing things without overlap. */
 struct Table
 {
@@ -436,17 +453,7 @@ struct Generator
       const Eigen::Vector3d look_at (0.0, 0.0, 0.05);
       const Eigen::Vector3d position = look_at + dist * Eigen::Vector3d (std::cos (el) * std::sin (az),
                                                                          -std::cos (el) * std::cos (az), std::sin (el));
-      json scene = {{"format", "pcl_superquadric.scene"},
-                    {"version", 1},
-                    {"units", "m"},
-                    {"objects", json::array ()},
-                    {"superquadrics", json::array ()},
-                    {"boxes", json::array ()},
-                    {"planes", {{{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}},
-                    {"sensor", {{"model", "kinect"}, {"position", vec (position)}, {"look_at", vec (look_at)},
-                                {"up", {0, 0, 1}}}},
-                    {"realism", {{"level", realism}}},
-                    {"seed", seed + 4000 + s}};
+      json scene = kinectScene (position, look_at, realism, seed + 4000 + s);
       Table table;
       table.half_width = 0.3;
       table.margin = 0.03;
@@ -617,17 +624,7 @@ struct Generator
       const double height = range (1.0, 1.6);
       const Eigen::Vector3d position (0.0, 0.0, height);
       const Eigen::Vector3d look_at (0.0, 3.0, range (0.8, 1.0));
-      json scene = {{"format", "pcl_superquadric.scene"},
-                    {"version", 1},
-                    {"units", "m"},
-                    {"objects", json::array ()},
-                    {"superquadrics", json::array ()},
-                    {"boxes", json::array ()},
-                    {"planes", {{{"point", {0, 0, 0}}, {"normal", {0, 0, 1}}}}},
-                    {"sensor", {{"model", "kinect"}, {"position", vec (position)}, {"look_at", vec (look_at)},
-                                {"up", {0, 0, 1}}}},
-                    {"realism", {{"level", realism}}},
-                    {"seed", seed + (clutter ? 6000 : 5000) + s}};
+      json scene = kinectScene (position, look_at, realism, seed + (clutter ? 6000 : 5000) + s);
       // Footprints on the floor (centre, radius), sampled by distance and bearing from the sensor.
       std::vector<std::pair<Eigen::Vector2d, double>> taken;
       std::vector<std::string> pose_names;

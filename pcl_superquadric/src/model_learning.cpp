@@ -162,10 +162,10 @@ observedRange (Samples samples, const LearningOptions &options, double &lo, doub
   return true;
 }
 
-/** Learns an interval, or keeps \a kept (which may be absent). */
+/** What was observed of one quantity: its observation count and, when there are enough, the observed range
+  * (learned = true). */
 LearnedQuantity
-learnInterval (const std::string &what, const Samples &samples, const LearningOptions &options,
-               std::optional<Interval> &interval)
+observe (const std::string &what, const Samples &samples, const LearningOptions &options)
 {
   LearnedQuantity q;
   q.what = what;
@@ -176,9 +176,19 @@ learnInterval (const std::string &what, const Samples &samples, const LearningOp
     q.learned = true;
     q.observed_min = lo;
     q.observed_max = hi;
-    interval = Interval {roundOutward (std::max (0.0, lo * (1.0 - options.margin)), false),
-                         roundOutward (std::max (0.0, hi * (1.0 + options.margin)), true)};
   }
+  return q;
+}
+
+/** Learns an interval, or keeps \a kept (which may be absent). */
+LearnedQuantity
+learnInterval (const std::string &what, const Samples &samples, const LearningOptions &options,
+               std::optional<Interval> &interval)
+{
+  LearnedQuantity q = observe (what, samples, options);
+  if (q.learned)
+    interval = Interval {roundOutward (std::max (0.0, q.observed_min * (1.0 - options.margin)), false),
+                         roundOutward (std::max (0.0, q.observed_max * (1.0 + options.margin)), true)};
   q.constrained = interval.has_value ();
   if (interval)
     q.written = *interval;
@@ -189,17 +199,9 @@ learnInterval (const std::string &what, const Samples &samples, const LearningOp
 LearnedQuantity
 learnThreshold (const std::string &what, const Samples &samples, const LearningOptions &options, double &threshold)
 {
-  LearnedQuantity q;
-  q.what = what;
-  q.observations = static_cast<int> (samples.values.size ());
-  double lo = 0.0, hi = 0.0;
-  if (observedRange (samples, options, lo, hi, q.outliers))
-  {
-    q.learned = true;
-    q.observed_min = lo;
-    q.observed_max = hi;
-    threshold = roundOutward (hi * (1.0 + options.margin), true);
-  }
+  LearnedQuantity q = observe (what, samples, options);
+  if (q.learned)
+    threshold = roundOutward (q.observed_max * (1.0 + options.margin), true);
   q.written = Interval {0.0, threshold};
   return q;
 }

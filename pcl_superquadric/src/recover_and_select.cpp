@@ -25,6 +25,17 @@ namespace superquadric
 {
 namespace
 {
+/** The number of OpenMP threads a parallel region may use (1 without OpenMP). */
+int
+maxThreads ()
+{
+#ifdef _OPENMP
+  return std::max (1, omp_get_max_threads ());
+#else
+  return 1;
+#endif
+}
+
 /** A description: a region of the image and the model that explains it. */
 struct Description
 {
@@ -576,11 +587,7 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
     });
     // Trials are made in order, a few at a time in parallel, up to the first accepted one; accepted trials past it
     // are kept for later (valid while both models are unchanged).
-    int threads = 1;
-#ifdef _OPENMP
-    threads = omp_get_max_threads ();
-#endif
-    const std::size_t chunk = static_cast<std::size_t> (std::max (1, threads));
+    const std::size_t chunk = static_cast<std::size_t> (maxThreads ());
     for (std::size_t begin = 0; begin < pairs.size () && !changed; begin += chunk)
     {
       const std::size_t end = std::min (pairs.size (), begin + chunk);
@@ -858,11 +865,7 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     bool any_growing = false;
     for (int k = 0; k < p.stages_per_selection && stage < p.max_stages; ++k, ++stage)
     {
-      int threads = 1;
-#ifdef _OPENMP
-      threads = omp_get_max_threads ();
-#endif
-      std::vector<Scratch> scratch (static_cast<std::size_t> (threads));
+      std::vector<Scratch> scratch (static_cast<std::size_t> (maxThreads ()));
       if (selected_once)
         claims.compute (descs, n);
 #pragma omp parallel for schedule(dynamic, 4)
@@ -897,18 +900,9 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
   result.stages = stage;
 
   // Every point goes to the selected model that explains it best (within tau), or to none.
-  std::vector<float> best (n, std::numeric_limits<float>::infinity ());
-  std::vector<int> owner (n, -1);
-  for (std::size_t i = 0; i < descs.size (); ++i)
-    for (std::size_t k = 0; k < descs[i].region.size (); ++k)
-    {
-      const int idx = descs[i].region[k];
-      if (descs[i].sqr_distance[k] < best[idx])
-      {
-        best[idx] = descs[i].sqr_distance[k];
-        owner[idx] = static_cast<int> (i);
-      }
-    }
+  claims.compute (descs, n);
+  const std::vector<float> &best = claims.best_sqr_distance;
+  const std::vector<int> &owner = claims.owner;
   std::vector<std::vector<int>> members (descs.size ());
   for (std::size_t idx = 0; idx < n; ++idx)
     if (owner[idx] >= 0)
