@@ -28,6 +28,18 @@ renderSceneText (const std::string &text, const std::string &base_dir, int threa
   EXPECT_TRUE (renderScene (scene, result, error, threads)) << error;
   return result;
 }
+/** The figurine of the benchmark sets in its neutral pose on a table, scanned from above at 45 degrees (the view
+  * of pcl_sq_make_sets' isolated set, ideal parts, sensor noise 0.2 mm); models in data/models. */
+inline const char *
+figurineViewScene ()
+{
+  return R"({"format": "pcl_superquadric.scene", "version": 1, "units": "mm", "seed": 2007,
+    "noise": {"range_sigma": 0.2},
+    "objects": [{"model": "figurine.json", "pose": {"euler_zyz_deg": [86.421, 0, 0], "t": [0, 0, 77]}}],
+    "planes": [{"normal": [0, 0, 1], "point": [0, 0, 0]}],
+    "sensor": {"width": 450, "height": 450, "fov_deg": 30, "look_at": [0, 0, 40],
+               "position": [325.005, 325.005, 425.673], "up": [0, 0, 1]}})";
+}
 } // namespace test
 } // namespace superquadric
 } // namespace pcl

@@ -4,11 +4,15 @@
  */
 #include <pcl/superquadric/superquadric_fitting.h>
 
+#include "scene_rendering.h"
 #include "synthetic_clouds.h"
+#include "test_paths.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <functional>
 
 #include <random>
 
@@ -185,6 +189,38 @@ TEST (FittingAccuracy, OneSidedViews)
   EXPECT_GE (posesWithin (0.01, 0.0, Scenario::ONE_SIDED, false, 3.0), atLeast (16));
 }
 
+TEST (FittingAccuracy, ScannedFigurinePartsStayTheSizeOfTheirPoints)
+{
+  // The figurine of the benchmark sets, scanned from above at 45 degrees (pcl_sq_make_sets' first isolated view).
+  // A thigh seen from one side is also fitted well by a superquadric some 25 times its length whose flank passes
+  // through it; the size bound keeps every part's fit near the size of its points.
+  const ScanResult scan = renderSceneText (figurineViewScene (), sourceDir () + "/data/models");
+  int fitted = 0;
+  for (const SuperquadricPart &part : scan.parts)
+  {
+    std::vector<Eigen::Vector3d> pts;
+    for (const auto &p : scan.cloud)
+      if (p.label == part.label && std::isfinite (p.z))
+        pts.emplace_back (p.x, p.y, p.z);
+    if (pts.size () < 200)
+      continue;
+    Eigen::Matrix3Xd points (3, pts.size ());
+    for (std::size_t i = 0; i < pts.size (); ++i)
+      points.col (i) = pts[i];
+    const FitResult fit = SuperquadricFitter ().fit (points);
+    ASSERT_TRUE (fit.success);
+    ++fitted;
+    const Eigen::Vector3d centroid = points.rowwise ().mean ();
+    const double rms_radius = std::sqrt ((points.colwise () - centroid).squaredNorm () / points.cols ());
+    EXPECT_LE (fit.model.getSize ().maxCoeff (), FitOptions ().max_size_factor * rms_radius * (1.0 + 1e-9));
+    const double true_size = part.model.getSize ().maxCoeff ();
+    EXPECT_LE (fit.model.getSize ().maxCoeff (), 2.0 * true_size) << "part " << part.label;
+    EXPECT_LE ((fit.model.getTranslation () - part.model.getTranslation ()).norm (), 2.0 * true_size)
+        << "part " << part.label;
+  }
+  EXPECT_GE (fitted, 6);
+}
+
 TEST (FittingAccuracy, PlainFitIsNotRobust)
 {
   // The reason the robust mode exists: plain least squares is ruined by 50% outliers.
@@ -253,6 +289,24 @@ TEST (FittingBadInput, EmptyAndTooFewPoints)
   const SuperquadricFitter fitter;
   EXPECT_FALSE (fitter.fit (Eigen::Matrix3Xd (3, 0)).success);
   EXPECT_FALSE (fitter.fit (Eigen::Matrix3Xd::Random (3, 10)).success);
+}
+
+TEST (FittingBadInput, InvalidOptionsGiveNoFitAndAMessage)
+{
+  const Eigen::Matrix3Xd points = noisySurface (Superquadric (), 500, 0.0, 9);
+  for (const auto &set : std::vector<std::function<void (FitOptions &)>> {
+           [] (FitOptions &o) { o.max_size_factor = 0.0; },
+           [] (FitOptions &o) { o.max_size_factor = std::nan (""); },
+           [] (FitOptions &o) { o.min_epsilon = 0.0; },
+           [] (FitOptions &o) { o.min_epsilon = 1.5; o.max_epsilon = 0.5; }})
+  {
+    FitOptions options;
+    set (options);
+    const FitResult fit = SuperquadricFitter (options).fit (points);
+    EXPECT_FALSE (fit.success);
+    EXPECT_NE (fit.message.find ("invalid fit options"), std::string::npos) << fit.message;
+    EXPECT_FALSE (SuperquadricFitter (options).fit (points, Superquadric ()).success);
+  }
 }
 
 TEST (FittingBadInput, NonFinitePoints)

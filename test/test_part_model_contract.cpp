@@ -138,6 +138,7 @@ TYPED_TEST (PartModelContract, FitsItsOwnKindExactly)
   EXPECT_EQ (model->type (), this->family.type ());
   EXPECT_LT (maxDistance (*model, points), 1e-4); // float storage of the cloud: ~1e-7 relative
   EXPECT_GT (model->parameterCount (), 0u);
+  EXPECT_EQ (model->parameterCount (), this->family.parameterCount ());
 }
 
 TYPED_TEST (PartModelContract, DistanceIsFiniteAndNonNegativeEverywhere)

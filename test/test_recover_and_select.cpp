@@ -11,6 +11,9 @@
 
 #include <pcl/common/io.h>
 
+#include "scene_rendering.h"
+#include "test_paths.h"
+
 #include <gtest/gtest.h>
 
 #include <omp.h>
@@ -137,6 +140,46 @@ TEST (RecoverAndSelect, GrowingConvergesBeforeTheStageLimit)
   EXPECT_EQ (longer.labels, result.labels);
   RecoverAndSelectParameters bad;
   bad.min_growth_fraction = -0.1;
+  EXPECT_FALSE (recoverAndSelect (grid, kFamilies, bad, result, error));
+}
+
+TEST (RecoverAndSelect, ReseedingExplainsWhatTheFirstPassLeft)
+{
+  // A figurine's torso: the description that wins it fits one side and does not reach the other within tau, and the
+  // seeds there lost the selection. Seeds placed on what is left unexplained describe it.
+  const ScanResult scan = test::renderSceneText (test::figurineViewScene (), test::sourceDir () + "/data/models");
+  const OrganizedPoints grid = toGrid (scan.cloud);
+  RecoverAndSelectParameters p;
+  std::size_t unexplained[2] = {0, 0}, correct[2] = {0, 0};
+  for (int passes = 0; passes < 2; ++passes)
+  {
+    p.reseed_passes = passes;
+    RecoverAndSelectResult result;
+    std::string error;
+    ASSERT_TRUE (recoverAndSelect (grid, kFamilies, p, result, error)) << error;
+    std::vector<std::uint32_t> gt (scan.cloud.size ());
+    for (std::size_t i = 0; i < scan.cloud.size (); ++i)
+    {
+      gt[i] = std::isfinite (scan.cloud[i].x) ? scan.cloud[i].label : 0;
+      unexplained[passes] += gt[i] != 0 && result.labels[i] == 0;
+    }
+    HooverOptions options;
+    options.min_region_size = 200;
+    HooverResult hoover;
+    ASSERT_TRUE (evaluateSegmentation (gt, result.labels, options, hoover, error)) << error;
+    correct[passes] = hoover.correct;
+    std::cout << "  re-seeding passes " << passes << ": " << unexplained[passes] << " figurine points unexplained; "
+              << hoover.summary () << "\n";
+  }
+  EXPECT_LT (unexplained[1], unexplained[0] * 9 / 10); // at least 10% fewer
+  EXPECT_GE (correct[1], correct[0]);
+  RecoverAndSelectParameters bad;
+  bad.reseed_passes = -1;
+  RecoverAndSelectResult result;
+  std::string error;
+  EXPECT_FALSE (recoverAndSelect (grid, kFamilies, bad, result, error));
+  bad = RecoverAndSelectParameters ();
+  bad.merge_retry_growth = std::nan ("");
   EXPECT_FALSE (recoverAndSelect (grid, kFamilies, bad, result, error));
 }
 

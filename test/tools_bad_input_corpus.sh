@@ -71,6 +71,8 @@ expect_fail "fit: negative -label" "$t" "$ok" "$out/new.pcd" -label -3
 expect_fail "fit: absent -label" "$t" "$ok" "$out/new.pcd" -label 77
 expect_fail "fit: -emin > -emax" "$t" "$ok" "$out/new.pcd" -emin 1.5 -emax 0.5
 expect_fail "fit: NaN -emax" "$t" "$ok" "$out/new.pcd" -emax nan
+expect_fail "fit: -max_size 0" "$t" "$ok" "$out/new.pcd" -max_size 0
+expect_fail "fit: NaN -max_size" "$t" "$ok" "$out/new.pcd" -max_size nan
 expect_fail "fit: negative -iterations" "$t" "$ok" "$out/new.pcd" -iterations -5
 expect_fail "fit: non-numeric -iterations" "$t" "$ok" "$out/new.pcd" -iterations many
 expect_fail "fit: non-numeric -label" "$t" "$ok" "$out/new.pcd" -label one
@@ -128,6 +130,8 @@ expect_fail "segment: negative -threshold" "$t" "$scan" "$out/new.pcd" "$out/p.p
 expect_fail "segment: NaN -threshold" "$t" "$scan" "$out/new.pcd" "$out/p.pcd" -threshold nan
 expect_fail "segment: zero -seed_window" "$t" "$scan" "$out/new.pcd" "$out/p.pcd" -seed_window 0
 expect_fail "segment: zero -seed_spacing" "$t" "$scan" "$out/new.pcd" "$out/p.pcd" -seed_spacing 0
+expect_fail "segment: negative -reseed" "$t" "$scan" "$out/new.pcd" "$out/p.pcd" -reseed -1
+expect_fail "segment: non-numeric -reseed" "$t" "$scan" "$out/new.pcd" "$out/p.pcd" -reseed twice
 expect_fail "segment: zero -min_size" "$t" "$scan" "$out/new.pcd" "$out/p.pcd" -min_size 0
 expect_fail "segment: huge -stages" "$t" "$scan" "$out/new.pcd" "$out/p.pcd" -stages 1000000000
 expect_fail "segment: negative -threads" "$t" "$scan" "$out/new.pcd" "$out/p.pcd" -threads -1

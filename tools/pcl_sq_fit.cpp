@@ -39,6 +39,8 @@ printHelp (const char *name)
   print_info ("  -cost sb|radial    Solina-Bajcsy Eq. 4 or radial Euclidean distance          (default: sb)\n");
   print_info ("  -emin E, -emax E   bounds of the shape exponents e1, e2              (default: %g, %g)\n",
               d.min_epsilon, d.max_epsilon);
+  print_info ("  -max_size F        largest semi-axis, x the points' RMS radius about their centroid (default: %g)\n",
+              d.max_size_factor);
   print_info ("  -iterations N      maximum Levenberg-Marquardt iterations                     (default: %d)\n",
               d.max_iterations);
   print_info ("  -h                 this help\n\n");
@@ -74,8 +76,11 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-cost must be 'sb' or 'radial'");
   if (!pcl_sq_tools::parseOption (argc, argv, "-emin", options.min_epsilon) ||
       !pcl_sq_tools::parseOption (argc, argv, "-emax", options.max_epsilon) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-iterations", options.max_iterations))
+      !pcl_sq_tools::parseOption (argc, argv, "-iterations", options.max_iterations) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-max_size", options.max_size_factor))
     return 1;
+  if (!(options.max_size_factor >= 0.5) || !(options.max_size_factor <= 1e6))
+    return pcl_sq_tools::fail (kTool, "-max_size must be in [0.5, 1e6]");
   if (!(options.min_epsilon > 0.0) || !(options.max_epsilon >= options.min_epsilon) || options.max_epsilon > 10.0)
     return pcl_sq_tools::fail (kTool, "need 0 < -emin <= -emax <= 10");
   if (options.max_iterations < 1 || options.max_iterations > 100000)

@@ -312,6 +312,15 @@ main (int argc, char **argv)
       std::vector<pcl::PointIndices> clusters;
       if (!segmentation.segment (clusters, example.parts))
         return pcl_sq_tools::fail (kTool, "segmentation of '" + scan + "' failed (see the message above)");
+      // The parts as pcl_sq_segment stores them (single precision), so that learning from this segmentation and
+      // from pcl_sq_segment's files (-segmented) gives the same model: a verification refit may settle in another
+      // minimum from a start that differs in the 7th digit.
+      for (sq::SuperquadricPart &part : example.parts)
+      {
+        sq::SuperquadricPart stored;
+        if (sq::fromPoint (sq::toPoint (part), stored))
+          part = stored;
+      }
       pcl::PointCloud<pcl::PointXYZL>::Ptr labelled (new pcl::PointCloud<pcl::PointXYZL> (*truth_cloud));
       const auto &labels = segmentation.getLabels ();
       for (std::size_t i = 0; i < labelled->size (); ++i)

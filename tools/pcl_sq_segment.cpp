@@ -57,6 +57,8 @@ printHelp (const char *name)
   print_info ("  -min_growth F    a part stops growing when a stage adds under this fraction of its\n"
               "                   points (converged); 0 = while any point is added          (default: %g)\n",
               d.min_growth_fraction);
+  print_info ("  -reseed N        re-seeding passes on what is left unexplained, 0 = off      (default: %d)\n",
+              d.reseed_passes);
   print_info ("  -families F      plane,superquadric or superquadric (the seeds' family first) (default: plane,superquadric)\n");
   print_info ("  -threads N       OpenMP threads, 0 = all cores (the result does not depend on it) (default: 0)\n");
   print_info ("  -render F.png    also write a snapshot with pcl_sq_render (needs an X display or Xvfb)\n");
@@ -166,6 +168,7 @@ main (int argc, char **argv)
       !parsePositive (argc, argv, "-seed_window", parameters.seed_window, 2, 100) ||
       !parsePositive (argc, argv, "-min_size", parameters.min_region_size, 1, 100000000) ||
       !parsePositive (argc, argv, "-stages", parameters.max_stages, 1, 10000) ||
+      !parsePositive (argc, argv, "-reseed", parameters.reseed_passes, 0, 100) ||
       !parsePositive (argc, argv, "-threads", threads, 0, 1024))
     return 1;
   std::string families_arg = "plane,superquadric";

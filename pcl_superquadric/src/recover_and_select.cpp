@@ -46,6 +46,7 @@ struct Description
   double rms {0.0};
   bool growing {true};
   bool switch_tried {false};
+  std::uint64_t id {0}; // kept while it grows or switches family; a merge makes a new description
 };
 
 /** Per-thread scratch: a stamp per grid point marks membership without clearing. */
@@ -157,6 +158,14 @@ descriptionValue (const std::vector<float> &sqr_distance, std::size_t parameters
          p.parameter_weight * static_cast<double> (parameters);
 }
 
+/** The most a description of \a count points by a model of \a family can be worth: every point at no error. */
+double
+upperValue (std::size_t count, const PartModelFamily &family, const RecoverAndSelectParameters &p)
+{
+  return p.point_weight * static_cast<double> (count) -
+         p.parameter_weight * static_cast<double> (family.parameterCount ());
+}
+
 double
 rmsOf (const std::vector<float> &sqr_distance)
 {
@@ -261,6 +270,7 @@ growDescription (Description &desc, const OrganizedPoints &grid,
       const bool converged = gained < p.min_growth_fraction * static_cast<double> (desc.region.size ());
       grown.growing = true;
       grown.switch_tried = desc.switch_tried;
+      grown.id = desc.id;
       desc = std::move (grown);
       if (!converged)
         return;
@@ -281,7 +291,7 @@ growDescription (Description &desc, const OrganizedPoints &grid,
   Description best;
   for (std::size_t f = 0; f < families.size (); ++f)
   {
-    if (f == desc.family)
+    if (f == desc.family || upperValue (candidates.size (), *families[f], p) <= best_value)
       continue;
     double value = 0.0;
     Description trial = refit (grid, *families[f], f, nullptr, candidates, tau, p, value);
@@ -295,6 +305,7 @@ growDescription (Description &desc, const OrganizedPoints &grid,
   {
     best.growing = true;
     best.switch_tried = true;
+    best.id = desc.id;
     desc = std::move (best);
   }
 }
@@ -374,6 +385,9 @@ refitCurvedSeed (Description &d, const OrganizedPoints &grid,
   Description best;
   for (std::size_t f = 0; f < families.size (); ++f)
   {
+    // No fit of this family can be worth more than all the window's points at no error (it would not be kept).
+    if (upperValue (window.size (), *families[f], p) <= best_value)
+      continue;
     double value = 0.0;
     Description trial = refit (grid, *families[f], f, nullptr, window, tau, p, value);
     if (trial.model && trial.rms <= max_rms && value > best_value &&
@@ -445,22 +459,39 @@ mergeable (const Description &a, const Description &b)
   return poor.region.size () <= 2 * rich.region.size ();
 }
 
-/** Merge trials already made and rejected, kept across selection rounds: a pair is tried again only when one of
-  * its models has changed (a description that grew has a new model). The models are kept alive so that their
-  * addresses stay unique. */
+/** Merge trials already made and rejected, kept across selection rounds, and the ids of new (merged)
+  * descriptions. A pair is tried again only when one of the two has changed family or grown by more than
+  * merge_retry_growth since its rejection. */
 struct MergeMemory
 {
-  std::set<std::pair<const PartModel *, const PartModel *>> rejected;
-  std::vector<std::shared_ptr<const PartModel>> keep_alive;
+  struct Rejection
+  {
+    std::size_t size_a, size_b;
+    std::size_t family_a, family_b;
+  };
+  std::map<std::pair<std::uint64_t, std::uint64_t>, Rejection> rejected; // by (smaller id, larger id)
+  std::uint64_t next_id {1};
 
   bool
-  wasRejected (const Description &a, const Description &b) const
+  wasRejected (const Description &a, const Description &b, double retry_growth) const
   {
-    return rejected.count (std::make_pair (a.model.get (), b.model.get ())) > 0;
+    const bool swap = a.id > b.id;
+    const Description &lo = swap ? b : a, &hi = swap ? a : b;
+    const auto it = rejected.find (std::make_pair (lo.id, hi.id));
+    if (it == rejected.end ())
+      return false;
+    const Rejection &r = it->second;
+    const auto grew = [retry_growth] (std::size_t now, std::size_t then) {
+      return static_cast<double> (now) > (1.0 + retry_growth) * static_cast<double> (then);
+    };
+    return lo.family == r.family_a && hi.family == r.family_b && !grew (lo.region.size (), r.size_a) &&
+           !grew (hi.region.size (), r.size_b);
   }
 
-  /** Accepted trials made past the first accepted one, by the pair's models. */
+  /** Accepted trials made past the first accepted one, by the pair's models (valid while both are unchanged:
+    * a description that grew has a new model; the models are kept alive so that their addresses stay unique). */
   std::map<std::pair<const PartModel *, const PartModel *>, Description> accepted;
+  std::vector<std::shared_ptr<const PartModel>> keep_alive;
 
   void
   keepAccepted (const Description &a, const Description &b, Description &&merged)
@@ -484,17 +515,16 @@ struct MergeMemory
   void
   reject (const Description &a, const Description &b)
   {
-    if (rejected.emplace (a.model.get (), b.model.get ()).second)
-    {
-      keep_alive.push_back (a.model);
-      keep_alive.push_back (b.model);
-    }
+    const bool swap = a.id > b.id;
+    const Description &lo = swap ? b : a, &hi = swap ? a : b;
+    rejected[std::make_pair (lo.id, hi.id)] = Rejection {lo.region.size (), hi.region.size (), lo.family, hi.family};
   }
 };
 
 /** The merge trial of two adjacent descriptions: one model of the richer family (or, for the same family, warm
   * started from the larger) fitted to their union; returned (with a model) when it explains the union at least as
-  * compactly as the two do together and keeps the RMS bar, else returned without a model. */
+  * compactly as the two do together (each point by the closer model, at the cost of both models' parameters) and
+  * keeps the RMS bar, else returned without a model. */
 Description
 tryMerge (const Description &a, const Description &b, const OrganizedPoints &grid,
           const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
@@ -503,25 +533,7 @@ tryMerge (const Description &a, const Description &b, const OrganizedPoints &gri
   std::vector<int> candidates;
   std::set_union (a.region.begin (), a.region.end (), b.region.begin (), b.region.end (),
                   std::back_inserter (candidates));
-  // Same family: warm start from the larger; across families: the richer family, from its own model.
-  const Description &base = a.family == b.family
-                                ? (a.region.size () >= b.region.size () ? a : b)
-                                : (a.model->parameterCount () >= b.model->parameterCount () ? a : b);
-  double value = 0.0;
-  Description merged = refit (grid, *families[base.family], base.family, base.model.get (), candidates, tau, p, value);
-  if (a.family != b.family)
-  {
-    // A model grown on one face is a poor start for the whole object: a fresh fit as well, the better kept.
-    double cold_value = 0.0;
-    Description cold = refit (grid, *families[base.family], base.family, nullptr, candidates, tau, p, cold_value);
-    if (cold.model && (!merged.model || cold_value > value))
-    {
-      merged = std::move (cold);
-      value = cold_value;
-    }
-  }
-  // The two descriptions together explain the union (each point by the closer model) at the cost of both
-  // models' parameters.
+  // The two descriptions together explain the union (each point by the closer model).
   std::vector<float> both;
   both.reserve (candidates.size ());
   std::size_t ia = 0, ib = 0;
@@ -534,7 +546,26 @@ tryMerge (const Description &a, const Description &b, const OrganizedPoints &gri
     else
       both.push_back (std::min (a.sqr_distance[ia++], b.sqr_distance[ib++]));
   }
-  const double separate = descriptionValue (both, a.model->parameterCount () + b.model->parameterCount (), tau, p);
+  const bool one_family = a.family == b.family;
+  const std::size_t parameters = a.model->parameterCount () + b.model->parameterCount ();
+  // Same family: warm start from the larger; across families: the richer family, from its own model.
+  const Description *base = one_family ? (a.region.size () >= b.region.size () ? &a : &b)
+                                       : (a.model->parameterCount () >= b.model->parameterCount () ? &a : &b);
+  double value = 0.0;
+  Description merged =
+      refit (grid, *families[base->family], base->family, base->model.get (), candidates, tau, p, value);
+  if (!one_family)
+  {
+    // A model grown on one face is a poor start for the whole object: a fresh fit as well, the better kept.
+    double cold_value = 0.0;
+    Description cold = refit (grid, *families[base->family], base->family, nullptr, candidates, tau, p, cold_value);
+    if (cold.model && (!merged.model || cold_value > value))
+    {
+      merged = std::move (cold);
+      value = cold_value;
+    }
+  }
+  const double separate = descriptionValue (both, parameters, tau, p);
   if (!(merged.model && merged.rms <= max_rms && value >= separate))
     return Description ();
   merged.growing = true;
@@ -544,49 +575,54 @@ tryMerge (const Description &a, const Description &b, const OrganizedPoints &gri
 
 /** Merges adjacent selected descriptions when one model explains their union at least as compactly (two planes
   * that grew on the same table, two superquadrics on one part, a box face and the box). Pairs are taken in a
-  * deterministic order, largest first, and the first accepted merge is applied before the adjacency is recomputed.
-  * The trials not yet made are evaluated in parallel; the outcome is that of trying them one by one. Returns the
-  * number of merges. */
+  * deterministic order, largest first, and the first accepted merge is applied before the next is chosen (one at a
+  * time: a box's superquadric so takes its face tiles one by one, before they make one large face plane). The
+  * adjacency is computed once and updated by each merge (the merged description is adjacent to both parts'
+  * neighbours). The trials are evaluated a few at a time in parallel, in order; the outcome is that of trying them
+  * one by one. Returns the number of merges. */
 int
 mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
                const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
                const RecoverAndSelectParameters &p, MergeMemory &memory)
 {
   const std::size_t n = grid.points.size ();
+  std::vector<int> owner (n, -1);
+  for (std::size_t i = 0; i < descs.size (); ++i)
+    for (int idx : descs[i].region)
+      if (owner[idx] < 0)
+        owner[idx] = static_cast<int> (i);
+  std::vector<std::pair<int, int>> adjacent;
+  for (int v = 0; v < grid.height; ++v)
+    for (int u = 0; u < grid.width; ++u)
+    {
+      const int a = owner[v * grid.width + u];
+      if (a < 0)
+        continue;
+      const int right = u + 1 < grid.width ? owner[v * grid.width + u + 1] : -1;
+      const int down = v + 1 < grid.height ? owner[(v + 1) * grid.width + u] : -1;
+      for (int b : {right, down})
+        if (b >= 0 && b != a)
+          adjacent.emplace_back (std::min (a, b), std::max (a, b));
+    }
+  std::sort (adjacent.begin (), adjacent.end ());
+  adjacent.erase (std::unique (adjacent.begin (), adjacent.end ()), adjacent.end ());
+  std::vector<std::uint8_t> gone (descs.size (), 0);
   int merges = 0;
   for (bool changed = true; changed;)
   {
     changed = false;
-    std::vector<int> owner (n, -1);
-    for (std::size_t i = 0; i < descs.size (); ++i)
-      for (int idx : descs[i].region)
-        if (owner[idx] < 0)
-          owner[idx] = static_cast<int> (i);
     std::vector<std::pair<int, int>> pairs;
-    for (int v = 0; v < grid.height; ++v)
-      for (int u = 0; u < grid.width; ++u)
-      {
-        const int a = owner[v * grid.width + u];
-        if (a < 0)
-          continue;
-        const int right = u + 1 < grid.width ? owner[v * grid.width + u + 1] : -1;
-        const int down = v + 1 < grid.height ? owner[(v + 1) * grid.width + u] : -1;
-        for (int b : {right, down})
-          if (b >= 0 && b != a && mergeable (descs[a], descs[b]))
-            pairs.emplace_back (std::min (a, b), std::max (a, b));
-      }
-    std::sort (pairs.begin (), pairs.end ());
-    pairs.erase (std::unique (pairs.begin (), pairs.end ()), pairs.end ());
-    pairs.erase (std::remove_if (pairs.begin (), pairs.end (),
-                                 [&] (const auto &x) { return memory.wasRejected (descs[x.first], descs[x.second]); }),
-                 pairs.end ());
+    for (const auto &x : adjacent)
+      if (mergeable (descs[x.first], descs[x.second]) &&
+          !memory.wasRejected (descs[x.first], descs[x.second], p.merge_retry_growth))
+        pairs.push_back (x);
     std::sort (pairs.begin (), pairs.end (), [&] (const auto &x, const auto &y) {
       const std::size_t sx = descs[x.first].region.size () + descs[x.second].region.size ();
       const std::size_t sy = descs[y.first].region.size () + descs[y.second].region.size ();
       return sx != sy ? sx > sy : x < y;
     });
     // Trials are made in order, a few at a time in parallel, up to the first accepted one; accepted trials past it
-    // are kept for later (valid while both models are unchanged).
+    // are kept for later (valid while both descriptions are unchanged).
     const std::size_t chunk = static_cast<std::size_t> (maxThreads ());
     for (std::size_t begin = 0; begin < pairs.size () && !changed; begin += chunk)
     {
@@ -598,7 +634,8 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
 #pragma omp parallel for schedule(dynamic, 1)
       for (std::size_t k = begin; k < end; ++k)
         if (!known[k - begin])
-          trials[k - begin] = tryMerge (descs[pairs[k].first], descs[pairs[k].second], grid, families, tau, max_rms, p);
+          trials[k - begin] =
+              tryMerge (descs[pairs[k].first], descs[pairs[k].second], grid, families, tau, max_rms, p);
       std::size_t first = end;
       for (std::size_t k = begin; k < end; ++k)
       {
@@ -613,13 +650,39 @@ mergeAdjacent (std::vector<Description> &descs, const OrganizedPoints &grid,
       }
       if (first < end)
       {
-        descs[pairs[first].first] = std::move (trials[first - begin]);
-        descs.erase (descs.begin () + pairs[first].second);
+        const int keep = pairs[first].first, drop = pairs[first].second;
+        Description &merged = trials[first - begin];
+        merged.id = memory.next_id++;
+        descs[keep] = std::move (merged);
+        gone[drop] = 1;
+        descs[drop] = Description ();
+        for (auto &x : adjacent)
+        {
+          if (x.first == drop)
+            x.first = keep;
+          if (x.second == drop)
+            x.second = keep;
+          x = std::make_pair (std::min (x.first, x.second), std::max (x.first, x.second));
+        }
+        adjacent.erase (std::remove_if (adjacent.begin (), adjacent.end (),
+                                        [] (const auto &x) { return x.first == x.second; }),
+                        adjacent.end ());
+        std::sort (adjacent.begin (), adjacent.end ());
+        adjacent.erase (std::unique (adjacent.begin (), adjacent.end ()), adjacent.end ());
         ++merges;
-        changed = true; // the adjacency is recomputed
+        changed = true;
       }
     }
   }
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < descs.size (); ++i)
+    if (!gone[i])
+    {
+      if (out != i)
+        descs[out] = std::move (descs[i]);
+      ++out;
+    }
+  descs.resize (out);
   return merges;
 }
 
@@ -702,6 +765,74 @@ estimateScales (const OrganizedPoints &grid, const std::vector<Description> &see
   spacing = median (gaps);
 }
 
+/** Seed windows of \a window x \a window pixels every \a spacing pixels (from \a offset), all of whose points are
+  * valid and not \a blocked, each with a model of \a family fitted to it. */
+std::vector<Description>
+placeSeeds (const OrganizedPoints &grid, const PartModelFamily &family, int window, int spacing, int offset,
+            const std::vector<std::uint8_t> *blocked)
+{
+  std::vector<std::vector<int>> windows;
+  for (int v = offset; v + window <= grid.height; v += spacing)
+    for (int u = offset; u + window <= grid.width; u += spacing)
+    {
+      std::vector<int> w;
+      bool ok = true;
+      for (int dv = 0; dv < window && ok; ++dv)
+        for (int du = 0; du < window && ok; ++du)
+        {
+          const int idx = (v + dv) * grid.width + (u + du);
+          ok = grid.valid[idx] != 0 && !(blocked && (*blocked)[idx]);
+          w.push_back (idx);
+        }
+      if (ok)
+        windows.push_back (std::move (w));
+    }
+  std::vector<Description> descs (windows.size ());
+#pragma omp parallel for schedule(dynamic, 16)
+  for (std::size_t s = 0; s < windows.size (); ++s)
+  {
+    const Eigen::Matrix3Xd pts = gather (grid, windows[s], 0);
+    std::shared_ptr<const PartModel> model = family.fit (pts, nullptr);
+    if (!model)
+      continue;
+    descs[s].model = model;
+    descs[s].region = windows[s];
+    std::vector<float> d2;
+    for (int idx : windows[s])
+    {
+      const double d = model->distance (grid.points[idx]);
+      d2.push_back (static_cast<float> (d * d));
+    }
+    descs[s].sqr_distance = d2;
+    descs[s].rms = rmsOf (d2);
+  }
+  descs.erase (std::remove_if (descs.begin (), descs.end (), [] (const Description &d) { return !d.model; }),
+               descs.end ());
+  return descs;
+}
+
+/** Seeds on curved surfaces: where the first family fits a seed window poorly, the other families are fitted to a
+  * larger window around it (points connected without a depth jump) and the most compact description is kept;
+  * then seeds that still fit badly (across an edge) are dropped. */
+void
+refitWeakSeeds (std::vector<Description> &descs, const OrganizedPoints &grid,
+                const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
+                double max_step, const RecoverAndSelectParameters &p)
+{
+  if (p.seed_refit_ratio > 0.0 && families.size () > 1)
+  {
+    std::vector<std::size_t> weak;
+    for (std::size_t s = 0; s < descs.size (); ++s)
+      if (descs[s].rms > p.seed_refit_ratio * max_rms)
+        weak.push_back (s);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t w = 0; w < weak.size (); ++w)
+      refitCurvedSeed (descs[weak[w]], grid, families, tau, max_rms, max_step, p);
+  }
+  descs.erase (std::remove_if (descs.begin (), descs.end (), [&] (const Description &d) { return d.rms > max_rms; }),
+               descs.end ());
+}
+
 } // namespace
 
 bool
@@ -726,7 +857,7 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
       !(p.rms_noise_factor > 0.0) || !(p.seed_refit_ratio >= 0.0) || p.seed_refit_margin < 0 || !(p.distance_threshold >= 0.0) ||
       !(p.max_rms_error >= 0.0) || p.growth_depth < 0 || !(p.point_weight > 0.0) || !(p.error_weight >= 0.0) || !(p.overlap_weight >= 0.0) ||
       !(p.min_exclusive_fraction >= 0.0 && p.min_exclusive_fraction <= 1.0) ||
-      !(p.parameter_weight >= 0.0))
+      !(p.parameter_weight >= 0.0) || p.reseed_passes < 0 || !(p.merge_retry_growth >= 0.0) || !std::isfinite (p.merge_retry_growth))
   {
     error = "invalid segmentation parameters (non-positive window, spacing, stage counts or weights)";
     return false;
@@ -746,44 +877,7 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     return false;
   }
 
-  // Seeds: windows on a grid over the image whose points are all valid, each with a model of the first family.
-  std::vector<std::vector<int>> windows;
-  for (int v = 0; v + p.seed_window <= grid.height; v += p.seed_spacing)
-    for (int u = 0; u + p.seed_window <= grid.width; u += p.seed_spacing)
-    {
-      std::vector<int> w;
-      bool ok = true;
-      for (int dv = 0; dv < p.seed_window && ok; ++dv)
-        for (int du = 0; du < p.seed_window && ok; ++du)
-        {
-          const int idx = (v + dv) * grid.width + (u + du);
-          ok = grid.valid[idx] != 0;
-          w.push_back (idx);
-        }
-      if (ok)
-        windows.push_back (std::move (w));
-    }
-  std::vector<Description> descs (windows.size ());
-#pragma omp parallel for schedule(dynamic, 16)
-  for (std::size_t s = 0; s < windows.size (); ++s)
-  {
-    const Eigen::Matrix3Xd pts = gather (grid, windows[s], 0);
-    std::shared_ptr<const PartModel> model = families[0]->fit (pts, nullptr);
-    if (!model)
-      continue;
-    descs[s].model = model;
-    descs[s].region = windows[s];
-    std::vector<float> d2;
-    for (int idx : windows[s])
-    {
-      const double d = model->distance (grid.points[idx]);
-      d2.push_back (static_cast<float> (d * d));
-    }
-    descs[s].sqr_distance = d2;
-    descs[s].rms = rmsOf (d2);
-  }
-  descs.erase (std::remove_if (descs.begin (), descs.end (), [] (const Description &d) { return !d.model; }),
-               descs.end ());
+  std::vector<Description> descs = placeSeeds (grid, *families[0], p.seed_window, p.seed_spacing, 0, nullptr);
   if (descs.empty ())
   {
     error = "no seed window of " + std::to_string (p.seed_window) + "x" + std::to_string (p.seed_window) +
@@ -821,21 +915,7 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     error = "cannot estimate a distance threshold (all points coincide?); set it explicitly";
     return false;
   }
-  // Seeds on curved surfaces: where the first family fits a seed window poorly, the other families are fitted to
-  // a larger window around it (points connected without a depth jump) and the most compact description is kept.
-  if (p.seed_refit_ratio > 0.0 && families.size () > 1)
-  {
-    std::vector<std::size_t> weak;
-    for (std::size_t s = 0; s < descs.size (); ++s)
-      if (descs[s].rms > p.seed_refit_ratio * max_rms)
-        weak.push_back (s);
-#pragma omp parallel for schedule(dynamic, 1)
-    for (std::size_t w = 0; w < weak.size (); ++w)
-      refitCurvedSeed (descs[weak[w]], grid, families, tau, max_rms, max_step, p);
-  }
-  // Seeds that already fit badly (across an edge) are dropped.
-  descs.erase (std::remove_if (descs.begin (), descs.end (), [&] (const Description &d) { return d.rms > max_rms; }),
-               descs.end ());
+  refitWeakSeeds (descs, grid, families, tau, max_rms, max_step, p);
   auto report = [&] (const char *stage, int iteration) {
     if (!progress)
       return;
@@ -859,43 +939,71 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
   int stage = 0;
   bool selected_once = false;
   MergeMemory merge_memory;
+  for (Description &d : descs)
+    d.id = merge_memory.next_id++;
   Claims claims;
-  while (stage < p.max_stages)
-  {
-    bool any_growing = false;
-    for (int k = 0; k < p.stages_per_selection && stage < p.max_stages; ++k, ++stage)
+  // Growing and selection, interleaved until nothing grows (or the stage budget is spent).
+  auto growAndSelect = [&] () {
+    while (stage < p.max_stages)
     {
-      std::vector<Scratch> scratch (static_cast<std::size_t> (maxThreads ()));
-      if (selected_once)
-        claims.compute (descs, n);
-#pragma omp parallel for schedule(dynamic, 4)
-      for (std::size_t i = 0; i < descs.size (); ++i)
+      bool any_growing = false;
+      for (int k = 0; k < p.stages_per_selection && stage < p.max_stages; ++k, ++stage)
       {
-        int t = 0;
+        std::vector<Scratch> scratch (static_cast<std::size_t> (maxThreads ()));
+        if (selected_once)
+          claims.compute (descs, n);
+#pragma omp parallel for schedule(dynamic, 4)
+        for (std::size_t i = 0; i < descs.size (); ++i)
+        {
+          int t = 0;
 #ifdef _OPENMP
-        t = omp_get_thread_num ();
+          t = omp_get_thread_num ();
 #endif
-        growDescription (descs[i], grid, families, tau, max_rms, max_step, depth, selected_once, p, scratch[t],
-                         selected_once ? &claims : nullptr, static_cast<int> (i));
+          growDescription (descs[i], grid, families, tau, max_rms, max_step, depth, selected_once, p, scratch[t],
+                           selected_once ? &claims : nullptr, static_cast<int> (i));
+        }
+        any_growing = std::any_of (descs.begin (), descs.end (), [] (const Description &d) { return d.growing; });
+        report ("growing", stage + 1);
+        if (!any_growing)
+          break;
       }
-      any_growing = std::any_of (descs.begin (), descs.end (), [] (const Description &d) { return d.growing; });
-      report ("growing", stage + 1);
+      const std::vector<std::size_t> keep = selectDescriptions (descs, n, tau, p);
+      std::vector<Description> survivors;
+      survivors.reserve (keep.size ());
+      for (std::size_t i : keep)
+        survivors.push_back (std::move (descs[i]));
+      descs.swap (survivors);
+      if (mergeAdjacent (descs, grid, families, tau, max_rms, p, merge_memory) > 0)
+        any_growing = true;
+      dropRedundant (descs, n, p);
+      selected_once = true;
+      report ("selection", stage);
       if (!any_growing)
         break;
     }
-    const std::vector<std::size_t> keep = selectDescriptions (descs, n, tau, p);
-    std::vector<Description> survivors;
-    survivors.reserve (keep.size ());
-    for (std::size_t i : keep)
-      survivors.push_back (std::move (descs[i]));
-    descs.swap (survivors);
-    if (mergeAdjacent (descs, grid, families, tau, max_rms, p, merge_memory) > 0)
-      any_growing = true;
-    dropRedundant (descs, n, p);
-    selected_once = true;
-    report ("selection", stage);
-    if (!any_growing)
+  };
+  growAndSelect ();
+  // Re-seeding: where a part's first description covered only some of it (a model fitted to one side of a torso
+  // does not reach its other side within tau) and the seeds there lost the selection, nothing explains the rest.
+  // New seeds on what is left unexplained (a denser grid) grow, compete and merge like the first ones.
+  for (int pass = 0; pass < p.reseed_passes && stage < p.max_stages; ++pass)
+  {
+    std::vector<std::uint8_t> explained (n, 0);
+    for (const Description &d : descs)
+      for (int idx : d.region)
+        explained[idx] = 1;
+    const int spacing = std::max (1, p.seed_spacing / 2);
+    std::vector<Description> fresh = placeSeeds (grid, *families[0], p.seed_window, spacing, spacing / 2, &explained);
+    refitWeakSeeds (fresh, grid, families, tau, max_rms, max_step, p);
+    if (fresh.empty ())
       break;
+    for (Description &d : fresh)
+    {
+      d.id = merge_memory.next_id++;
+      descs.push_back (std::move (d));
+    }
+    report ("reseeding", stage);
+    growAndSelect ();
   }
   result.stages = stage;
 

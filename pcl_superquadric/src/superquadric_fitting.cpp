@@ -845,6 +845,18 @@ SuperquadricFitter::initialEstimate (const Eigen::Matrix3Xd &points, int z_axis)
 
 /** Empty when the points can support a solid; otherwise why not. */
 static std::string
+invalidOptions (const FitOptions &options)
+{
+  if (!(options.min_epsilon > 0.0) || !(options.max_epsilon >= options.min_epsilon) ||
+      !std::isfinite (options.max_epsilon))
+    return "invalid fit options: need 0 < min_epsilon <= max_epsilon";
+  if (!(options.min_size_fraction > 0.0) || !(options.max_size_factor > options.min_size_fraction) ||
+      !std::isfinite (options.max_size_factor))
+    return "invalid fit options: need 0 < min_size_fraction < max_size_factor";
+  return {};
+}
+
+static std::string
 degeneracy (const Eigen::Matrix3Xd &points, int minimum)
 {
   if (points.cols () < minimum)
@@ -869,13 +881,15 @@ FitResult
 SuperquadricFitter::fit (const Eigen::Matrix3Xd &points) const
 {
   FitResult result;
-  result.message = degeneracy (points, kMinimumPoints);
+  result.message = invalidOptions (options_);
+  if (result.message.empty ())
+    result.message = degeneracy (points, kMinimumPoints);
   if (!result.message.empty ())
     return result;
   const Eigen::Vector3d centre = points.rowwise ().mean ();
   const double scale = std::sqrt ((points.colwise () - centre).squaredNorm () / points.cols ());
   const Eigen::Matrix3Xd normalised = (points.colwise () - centre) / scale;
-  const Bounds bounds {options_.min_size_fraction, 1e3, options_.min_epsilon, options_.max_epsilon};
+  const Bounds bounds {options_.min_size_fraction, options_.max_size_factor, options_.min_epsilon, options_.max_epsilon};
 
   // Restarts: each principal-axis assignment of the local z axis, a few iterations on a subsample (of the
   // density-filtered points in robust mode).
@@ -943,7 +957,9 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
   FitResult result;
   result.model = initial;
   const int needed = options_.mode == FitMode::POSE_ONLY ? 6 : kMinimumPoints;
-  result.message = degeneracy (points, needed);
+  result.message = invalidOptions (options_);
+  if (result.message.empty ())
+    result.message = degeneracy (points, needed);
   if (result.message.empty () && !initial.isValid ())
     result.message = "the initial superquadric is invalid";
   if (!result.message.empty ())
@@ -955,14 +971,15 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
   if (options_.mode == FitMode::POSE_ONLY)
     scale = std::max (scale, initial.getSize ().maxCoeff ()); // keep the fixed size well conditioned
   const Eigen::Matrix3Xd normalised = (points.colwise () - centre) / scale;
-  const Bounds fit_bounds {options_.min_size_fraction, 1e3, options_.min_epsilon, options_.max_epsilon};
+  const Bounds fit_bounds {options_.min_size_fraction, options_.max_size_factor, options_.min_epsilon,
+                                options_.max_epsilon};
 
   Superquadric model = normalise (initial, centre, scale);
   if (options_.mode == FitMode::FULL)
   {
     model.setShape (std::clamp (model.getEpsilon1 (), options_.min_epsilon, options_.max_epsilon),
                     std::clamp (model.getEpsilon2 (), options_.min_epsilon, options_.max_epsilon));
-    model.setSize (model.getSize ().cwiseMax (options_.min_size_fraction));
+    model.setSize (model.getSize ().cwiseMax (options_.min_size_fraction).cwiseMin (options_.max_size_factor));
   }
 
   LmOutcome lm;

@@ -70,6 +70,11 @@ public:
   virtual std::size_t
   minimumPoints () const = 0;
 
+  /** \brief The number of free parameters of its models (PartModel::parameterCount of every model it fits); lets
+    * the segmenter bound a fit's description length before making it. */
+  virtual std::size_t
+  parameterCount () const = 0;
+
   /** \brief Fit a model to points.
     * \param[in] points 3xN finite points
     * \param[in] previous a model of this family to start from (warm start), or nullptr

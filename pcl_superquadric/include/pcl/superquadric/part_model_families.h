@@ -49,6 +49,7 @@ public:
   std::string name () const override { return "superquadric"; }
   PartModelType type () const override { return PartModelType::SUPERQUADRIC; }
   std::size_t minimumPoints () const override { return SuperquadricFitter::kMinimumPoints; }
+  std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
   std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
 
 private:
@@ -96,6 +97,7 @@ public:
   std::string name () const override { return "plane"; }
   PartModelType type () const override { return PartModelType::PLANE; }
   std::size_t minimumPoints () const override { return 3; }
+  std::size_t parameterCount () const override { return 3; }
   std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
 };
 

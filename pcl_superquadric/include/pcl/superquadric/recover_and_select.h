@@ -70,6 +70,14 @@ struct RecoverAndSelectParameters
   /** A description has converged (stops growing) when a stage adds fewer than this fraction of its points: it then
     * only picks up stray noise points along its border. 0: grow while any point is added. */
   double min_growth_fraction {0.01};
+  /** A merge trial that failed is tried again only when one of the two descriptions has changed family or its
+    * region has grown by more than this fraction since (growth of a few percent does not make a rejected merge
+    * acceptable, and re-trying every pair at every selection is most of the time of the later rounds). 0: tried
+    * again after any change. */
+  double merge_retry_growth {0.05};
+  /** Re-seeding passes: after growing and selection have ended, new seeds (on a grid of half the spacing) are
+    * placed where no selected description explains the points, and growing and selection go on. 0: off. */
+  int reseed_passes {1};
   /** Smallest region kept in the result. */
   int min_region_size {50};
   /** A description tries the other families once its region has this many points. */

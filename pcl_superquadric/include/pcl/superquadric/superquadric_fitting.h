@@ -48,6 +48,11 @@ struct FitOptions
   double max_epsilon {1.9};
   /** Smallest semi-axis, as a fraction of the cloud's RMS radius about its centroid. */
   double min_size_fraction {1e-3};
+  /** Largest semi-axis, as a multiple of the cloud's RMS radius about its centroid. A surface seen from one side
+    * (half a limb, the end of a box) is also fitted well by a far larger superquadric whose flank passes through
+    * it; the bound keeps the fit about the size of its points. A solid's semi-axes are at most about 1.8 times
+    * the RMS radius of any large patch of its surface (a limb's half length: 1.73). */
+  double max_size_factor {3.0};
   /** Largest number of Levenberg-Marquardt iterations of the final refinement. */
   int max_iterations {100};
   /** Relative decrease of the cost below which the iteration has converged. */
