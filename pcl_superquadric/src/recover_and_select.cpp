@@ -8,9 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <numeric>
 #include <queue>
-#include <set>
 #include <cstdlib>
 
 #include <Eigen/Eigenvalues>
@@ -472,20 +470,26 @@ struct MergeMemory
   std::map<std::pair<std::uint64_t, std::uint64_t>, Rejection> rejected; // by (smaller id, larger id)
   std::uint64_t next_id {1};
 
+  /** The pair with the smaller id first. */
+  static std::pair<const Description *, const Description *>
+  ordered (const Description &a, const Description &b)
+  {
+    return a.id > b.id ? std::make_pair (&b, &a) : std::make_pair (&a, &b);
+  }
+
   bool
   wasRejected (const Description &a, const Description &b, double retry_growth) const
   {
-    const bool swap = a.id > b.id;
-    const Description &lo = swap ? b : a, &hi = swap ? a : b;
-    const auto it = rejected.find (std::make_pair (lo.id, hi.id));
+    const auto [lo, hi] = ordered (a, b);
+    const auto it = rejected.find (std::make_pair (lo->id, hi->id));
     if (it == rejected.end ())
       return false;
     const Rejection &r = it->second;
     const auto grew = [retry_growth] (std::size_t now, std::size_t then) {
       return static_cast<double> (now) > (1.0 + retry_growth) * static_cast<double> (then);
     };
-    return lo.family == r.family_a && hi.family == r.family_b && !grew (lo.region.size (), r.size_a) &&
-           !grew (hi.region.size (), r.size_b);
+    return lo->family == r.family_a && hi->family == r.family_b && !grew (lo->region.size (), r.size_a) &&
+           !grew (hi->region.size (), r.size_b);
   }
 
   /** Accepted trials made past the first accepted one, by the pair's models (valid while both are unchanged:
@@ -515,9 +519,9 @@ struct MergeMemory
   void
   reject (const Description &a, const Description &b)
   {
-    const bool swap = a.id > b.id;
-    const Description &lo = swap ? b : a, &hi = swap ? a : b;
-    rejected[std::make_pair (lo.id, hi.id)] = Rejection {lo.region.size (), hi.region.size (), lo.family, hi.family};
+    const auto [lo, hi] = ordered (a, b);
+    rejected[std::make_pair (lo->id, hi->id)] =
+        Rejection {lo->region.size (), hi->region.size (), lo->family, hi->family};
   }
 };
 

@@ -843,7 +843,7 @@ SuperquadricFitter::initialEstimate (const Eigen::Matrix3Xd &points, int z_axis)
   return Superquadric (size, 1.0, 1.0, centre, rotation);
 }
 
-/** Empty when the points can support a solid; otherwise why not. */
+/** Empty when the options are usable; otherwise why not. */
 static std::string
 invalidOptions (const FitOptions &options)
 {
@@ -856,6 +856,7 @@ invalidOptions (const FitOptions &options)
   return {};
 }
 
+/** Empty when the points can support a solid; otherwise why not. */
 static std::string
 degeneracy (const Eigen::Matrix3Xd &points, int minimum)
 {
@@ -972,7 +973,7 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
     scale = std::max (scale, initial.getSize ().maxCoeff ()); // keep the fixed size well conditioned
   const Eigen::Matrix3Xd normalised = (points.colwise () - centre) / scale;
   const Bounds fit_bounds {options_.min_size_fraction, options_.max_size_factor, options_.min_epsilon,
-                                options_.max_epsilon};
+                           options_.max_epsilon};
 
   Superquadric model = normalise (initial, centre, scale);
   if (options_.mode == FitMode::FULL)
