@@ -86,6 +86,14 @@ def main(argv):
         dot = min(1.0, abs(sum(x * y for x, y in zip(u, v))))
         summary["centre_distance_cm"] = d * 100.0
         summary["long_axis_angle_deg"] = math.degrees(math.acos(dot))
+    if detections and theirs:
+        # Our detection nearest the baseline's instance, and its rank among ours (1 = the best score).
+        nearest = min(range(len(detections)), key=lambda k: math.dist(detections[k]["parts"][0]["t"], theirs["t"]))
+        summary["nearest_detection_rank"] = nearest + 1
+        summary["nearest_detection_distance_cm"] = 100.0 * math.dist(detections[nearest]["parts"][0]["t"], theirs["t"])
+        u, v = long_axis(detections[nearest]["parts"][0]), long_axis(theirs)
+        dot = min(1.0, abs(sum(x * y for x, y in zip(u, v))))
+        summary["nearest_detection_axis_angle_deg"] = math.degrees(math.acos(dot))
     if len(argv) == 7:
         write_overlay(argv[6], [(p, label) for p, label in ((ours, 1), (theirs, 2)) if p])
     with open(argv[5], "w") as f:
@@ -112,6 +120,10 @@ def main(argv):
     if "centre_distance_cm" in summary:
         lines.append("| centre distance between the two | %.2f cm | |" % summary["centre_distance_cm"])
         lines.append("| angle between the long axes (mod sign) | %.1f deg | |" % summary["long_axis_angle_deg"])
+    if "nearest_detection_rank" in summary and summary["nearest_detection_rank"] != 1:
+        lines.append("| our detection nearest the baseline's | rank %d of %d: %.2f cm, %.1f deg | |" % (
+            summary["nearest_detection_rank"], len(detections), summary["nearest_detection_distance_cm"],
+            summary["nearest_detection_axis_angle_deg"]))
     for k, other in enumerate(instances[1:], start=2):
         if other["parts"] and theirs:
             lines.append("")

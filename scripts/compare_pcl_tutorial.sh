@@ -44,7 +44,7 @@ run () {
 
 echo "== 1. fitting the model cloud $model_cloud"
 # Not -robust: the model cloud is one clean segmented view; the outlier model would treat its far side as open.
-run fit "$bin/pcl_sq_fit" "$model_cloud" "$out/model_fit.pcd"
+run fit "$bin/pcl_sq_fit" "$model_cloud" "$out/model_fit.pcd" -cost approx
 grep -E "a=|rms" "$out/fit.log" | sed 's/^/   /' || true
 echo "== 2. one-part model"
 run make_model "$bin/pcl_sq_make_model" "$out/model_fit.pcd" "$out/milk_carton.json" -name milk_carton -units m

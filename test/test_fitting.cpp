@@ -3,6 +3,7 @@
  * warm start, pose-only refit, and degenerate input.
  */
 #include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/surface_sampling.h>
 
 #include "scene_rendering.h"
 #include "synthetic_clouds.h"
@@ -10,11 +11,15 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <functional>
+#include <iostream>
 
 #include <random>
+#include <utility>
+#include <vector>
 
 using namespace pcl::superquadric;
 using namespace pcl::superquadric::test;
@@ -141,8 +146,115 @@ TEST_P (DerivativeTest, AnalyticMatchesFiniteDifferences)
     }
 }
 
-INSTANTIATE_TEST_SUITE_P (BothCosts, DerivativeTest,
+INSTANTIATE_TEST_SUITE_P (SmoothCosts, DerivativeTest,
                           ::testing::Values (FitCost::SOLINA_BAJCSY, FitCost::RADIAL_DISTANCE));
+
+TEST (ApproximateDistanceCost, ResidualIsTheSuperquadricsApproximateDistance)
+{
+  std::mt19937 rng (5);
+  std::uniform_real_distribution<double> u (-3.0, 3.0);
+  for (const auto &e : std::vector<std::pair<double, double>> {{0.1, 0.1}, {0.5, 1.2}, {1.0, 1.0}, {1.7, 0.4}})
+  {
+    const Superquadric sq (Eigen::Vector3d (1.0, 0.7, 2.5), e.first, e.second, Eigen::Vector3d (0.1, 0.2, -0.3),
+                           randomRotation (rng));
+    for (int k = 0; k < 200; ++k)
+    {
+      const Eigen::Vector3d p = sq.getTranslation () + Eigen::Vector3d (u (rng), u (rng), u (rng));
+      Eigen::Matrix<double, 11, 1> g;
+      const double expected = sq.signedApproximateDistance (p);
+      EXPECT_NEAR (pointResidual (p, sq, FitCost::APPROXIMATE_DISTANCE, g), expected,
+                   1e-9 * std::max (1.0, std::abs (expected)));
+    }
+  }
+}
+
+TEST (ApproximateDistanceCost, GradientIsExactOnTheSurface)
+{
+  // The Gauss-Newton gradient leaves out the derivative of the cosine, which multiplies the residual: on the
+  // surface, where the fit ends, it is the exact derivative.
+  std::mt19937 rng (8);
+  for (const auto &e : std::vector<std::pair<double, double>> {{0.3, 0.4}, {0.6, 1.0}, {1.0, 1.7}})
+  {
+    const Superquadric sq (Eigen::Vector3d (1.0, 0.7, 2.5), e.first, e.second, Eigen::Vector3d (0.1, 0.2, -0.3),
+                           randomRotation (rng));
+    for (const SurfaceSample &s : sampleSurfaceUniform (sq, 30, 9))
+    {
+      Eigen::Matrix<double, 11, 1> g, unused;
+      pointResidual (s.point, sq, FitCost::APPROXIMATE_DISTANCE, g);
+      const Superquadric::ParameterVector base = sq.toParameters ();
+      for (int j = 0; j < 5; ++j) // sizes and exponents (the pose derivatives share the radial code path)
+      {
+        const double h = 1e-6;
+        auto shifted = [&] (double delta) {
+          Superquadric::ParameterVector q = base;
+          q[j] += delta;
+          return pointResidual (s.point, Superquadric::fromParameters (q), FitCost::APPROXIMATE_DISTANCE, unused);
+        };
+        const double numeric = (shifted (h) - shifted (-h)) / (2.0 * h);
+        EXPECT_NEAR (g[j], numeric, 1e-4 * std::max (1.0, std::abs (numeric)))
+            << "parameter " << j << " e=" << e.first << "," << e.second;
+      }
+    }
+  }
+}
+
+TEST (FittingAccuracy, OneSidedScannedCylindersKeepTheirDepth)
+{
+  // An upright cylinder (6, 6, 30) and one lying on the table (6, 6, 18), scanned from one side (the simple set's
+  // first view, noise 0.2 mm). The Solina-Bajcsy cost weights each point by the inverse of the semi-axis along its
+  // normal, so it makes a visible half-cylinder deep along the line of sight (12 and 24 instead of 6); the
+  // approximate Euclidean distance (the segmenter's cost) keeps it much closer to round (6.1 and 8.9).
+  const char *scene = R"({"format": "pcl_superquadric.scene", "version": 1, "units": "mm", "seed": 5004,
+    "noise": {"range_sigma": 0.2},
+    "objects": [{"model": "h_object.json", "pose": {"euler_zyz_deg": [20, 0, 0], "t": [0, 0, 30]}}],
+    "superquadrics": [{"a": [6, 6, 18], "e": [0.1, 1.0], "euler_zyz_deg": [60, 90, 0], "t": [-50, -50, 6]}],
+    "planes": [{"normal": [0, 0, 1], "point": [0, 0, 0]}],
+    "sensor": {"width": 450, "height": 450, "fov_deg": 30, "look_at": [0, 0, 40],
+               "position": [212.132, -367.423, 464.264], "up": [0, 0, 1]}})";
+  const ScanResult scan = renderSceneText (scene, sourceDir () + "/data/models");
+  int checked = 0;
+  for (const SuperquadricPart &part : scan.parts)
+  {
+    if (part.label != 1 && part.label != 100001) // cylinder A of the H-object, the free cylinder
+      continue;
+    std::vector<Eigen::Vector3d> pts;
+    for (const auto &p : scan.cloud)
+      if (p.label == part.label && std::isfinite (p.z))
+        pts.emplace_back (p.x, p.y, p.z);
+    ASSERT_GE (pts.size (), 500u);
+    Eigen::Matrix3Xd points (3, pts.size ());
+    for (std::size_t i = 0; i < pts.size (); ++i)
+      points.col (i) = pts[i];
+    FitOptions approximate;
+    approximate.cost = FitCost::APPROXIMATE_DISTANCE;
+    const FitResult fit = SuperquadricFitter (approximate).fit (points);
+    ASSERT_TRUE (fit.success);
+    Eigen::Vector3d size = fit.model.getSize (), truth = part.model.getSize ();
+    std::sort (size.data (), size.data () + 3);
+    std::sort (truth.data (), truth.data () + 3);
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR (size[k], truth[k], 0.5 * truth[k]) << "part " << part.label << " axis " << k;
+    EXPECT_LE ((fit.model.getTranslation () - part.model.getTranslation ()).norm (), 0.5 * truth[0])
+        << "part " << part.label;
+    std::cout << "  part " << part.label << ": approximate-distance fit " << fit.model.getSize ().transpose () << " at "
+              << fit.model.getTranslation ().transpose () << ", truth " << part.model.getSize ().transpose () << " at "
+              << part.model.getTranslation ().transpose () << "\n";
+    // The reason for the cost: the Solina-Bajcsy fit of the same points is half again too deep (and its size
+    // error at least twice as large).
+    const FitResult sb = SuperquadricFitter ().fit (points);
+    ASSERT_TRUE (sb.success);
+    Eigen::Vector3d sb_size = sb.model.getSize ();
+    std::sort (sb_size.data (), sb_size.data () + 3);
+    EXPECT_GT (sb_size[1], 1.5 * truth[1]) << "part " << part.label;
+    EXPECT_LT (std::abs (size.maxCoeff () - truth.maxCoeff ()) + std::abs (size[1] - truth[1]),
+               0.5 * (std::abs (sb_size.maxCoeff () - truth.maxCoeff ()) + std::abs (sb_size[1] - truth[1])))
+        << "part " << part.label;
+    std::cout << "  part " << part.label << ": Solina-Bajcsy fit " << sb.model.getSize ().transpose () << " at "
+              << sb.model.getTranslation ().transpose () << "\n";
+    ++checked;
+  }
+  EXPECT_EQ (checked, 2);
+}
 
 TEST (FittingAccuracy, GaussianNoise001)
 {

@@ -146,7 +146,11 @@ TEST (RecoverAndSelect, GrowingConvergesBeforeTheStageLimit)
 TEST (RecoverAndSelect, ReseedingExplainsWhatTheFirstPassLeft)
 {
   // A figurine's torso: the description that wins it fits one side and does not reach the other within tau, and the
-  // seeds there lost the selection. Seeds placed on what is left unexplained describe it.
+  // seeds there lost the selection. Seeds placed on what is left unexplained describe it. Superquadrics fitted with
+  // the Solina-Bajcsy cost (stretched along the line of sight) leave such sides; the default family's cost leaves
+  // fewer on this view (310 unexplained points either way), so the scenario is built with the former.
+  const std::vector<std::shared_ptr<const PartModelFamily>> families {
+      std::make_shared<PlaneFamily> (), std::make_shared<SuperquadricFamily> (FitOptions ())};
   const ScanResult scan = test::renderSceneText (test::figurineViewScene (), test::sourceDir () + "/data/models");
   const OrganizedPoints grid = toGrid (scan.cloud);
   RecoverAndSelectParameters p;
@@ -156,7 +160,7 @@ TEST (RecoverAndSelect, ReseedingExplainsWhatTheFirstPassLeft)
     p.reseed_passes = passes;
     RecoverAndSelectResult result;
     std::string error;
-    ASSERT_TRUE (recoverAndSelect (grid, kFamilies, p, result, error)) << error;
+    ASSERT_TRUE (recoverAndSelect (grid, families, p, result, error)) << error;
     std::vector<std::uint32_t> gt (scan.cloud.size ());
     for (std::size_t i = 0; i < scan.cloud.size (); ++i)
     {

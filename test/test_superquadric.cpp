@@ -9,8 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
+#include <vector>
 
 using namespace pcl::superquadric;
 
@@ -264,4 +267,65 @@ TEST (Superquadric, EqualDistanceSamplingTinySpacingReachesTheCap)
   const Superquadric sq = posed (Eigen::Vector3d (1.0, 0.6, 1.5), 0.5, 1.2, 3);
   EXPECT_EQ (sampleSurfaceEqualDistance (sq, 1e-30, 1000).size (), 1000u);
   EXPECT_EQ (sampleSurfaceEqualDistance (sq, 1e-12, 500).size (), 500u);
+}
+
+namespace
+{
+/** Euclidean distance from \a p to the surface, by brute force over dense samples uniform by area (an upper
+  * bound, within about their spacing). */
+double
+bruteForceDistance (const std::vector<SurfaceSample> &surface, const Eigen::Vector3d &p)
+{
+  double best = std::numeric_limits<double>::infinity ();
+  for (const SurfaceSample &s : surface)
+    best = std::min (best, (s.point - p).squaredNorm ());
+  return std::sqrt (best);
+}
+} // namespace
+
+TEST (Superquadric, ApproximateDistanceFollowsTheEuclideanDistanceWhereTheRadialOneOverstatesIt)
+{
+  // An elongated smooth part (a limb): points 0.05 off the surface along its normal are 0.05 from it.
+  const Superquadric sq = posed (Eigen::Vector3d (1.0, 1.0, 5.0), 0.6, 1.0, 4);
+  int close = 0, total = 0, radial_overstates = 0;
+  for (const SurfaceSample &s : sampleSurfaceUniform (sq, 400, 5))
+    for (double offset : {-0.05, 0.05})
+    {
+      const Eigen::Vector3d p = s.point + offset * s.normal;
+      const double approximate = sq.signedApproximateDistance (p);
+      ++total;
+      if (std::abs (approximate - offset) <= 0.1 * std::abs (offset))
+        ++close;
+      if (sq.radialDistance (p) > 1.5 * std::abs (offset))
+        ++radial_overstates;
+      EXPECT_LE (std::abs (approximate), sq.radialDistance (p) + 1e-12);
+      EXPECT_NEAR (sq.approximateDistance (p), std::abs (approximate), 1e-15);
+    }
+  EXPECT_GE (close, 0.95 * total);
+  // Why the approximation exists: along most of the part the ray from the centre meets the surface obliquely.
+  EXPECT_GE (radial_overstates, 0.5 * total);
+}
+
+TEST (Superquadric, ApproximateDistanceStaysNearTheEuclideanDistanceBeyondSharpEdges)
+{
+  // Around a near-box, the tangent plane where the ray meets the surface passes close to points far beyond an
+  // edge; the approximation must not call them close (a fit would exploit it). On a convex superquadric it is at
+  // least 0.8 times the Euclidean distance and at most the radial distance.
+  std::mt19937 rng (17);
+  std::uniform_real_distribution<double> u (-3.0, 3.0);
+  for (const auto &e : std::vector<std::pair<double, double>> {{0.1, 0.1}, {0.3, 0.6}, {1.0, 1.0}})
+  {
+    const Superquadric sq (Eigen::Vector3d (1.0, 0.7, 1.4), e.first, e.second, Eigen::Vector3d (0.2, -0.1, 0.3),
+                           rotationFromEulerZYZ (0.4, 0.9, -0.2));
+    const std::vector<SurfaceSample> surface = sampleSurfaceUniform (sq, 100000, 3);
+    for (int k = 0; k < 60; ++k)
+    {
+      const Eigen::Vector3d p = sq.getTranslation () + Eigen::Vector3d (u (rng), u (rng), u (rng));
+      const double euclidean = bruteForceDistance (surface, p);
+      const double approximate = sq.approximateDistance (p);
+      EXPECT_GE (approximate, 0.8 * euclidean - 0.02) << "e " << e.first << "," << e.second << " p "
+                                                      << p.transpose ();
+      EXPECT_LE (approximate, sq.radialDistance (p) + 1e-12);
+    }
+  }
 }

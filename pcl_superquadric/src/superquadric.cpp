@@ -32,6 +32,29 @@ logInsideOutsideLocal (const Eigen::Vector3d &local, const Eigen::Vector3d &size
   return logSumExp ((e2 / e1) * log_s, 2.0 * lz / e1);
 }
 
+double
+approximateDistanceLocal (const Eigen::Vector3d &local, double radial, const Eigen::Vector3d &normal,
+                          const Eigen::Vector3d &size, double e1, double e2, double &cosine)
+{
+  // Below this cosine the tangent plane is too oblique to the ray: beyond a sharp edge the point may lie close to
+  // the plane and far from the surface. Above it the tangent-plane distance is at least this fraction of the
+  // radial distance, which bounds the Euclidean distance from above.
+  constexpr double kObliqueCosine = 0.8;
+  const double r = local.norm ();
+  // G = F^(e1/2) is homogeneous of degree one, so grad G . p = G > 0 (Euler): the cosine is positive.
+  cosine = r > 0.0 ? std::clamp (local.dot (normal) / r, 0.0, 1.0) : 1.0;
+  if (!std::isfinite (cosine))
+    cosine = 1.0;
+  if (cosine > kObliqueCosine)
+    return radial * cosine;
+  const Eigen::Vector3d foot = local - (radial * cosine) * normal;
+  if (!(foot.squaredNorm () > 0.0))
+    return radial;
+  const Eigen::Vector3d surface = foot * std::exp (-0.5 * e1 * logInsideOutsideLocal (foot, size, e1, e2));
+  const double distance = (local - surface).norm ();
+  return std::isfinite (distance) && distance < std::abs (radial) ? std::copysign (distance, radial) : radial;
+}
+
 Superquadric::Superquadric (const Eigen::Vector3d &size, double e1, double e2,
                             const Eigen::Vector3d &translation, const Eigen::Matrix3d &rotation)
   : size_ (size), e1_ (e1), e2_ (e2), translation_ (translation), rotation_ (rotation)
@@ -102,6 +125,23 @@ double
 Superquadric::radialDistance (const Eigen::Vector3d &world) const
 {
   return std::abs (signedRadialDistance (world));
+}
+
+double
+Superquadric::signedApproximateDistance (const Eigen::Vector3d &world) const
+{
+  const Eigen::Vector3d local = toLocal (world);
+  if (local.squaredNorm () == 0.0)
+    return -size_.minCoeff ();
+  double cosine = 1.0;
+  return approximateDistanceLocal (local, signedRadialDistance (world), rotation_.transpose () * normalAt (world),
+                                   size_, e1_, e2_, cosine);
+}
+
+double
+Superquadric::approximateDistance (const Eigen::Vector3d &world) const
+{
+  return std::abs (signedApproximateDistance (world));
 }
 
 Eigen::Vector3d

@@ -167,7 +167,7 @@ residualAndGradient (const Eigen::Vector3d &point, const ModelConstants &c, FitC
     }
     const double h = surfaceRadius (r, log_f, c.half_e1); // r F^(-e1/2)
     residual = r - h;
-    if (!gradient)
+    if (!gradient && cost == FitCost::RADIAL_DISTANCE)
       return residual;
     d_res_d_logf = c.half_e1 * h;
     direct_e1 = 0.5 * h * log_f;
@@ -189,6 +189,19 @@ residualAndGradient (const Eigen::Vector3d &point, const ModelConstants &c, FitC
   // e2: d log S / d e2 = -(w_a log A + w_b log B) / e2 ; d log T / d e2 = (e2/e1) dlogS + log S / e1
   const double dlogf_de2 = w_t * (log_s - (w_a * log_a + w_b * log_b)) * inv_e1;
 
+  double cosine = 1.0;
+  if (cost == FitCost::APPROXIMATE_DISTANCE)
+  {
+    // (wx / x, wy / y, wz / z), with wx, wy, wz the shares of the coordinates in log F, is e1 / 2 times the
+    // gradient of log F: along the normal.
+    const Eigen::Vector3d m (w_t * w_a / pc.x (), w_t * w_b / pc.y (), w_c / pc.z ());
+    const double m_norm = m.norm ();
+    if (m_norm > 0.0 && std::isfinite (m_norm))
+      residual = approximateDistanceLocal (p, residual, m / m_norm, c.size, e1, c.e2, cosine);
+    if (!gradient)
+      return residual;
+  }
+
   const double kx = d_res_d_logf * k_t * w_a; // d residual / d log A
   const double ky = d_res_d_logf * k_t * w_b;
   const double kz = d_res_d_logf * w_c;
@@ -205,6 +218,11 @@ residualAndGradient (const Eigen::Vector3d &point, const ModelConstants &c, FitC
   // p = R^T (x - t): d/dt = -R g_p ; rotation R = R0 exp([w]x): dp/dw = [p]x, so d/dw = g_p x p.
   g.segment<3> (kPoseFirst) = -(c.rotation * g_p);
   g.segment<3> (kPoseFirst + 3) = g_p.cross (p);
+  // APPROXIMATE_DISTANCE: Gauss-Newton with the radial gradient times the cosine, the gradient of the
+  // tangent-plane distance without the cosine's own derivative (which multiplies a residual that vanishes at
+  // the fit); the residual it goes with agrees with that distance to first order on smooth stretches.
+  if (cost == FitCost::APPROXIMATE_DISTANCE)
+    g *= cosine;
   return residual;
 }
 

@@ -36,8 +36,8 @@ private:
 class SuperquadricFamily : public PartModelFamily
 {
 public:
-  /** \brief Family with default fit options. */
-  SuperquadricFamily () = default;
+  /** \brief Family with defaultFitOptions(). */
+  SuperquadricFamily () : options_ (defaultFitOptions ()) {}
   /** \brief Family with the given fit options. */
   explicit SuperquadricFamily (const FitOptions &options) : options_ (options) {}
 
@@ -45,6 +45,19 @@ public:
   void setFitOptions (const FitOptions &options) { options_ = options; }
   /** \brief Get the fit options. */
   const FitOptions &getFitOptions () const { return options_; }
+
+  /** \brief The family's default fit options: FitOptions with the APPROXIMATE_DISTANCE cost. The regions of a
+    * range image are surfaces seen from one side; the Solina-Bajcsy cost (FitOptions' default) weights each
+    * point by the inverse of the semi-axis along its normal, so it stretches such a surface's superquadric
+    * along the line of sight (a limb of radius 6 seen from the side came out 6 wide and 14 deep), and the
+    * radial distance overstates the distance near the ends of elongated parts. */
+  static FitOptions
+  defaultFitOptions ()
+  {
+    FitOptions options;
+    options.cost = FitCost::APPROXIMATE_DISTANCE;
+    return options;
+  }
 
   std::string name () const override { return "superquadric"; }
   PartModelType type () const override { return PartModelType::SUPERQUADRIC; }

@@ -122,6 +122,20 @@ public:
   /** \brief Unsigned radial Euclidean distance of a world point to the surface. */
   double radialDistance (const Eigen::Vector3d &world) const;
 
+  /** \brief Signed approximation of the Euclidean distance to the surface, positive outside. Where the ray from
+    * the centre through the point meets the surface within about 37 degrees of the normal (cosine above 0.8), it
+    * is the distance to the tangent plane there (the radial distance times the cosine). Elsewhere it is the
+    * distance to the surface point found by taking the point's foot on that tangent plane back onto the surface
+    * along its own ray. On a convex superquadric it is never below 0.8 times the Euclidean distance, never above
+    * the radial distance, and agrees with the Euclidean distance to first order near the surface. The radial
+    * distance alone overstates the distance wherever the surface is oblique to the ray: by up to a3/a1 near the
+    * ends of an elongated part. The tangent-plane distance alone vanishes beyond a sharp edge.
+    */
+  double signedApproximateDistance (const Eigen::Vector3d &world) const;
+
+  /** \brief Unsigned approximation of the Euclidean distance (see signedApproximateDistance()). */
+  double approximateDistance (const Eigen::Vector3d &world) const;
+
   /** \brief Outward unit normal of the surface where the ray from the centre through \a world meets it (the
     * direction of the gradient of F, which is the same all along the ray); world coordinates. Computed in log
     * space (finite for exponents down to 0.1); the local z axis for the centre itself. */
@@ -175,6 +189,21 @@ private:
   */
 double
 logInsideOutsideLocal (const Eigen::Vector3d &local, const Eigen::Vector3d &size, double e1, double e2);
+
+/** \brief The approximate Euclidean distance of Superquadric::signedApproximateDistance() at a point given in the
+  * superquadric's local frame (helper shared by the superquadric and the fitter's APPROXIMATE_DISTANCE cost).
+  * \param[in] local point in the local frame (not the centre)
+  * \param[in] radial its signed radial distance
+  * \param[in] normal the unit outward normal where the ray from the centre through \a local meets the surface
+  * \param[in] size semi-axes
+  * \param[in] e1 north-south exponent
+  * \param[in] e2 east-west exponent
+  * \param[out] cosine the cosine between the ray and \a normal
+  * \return the distance, signed like \a radial
+  */
+double
+approximateDistanceLocal (const Eigen::Vector3d &local, double radial, const Eigen::Vector3d &normal,
+                          const Eigen::Vector3d &size, double e1, double e2, double &cosine);
 
 /** \brief Signed power sign(x) |x|^p, the "signed power" of the parametric superquadric surface. */
 double

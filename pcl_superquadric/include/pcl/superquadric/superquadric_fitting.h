@@ -22,7 +22,12 @@ enum class FitCost
   SOLINA_BAJCSY,
   /** Sum of squared radial Euclidean distances |p - c| (1 - F^(-e1/2)): closer to true geometric distance,
     * less biased under heavy noise and partial views. */
-  RADIAL_DISTANCE
+  RADIAL_DISTANCE,
+  /** Sum of squared approximate Euclidean distances (Superquadric::signedApproximateDistance: the distance to
+    * the surface point below the point's foot on the tangent plane where the ray from the centre meets the
+    * surface). Unlike the two above it weights every point alike whatever its place on an elongated part, so a
+    * surface seen from one side is not stretched along the line of sight. */
+  APPROXIMATE_DISTANCE
 };
 
 /** \brief Which parameters the fitter may change. */
