@@ -88,8 +88,10 @@ struct MOSDOutcome
   std::size_t parts {0};
 };
 
+/** Segments one mOSD scan with distance threshold \a threshold (0: the default, from the noise and the depth
+  * quantisation) and scores it. */
 MOSDOutcome
-segmentMOSD (const std::string &name)
+segmentMOSD (const std::string &name, double threshold)
 {
   MOSDOutcome outcome;
   const std::string path = scanPath (name);
@@ -99,7 +101,7 @@ segmentMOSD (const std::string &name)
   EXPECT_EQ (pcl::io::loadPCDFile (path, *cloud), 0);
   SuperquadricSegmentation<pcl::PointXYZL> seg;
   seg.setInputCloud (cloud);
-  seg.setDistanceThreshold (0.01);
+  seg.setDistanceThreshold (threshold);
   std::vector<pcl::PointIndices> clusters;
   std::vector<SuperquadricPart> parts;
   EXPECT_TRUE (seg.segment (clusters, parts));
@@ -123,28 +125,35 @@ segmentMOSD (const std::string &name)
   options.gt_label_map = [] (std::uint32_t l) { return l / 10; };
   std::string error;
   EXPECT_TRUE (evaluateSegmentation (gt, seg.getLabels (), options, outcome.hoover, error)) << error;
-  std::cout << "  " << name << ": " << parts.size () << " parts; " << outcome.hoover.summary () << "; table on planes "
-            << outcome.table_on_planes << "\n";
+  std::cout << "  " << name << " (threshold " << threshold << "): " << parts.size () << " parts; "
+            << outcome.hoover.summary () << "; table on planes " << outcome.table_on_planes << "\n";
   return outcome;
 }
 
 // The bar: at least 80% of the objects of the five mOSD scans correctly detected (Hoover, T = 0.8, one
-// part covering the object), and the table comes out as planes (at least 90% of its pixels on plane parts).
+// part covering the object), and the table comes out as planes (at least 90% of its pixels on plane parts); with
+// the README's setting for real Kinect clouds (-threshold 0.01). With the default threshold the objects' part of
+// the bar is checked too; the table's is not met there (learn0: 80% of it on planes) and is only printed.
 TEST (RealScanSegmentation, MOSDObjectsDetectedAndTableIsPlanes)
 {
-  std::size_t objects = 0, correct = 0;
-  for (const char *name : {"learn0.pcd", "learn17.pcd", "learn25.pcd", "learn33.pcd", "learn40.pcd"})
+  for (const double threshold : {0.01, 0.0})
   {
-    const MOSDOutcome outcome = segmentMOSD (name);
-    if (!outcome.loaded)
-      GTEST_SKIP () << "shared data not available: " << scanPath (name);
-    objects += outcome.hoover.gt_regions;
-    correct += outcome.hoover.correct;
-    EXPECT_GE (outcome.table_on_planes, 0.9) << name;
+    std::size_t objects = 0, correct = 0;
+    for (const char *name : {"learn0.pcd", "learn17.pcd", "learn25.pcd", "learn33.pcd", "learn40.pcd"})
+    {
+      const MOSDOutcome outcome = segmentMOSD (name, threshold);
+      if (!outcome.loaded)
+        GTEST_SKIP () << "shared data not available: " << scanPath (name);
+      objects += outcome.hoover.gt_regions;
+      correct += outcome.hoover.correct;
+      if (threshold > 0.0)
+        EXPECT_GE (outcome.table_on_planes, 0.9) << name << " threshold " << threshold;
+    }
+    std::cout << "  mOSD, threshold " << threshold << ": " << correct << " of " << objects
+              << " objects correctly detected\n";
+    ASSERT_GT (objects, 0u);
+    EXPECT_GE (static_cast<double> (correct), 0.8 * static_cast<double> (objects)) << "threshold " << threshold;
   }
-  std::cout << "  mOSD: " << correct << " of " << objects << " objects correctly detected\n";
-  ASSERT_GT (objects, 0u);
-  EXPECT_GE (static_cast<double> (correct), 0.8 * static_cast<double> (objects));
 }
 
 #include <pcl/superquadric/depth_quantisation.h>
