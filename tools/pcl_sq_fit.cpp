@@ -36,8 +36,8 @@ printHelp (const char *name)
   print_info ("  -label N           fit only the points whose 'label' field equals N          (default: all points)\n");
   print_info ("  -surface F.pcd     also write the fitted surface as points with normals (x y z normal_* label)\n");
   print_info ("  -spacing S         point spacing of -surface, cloud units      (default: 1/50 of the largest size)\n");
-  print_info ("  -cost sb|radial|approx  Solina-Bajcsy Eq. 4, radial Euclidean distance, or its first-order\n"
-              "                     correction to the Euclidean distance (radial x cosine to the normal) (default: sb)\n");
+  print_info ("  -cost sb|radial|approx  Solina-Bajcsy Eq. 4, radial Euclidean distance, or the approximate\n"
+              "                     Euclidean distance the segmenter fits by (keeps one-sided views round) (default: sb)\n");
   print_info ("  -emin E, -emax E   bounds of the shape exponents e1, e2              (default: %g, %g)\n",
               d.min_epsilon, d.max_epsilon);
   print_info ("  -max_size F        largest semi-axis, x the points' RMS radius about their centroid (default: %g)\n",

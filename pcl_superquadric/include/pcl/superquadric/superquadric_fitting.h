@@ -20,8 +20,9 @@ enum class FitCost
 {
   /** Solina-Bajcsy: G = a1 a2 a3 sum (F^e1 - 1)^2 (Eq. 4 of Krivic & Solina 2004). */
   SOLINA_BAJCSY,
-  /** Sum of squared radial Euclidean distances |p - c| (1 - F^(-e1/2)): closer to true geometric distance,
-    * less biased under heavy noise and partial views. */
+  /** Sum of squared radial Euclidean distances |p - c| (1 - F^(-e1/2)): closer to the Euclidean distance than
+    * Eq. 4 under heavy noise, but it overstates the distance where the surface is oblique to the ray from the
+    * centre (near the ends of elongated parts). */
   RADIAL_DISTANCE,
   /** Sum of squared approximate Euclidean distances (Superquadric::signedApproximateDistance: the distance to
     * the surface point below the point's foot on the tangent plane where the ray from the centre meets the
