@@ -1,6 +1,6 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
-             make_single_part_model learn_model_constraints)
+             make_single_part_model learn_model_constraints free_space_check)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -27,4 +27,8 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_learn_model_constraints ${PROJECT_SOURCE_DIR}/data/models/figurine.json
                    ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd)
   set_tests_properties(example_learn_model_constraints PROPERTIES PASS_REGULAR_EXPRESSION "head volume: 1 observations, observed")
+  add_test(NAME example_free_space_check
+           COMMAND example_free_space_check ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.pcd
+                   ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd)
+  set_tests_properties(example_free_space_check PROPERTIES PASS_REGULAR_EXPRESSION "part 1 moved: (0\\.[3-9]|1\\.00)")
 endif()

@@ -25,6 +25,7 @@ add_library(pcl_superquadric
   src/segmentation_evaluation.cpp
   # part-level recognition: interpretation trees with verification
   src/part_match_constraints.cpp
+  src/free_space_check.cpp
   src/interpretation_verification.cpp
   src/interpretation_tree_search.cpp
   src/interpretation_tree_recognition.cpp

@@ -3,7 +3,9 @@
 # the ground-truth labels are the scan's own 'label' field) and scores it with Hoover's metrics.
 # Usage: scripts/evaluate_segmentation_set.sh SET_DIR OUT_DIR [pcl_sq_segment options...]
 # Environment: MIN_SIZE (ground-truth regions under it are ignored, default 200), T (default 0.8),
-#              LIMIT (at most this many scans), STRIDE (every STRIDE-th scan).
+#              LIMIT (at most this many scans), STRIDE (every STRIDE-th scan),
+#              MERGE_COAXIAL=1 (score ground-truth parts that join into one straight tube of one cross-section as one
+#              region: scripts/coaxial_part_groups.py on X.gt.json, pcl_sq_evaluate_segmentation -merge).
 # Prints one line per scan and a total: ground-truth regions, correct detections, over, under, missed, seconds.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -22,8 +24,12 @@ for scan in "$set_dir"/*.pcd; do
   start=$(date +%s.%N)
   "$bin/pcl_sq_segment" "$scan" "$out/$name.labels.pcd" "$out/$name.parts.pcd" "$@" > "$out/$name.segment.log" 2>&1
   end=$(date +%s.%N)
+  merge=none
+  if [ "${MERGE_COAXIAL:-0}" = 1 ] && [ -f "$set_dir/$name.gt.json" ]; then
+    merge="$(python3 "$root/scripts/coaxial_part_groups.py" "$set_dir/$name.gt.json")"
+  fi
   line=$("$bin/pcl_sq_evaluate_segmentation" "$scan" "$out/$name.labels.pcd" -T "$tol" -min_size "$min_size" \
-         2> "$out/$name.evaluate.log" | tail -1)
+         -merge "$merge" 2> "$out/$name.evaluate.log" | tail -1)
   read -r g c o u m n <<< "$(echo "$line" | sed -E 's/.*gt ([0-9]+), machine [0-9]+, correct ([0-9]+), over ([0-9]+), under ([0-9]+), missed ([0-9]+), noise ([0-9]+).*/\1 \2 \3 \4 \5 \6/')"
   secs=$(awk -v a="$start" -v b="$end" 'BEGIN { printf "%.3f", b - a }')
   printf '%-28s %5d %7d %5d %5d %6d %6d %7.2f\n' "$name" "$g" "$c" "$o" "$u" "$m" "$n" "$secs"

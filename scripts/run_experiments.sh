@@ -2,17 +2,27 @@
 # Recognition experiments: regenerates the benchmark sets (scripts/make_benchmark_sets.sh -> out/benchmark_sets),
 # runs pcl_sq_recognize with data/models/figurine.json (h_object.json for the simple set) on every scan's ground-truth superquadric set (verification
 # on the superquadrics' surfaces, and on the labelled scan), and writes out/experiments/report.md (the analogue of
-# Table 5 of Krivic & Solina 2004). Usage: scripts/run_experiments.sh [-segmented] [out_dir]   (about 1.5 minutes
-# on 2 cores; -segmented adds a mode that segments every raw scan first (pcl_sq_recognize scan.pcd ...), about
-# 10 minutes more).
+# Table 5 of Krivic & Solina 2004). Usage: scripts/run_experiments.sh [-segmented] [-learned] [out_dir]   (about
+# 1.5 minutes on 2 cores; -segmented adds a mode that segments every raw scan first (pcl_sq_recognize scan.pcd ...),
+# about 10 minutes more; -learned adds the mode segmented_learned, about 10 minutes more: as the paper set Table 3
+# "on the basis of thirty superquadric reconstructions", the figurine's constraints are learned
+# (pcl_sq_learn_model -segmented) from the segmentations of a separate learning set (pcl_sq_make_sets -sets
+# isolated -seed 7: other orientations and part deformations, the same seven postures; out_dir/learning_set) and
+# every raw scan of the isolated, complex and negatives sets is segmented (out_dir/segmentations) and searched
+# with that model, out_dir/figurine_learned.json).
 set -euo pipefail
 command -v python3 > /dev/null || { echo "run_experiments.sh: the report needs python3 (apt-get install python3)" >&2; exit 1; }
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 modes="gt_surface gt_scan"
-if [ "${1:-}" = -segmented ]; then
-  modes="$modes segmented"
+learned=0
+while [ $# -gt 0 ]; do
+  case "$1" in
+    -segmented) modes="$modes segmented" ;;
+    -learned) learned=1 ;;
+    *) break ;;
+  esac
   shift
-fi
+done
 out="${1:-$root/out/experiments}"
 sets="$root/out/benchmark_sets"
 bash "$root/scripts/make_benchmark_sets.sh" "$sets" > /dev/null
@@ -36,6 +46,44 @@ for mode in $modes; do
     echo "$mode/$set done" >&2
   done
 done
+if [ "$learned" = 1 ]; then
+  bin="${PCL_SQ_BUILD_DIR:-$root/build}/tools"
+  learning="$out/learning_set"
+  # Everything is made again on every run (nothing stale from an older build).
+  rm -rf "$learning" "$out/segmentations" "$out/segmented_learned"
+  "$bin/pcl_sq_make_sets" "$learning" -sets isolated -seed 7 -models "$root/data/models" > "$out/learning_set.log"
+  segment() { # scan out_dir: pcl_sq_segment's defaults
+    local name; name="$(basename "$1" .pcd)"
+    mkdir -p "$2"
+    "$bin/pcl_sq_segment" "$1" "$2/$name.labels.pcd" "$2/$name.parts.pcd" > "$2/$name.segment.log" 2>&1
+  }
+  learn_scans=()
+  for scan in "$learning"/isolated/*.pcd; do
+    case "$scan" in *.gt.pcd) continue ;; esac
+    segment "$scan" "$learning/segmentations"
+    learn_scans+=("$scan")
+  done
+  "$bin/pcl_sq_learn_model" "$root/data/models/figurine.json" "${learn_scans[@]}" -segmented "$learning/segmentations" \
+    -o "$out/figurine_learned.json" > "$out/figurine_learned.log"
+  echo "learned $out/figurine_learned.json from ${#learn_scans[@]} scans" >&2
+  for set in isolated complex negatives simple; do
+    model="$out/figurine_learned.json"
+    [ "$set" = simple ] && model="$root/data/models/h_object.json"
+    mkdir -p "$out/segmented_learned/$set"
+    for gt in "$sets/$set"/*.gt.pcd; do
+      name="$(basename "$gt" .gt.pcd)"
+      seg="$out/segmentations/$set"
+      segment "$sets/$set/$name.pcd" "$seg"
+      base="$out/segmented_learned/$set/$name"
+      start=$(date +%s%N)
+      "$tool" "$seg/$name.parts.pcd" "$model" -cloud "$seg/$name.labels.pcd" -o "$base.det.json" -trace \
+        > "$base.log.txt" 2> "$base.trace.txt"
+      echo "$(( ($(date +%s%N) - start) / 1000000 )) ms" > "$base.time.txt"
+    done
+    echo "segmented_learned/$set done" >&2
+  done
+  modes="$modes segmented_learned"
+fi
 python3 "$root/scripts/recognition_report.py" "$sets" "$out" $modes > "$out/report.md.tmp"
 mv "$out/report.md.tmp" "$out/report.md"
 echo "report: $out/report.md"

@@ -4,7 +4,7 @@ include(GoogleTest)
 
 foreach(name test_superquadric test_fitting test_sac_model test_io test_real_data test_object_model
         test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation
-        test_recognition test_kinect_sensor
+        test_recognition test_kinect_sensor test_free_space_check
         test_pcd_validation test_object_model_from_fit test_model_learning test_depth_quantisation)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
@@ -29,6 +29,10 @@ add_test(NAME segmentation_set_script
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/segmentation_set_script.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:pcl_sq_fit>/..)
 set_tests_properties(segmentation_set_script PROPERTIES TIMEOUT 600)
+# The ground-truth groups that pcl_sq_evaluate_segmentation -merge scores as one region (straight tubes).
+add_test(NAME coaxial_part_groups
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/coaxial_part_groups.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(coaxial_part_groups PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME tools_recognize
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize.sh $<TARGET_FILE_DIR:pcl_sq_recognize> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(tools_recognize PROPERTIES TIMEOUT 300)

@@ -333,6 +333,64 @@ TEST (FittingAccuracy, ScannedFigurinePartsStayTheSizeOfTheirPoints)
   EXPECT_GE (fitted, 6);
 }
 
+TEST (FittingAccuracy, AStraightArmIsOneCylinderToTheSensor)
+{
+  // Why the ideal sets' segmentation bar is partly out of reach: the ideal figurine's upper arm (5, 5, 13) and
+  // forearm (5, 5, 10) have one cross-section and flat ends, so with the elbow straight (the neutral pose) their
+  // scanned points are one superquadric's to within the sensor noise (0.2 mm); bent by 40 degrees less so.
+  // The ground truth of the benchmark sets still counts them as two parts.
+  auto scanArm = [] (double elbow_deg) {
+    const std::string scene =
+        std::string (R"({"format": "pcl_superquadric.scene", "version": 1, "units": "mm", "seed": 2007,
+      "noise": {"range_sigma": 0.2},
+      "objects": [{"model": "figurine.json", "pose": {"euler_zyz_deg": [86.421, 0, 0], "t": [0, 0, 77]},
+                   "joint_angles_deg": {"forearm_1": [0, )") +
+        std::to_string (elbow_deg) + R"(, 0]}}],
+      "planes": [{"normal": [0, 0, 1], "point": [0, 0, 0]}],
+      "sensor": {"width": 450, "height": 450, "fov_deg": 30, "look_at": [0, 0, 40],
+                 "position": [325.005, 325.005, 425.673], "up": [0, 0, 1]}})";
+    const ScanResult scan = renderSceneText (scene, sourceDir () + "/data/models");
+    std::vector<Eigen::Vector3d> pts;
+    for (const auto &p : scan.cloud)
+      if ((p.label == 3 || p.label == 7) && std::isfinite (p.z)) // upper_arm_1, forearm_1
+        pts.emplace_back (p.x, p.y, p.z);
+    Eigen::Matrix3Xd points (3, pts.size ());
+    for (std::size_t i = 0; i < pts.size (); ++i)
+      points.col (i) = pts[i];
+    return points;
+  };
+  FitOptions approximate;
+  approximate.cost = FitCost::APPROXIMATE_DISTANCE;
+  double rms[2], beyond[2];
+  int k = 0;
+  for (double elbow : {0.0, 40.0})
+  {
+    const Eigen::Matrix3Xd points = scanArm (elbow);
+    ASSERT_GE (points.cols (), 500) << "elbow " << elbow;
+    const FitResult fit = SuperquadricFitter (approximate).fit (points);
+    ASSERT_TRUE (fit.success);
+    double sum = 0.0;
+    int far = 0;
+    for (Eigen::Index i = 0; i < points.cols (); ++i)
+    {
+      const double d = fit.model.approximateDistance (points.col (i));
+      sum += d * d;
+      far += d > 0.6; // three times the sensor noise
+    }
+    rms[k] = std::sqrt (sum / points.cols ());
+    beyond[k] = static_cast<double> (far) / points.cols ();
+    std::cout << "  elbow " << elbow << " deg: one superquadric " << fit.model.getSize ().transpose ()
+              << ", RMS distance " << rms[k] << " mm, " << 100.0 * beyond[k] << "% beyond 0.6 mm, "
+              << points.cols () << " points\n";
+    ++k;
+  }
+  EXPECT_LT (rms[0], 0.2);             // straight: the sensor noise (0.2 mm)...
+  EXPECT_LT (beyond[0], 0.01);         // ... and hardly a point beyond three times it
+  // Bent, one superquadric (a fat blob) does worse; the segmenter, with two candidates, separates such arms.
+  EXPECT_GT (rms[1], 1.5 * rms[0]);
+  EXPECT_GT (beyond[1], beyond[0]);
+}
+
 TEST (FittingAccuracy, PlainFitIsNotRobust)
 {
   // The reason the robust mode exists: plain least squares is ruined by 50% outliers.

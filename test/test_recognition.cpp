@@ -15,8 +15,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <random>
 #include <set>
 #include <sstream>
@@ -529,6 +531,66 @@ TEST (FigurineRecognition, SimulatedScanWithRangeImageVerification)
   EXPECT_TRUE (detections.empty ());
 }
 
+TEST (FigurineRecognition, FreeSpaceRejectsPartsTheSensorLookedThrough)
+{
+  // The correct interpretation of a simulated scan, verified against the scan itself and against a scan of the
+  // same place without the figurine (the sensor saw the table where the figurine's parts are claimed).
+  const sq::ObjectModel figurine = loadModel ("figurine.json");
+  const sq::ScanResult scan = simulateFigurine (true, 7);
+  const sq::ScanResult empty = simulateFigurine (false, 7);
+  std::vector<Eigen::Matrix3Xd> regions (scan.parts.size ());
+  std::vector<int> assignment (figurine.parts.size (), -1);
+  for (std::size_t s = 0; s < scan.parts.size (); ++s)
+  {
+    std::vector<Vector3d> points;
+    for (const auto &p : scan.cloud)
+      if (p.label == scan.parts[s].label && std::isfinite (p.z))
+        points.emplace_back (p.x, p.y, p.z);
+    regions[s].resize (3, static_cast<Eigen::Index> (points.size ()));
+    for (std::size_t i = 0; i < points.size (); ++i)
+      regions[s].col (static_cast<Eigen::Index> (i)) = points[i];
+    // Figurine part p carries label p + 1 (object 0).
+    const auto label = scan.parts[s].label;
+    if (label >= 1 && label <= figurine.parts.size () && points.size () >= 50)
+      assignment[label - 1] = static_cast<int> (s);
+  }
+  ASSERT_GE (std::count_if (assignment.begin (), assignment.end (), [] (int a) { return a >= 0; }), 8);
+  auto freeSpace = [] (const pcl::PointCloud<pcl::PointXYZL> &cloud) {
+    Eigen::Matrix3Xd points (3, cloud.size ());
+    for (std::size_t i = 0; i < cloud.size (); ++i)
+      points.col (static_cast<Eigen::Index> (i)) = cloud[i].getVector3fMap ().cast<double> ();
+    auto check = std::make_shared<sq::FreeSpaceCheck> ();
+    std::string error;
+    EXPECT_TRUE (check->setObservation (points, cloud.sensor_origin_.head<3> ().cast<double> (), error)) << error;
+    return check;
+  };
+  sq::InterpretationVerifier verifier;
+  verifier.setModel (figurine);
+  verifier.setSceneParts (scan.parts);
+  verifier.setRegions (regions);
+  verifier.setOptions (sq::VerificationOptions ());
+  verifier.setFreeSpaceCheck (freeSpace (scan.cloud));
+  const sq::VerificationResult seen = verifier.verify (assignment);
+  ASSERT_TRUE (seen.accepted ()) << seen.reason;
+  for (std::size_t j = 0; j < assignment.size (); ++j)
+    if (assignment[j] >= 0 && seen.part_free_space[j] >= 0.0)
+      EXPECT_LE (seen.part_free_space[j], 0.1) << figurine.parts[j].name;
+
+  verifier.setFreeSpaceCheck (freeSpace (empty.cloud));
+  const sq::VerificationResult looked_through = verifier.verify (assignment);
+  EXPECT_EQ (looked_through.stage, sq::VerificationStage::FREE_SPACE) << looked_through.reason;
+  EXPECT_NE (looked_through.reason.find ("saw through"), std::string::npos) << looked_through.reason;
+
+  // The check off: accepted whatever the free space says; no check set: accepted too.
+  sq::VerificationOptions off;
+  off.max_free_space_fraction = 1.0;
+  verifier.setOptions (off);
+  EXPECT_TRUE (verifier.verify (assignment).accepted ());
+  verifier.setOptions (sq::VerificationOptions ());
+  verifier.setFreeSpaceCheck (nullptr);
+  EXPECT_TRUE (verifier.verify (assignment).accepted ());
+}
+
 TEST (FigurineRecognition, Deterministic)
 {
   const sq::ObjectModel figurine = loadModel ("figurine.json");
@@ -595,6 +657,18 @@ TEST (FigurineRecognition, BadInput)
   recognition.setInputCloud (cloud);
   EXPECT_TRUE (recognition.recognize (detections));
   EXPECT_TRUE (detections.empty ());
+  // Absurd free-space options: an error, not a silent default.
+  for (double bad : {-0.1, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    sq::VerificationOptions options;
+    options.max_free_space_fraction = bad;
+    recognition.setVerificationOptions (options);
+    EXPECT_FALSE (recognition.recognize (detections)) << bad;
+    options = sq::VerificationOptions ();
+    options.free_space_margin_factor = bad;
+    recognition.setVerificationOptions (options);
+    EXPECT_FALSE (recognition.recognize (detections)) << bad;
+  }
 }
 
 TEST (RecognitionIO, DetectionsJson)

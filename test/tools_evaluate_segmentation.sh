@@ -49,6 +49,21 @@ out=$("$tool" "$work/gt.pcd" "$work/seg.pcd" -min_size 1 | tail -1)
 if [ "$out" = "hoover T=0.80: gt 3, machine 2, correct 1, over 0, under 1, missed 0, noise 0" ]; then ok
 else bad "under-segmentation: '$out'"; fi
 
+# -merge: ground-truth regions 1 and 2 counted as one region, which machine region 5 then detects correctly;
+# chained with -gt_map (merge first, on raw labels).
+out=$("$tool" "$work/gt.pcd" "$work/seg.pcd" -min_size 1 -merge 1+2 | tail -1)
+if [ "$out" = "hoover T=0.80: gt 2, machine 2, correct 2, over 0, under 0, missed 0, noise 0" ]; then ok
+else bad "-merge: '$out'"; fi
+out=$("$tool" "$work/gt.pcd" "$work/seg.pcd" -min_size 1 -merge 2+3 | tail -1)
+if [ "$out" = "hoover T=0.80: gt 2, machine 2, correct 0, over 0, under 0, missed 2, noise 2" ]; then ok
+else bad "-merge 2+3: '$out'"; fi
+pcd "$work/gt10.pcd" 10 10 20 20 31 31
+out=$("$tool" "$work/gt10.pcd" "$work/seg.pcd" -min_size 1 -merge 10+20 -gt_map div10 | tail -1)
+if [ "$out" = "hoover T=0.80: gt 2, machine 2, correct 2, over 0, under 0, missed 0, noise 0" ]; then ok
+else bad "-merge with -gt_map: '$out'"; fi
+out=$("$tool" "$work/gt.pcd" "$work/seg.pcd" -min_size 1 -merge 1+2 -json "$work/merge.json" | tail -1)
+if grep -q '"merge": "1+2"' "$work/merge.json"; then ok; else bad "-merge not in the JSON"; fi
+
 # Bad input: exit status 1 and an error message each.
 printf 'VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 6\nDATA ascii\n1 0 1\n2 0 1\n3 0 1\n4 0 1\n5 0 1\n6 0 1\n' > "$work/nolabel.pcd"
 printf 'garbage\x00\x01\x02 not a pcd\n' > "$work/garbage.pcd"
@@ -73,6 +88,7 @@ expect_fail "T=0.5" "$scan" "$scan" -T 0.5
 expect_fail "T=1.5" "$scan" "$scan" -T 1.5
 expect_fail "bad -ignore" "$scan" "$scan" -ignore 0,x
 expect_fail "bad -gt_map" "$scan" "$scan" -gt_map mul3
+for m in 1 1+ +1 1+1 1+2,2+3 1+2, x+2 1+4294967296; do expect_fail "bad -merge '$m'" "$scan" "$scan" -merge "$m"; done
 expect_fail "negative -min_size" "$scan" "$scan" -min_size -4
 expect_fail "-json over an input" "$work/gt.pcd" "$work/seg.pcd" -json "$work/seg.pcd"
 if [ "$(head -c 11 "$work/seg.pcd")" = "VERSION .7" ]; then ok; else bad "-json clobbered an input"; fi

@@ -45,6 +45,12 @@ cmp "$work/det.json" "$work/det2.json"
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3.json" -cloud "$scans/complex_scene02.pcd" > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) >= 1, d" "$work/det3.json"
 grep -q '"model": "figurine"' "$work/det3.json"
+# The labelled scan is organized and carries its VIEWPOINT: the matched parts are judged against free space
+# (a fraction per part, small for the right figurine); without the scan, or with -free_space 1, they are not.
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); f=[p['free_space'] for p in d['detections'][0]['parts'] if p['error'] is not None and p['free_space'] is not None]; assert len(f) >= 5 and max(f) <= 0.3, f" "$work/det3.json"
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']), d" "$work/det.json"
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3off.json" -cloud "$scans/complex_scene02.pcd" -free_space 1 > /dev/null 2>&1
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']), d" "$work/det3off.json"
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
 grep -c '"model": "figurine"' "$work/det4.json" | grep -qx 1
@@ -75,6 +81,8 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" -o "$work/keep.json"        
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$models/figurine.json"
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -max_detections 0
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -tolerance nan
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -free_space -0.5
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -free_space nan
 expect_fail "$tool" "$data/clouds/superellipsoid_one_sided.pcd" "$models/figurine.json" -o "$work/keep.json" # unorganized
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n' > "$work/xyz.pcd"
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -cloud "$work/xyz.pcd" # no label

@@ -17,6 +17,17 @@ parseDigits (const std::string &text, std::size_t max_digits, unsigned long long
     value = value * 10 + static_cast<unsigned long long> (c - '0');
   return true;
 }
+
+/** One label in [0, 2^32). */
+bool
+parseLabel (const std::string &text, std::uint32_t &label)
+{
+  unsigned long long v = 0;
+  if (!parseDigits (text, 10, v) || v > 0xffffffffull)
+    return false;
+  label = static_cast<std::uint32_t> (v);
+  return true;
+}
 } // namespace
 
 bool
@@ -31,10 +42,10 @@ parseLabelList (const std::string &text, std::vector<std::uint32_t> &out)
   std::string item;
   while (std::getline (ss, item, ','))
   {
-    unsigned long long v = 0;
-    if (!parseDigits (item, 10, v) || v > 0xffffffffull)
+    std::uint32_t label = 0;
+    if (!parseLabel (item, label))
       return false;
-    out.push_back (static_cast<std::uint32_t> (v));
+    out.push_back (label);
   }
   return !out.empty ();
 }
@@ -52,5 +63,40 @@ parseGtMap (const std::string &text, std::function<std::uint32_t (std::uint32_t)
   const auto d = static_cast<std::uint32_t> (divisor);
   map = [d] (std::uint32_t l) { return l / d; };
   return true;
+}
+
+bool
+parseLabelGroups (const std::string &text, std::map<std::uint32_t, std::uint32_t> &out)
+{
+  out.clear ();
+  if (text == "none")
+    return true;
+  if (text.empty () || text.back () == ',')
+    return false;
+  std::stringstream groups (text);
+  std::string group;
+  while (std::getline (groups, group, ','))
+  {
+    if (group.empty () || group.back () == '+')
+      return false;
+    std::stringstream members (group);
+    std::string item;
+    std::vector<std::uint32_t> labels;
+    while (std::getline (members, item, '+'))
+    {
+      std::uint32_t label = 0;
+      if (!parseLabel (item, label) || out.count (label) > 0)
+        return false;
+      for (std::uint32_t seen : labels)
+        if (seen == label)
+          return false;
+      labels.push_back (label);
+    }
+    if (labels.size () < 2)
+      return false;
+    for (std::uint32_t label : labels)
+      out[label] = labels.front ();
+  }
+  return !out.empty ();
 }
 } // namespace pcl_sq_tools

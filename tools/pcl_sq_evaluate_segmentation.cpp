@@ -14,6 +14,8 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
+#include <map>
 #include <sstream>
 
 using namespace pcl::console;
@@ -41,6 +43,8 @@ printHelp (const char *name)
               "                     ('-ignore none' keeps every label)\n");
   print_info ("  -gt_map none|divN  map ground-truth labels before forming regions, e.g. div10: label / 10\n"
               "                     (merges the parts of object*10+part labels; -ignore uses raw labels) (default: none)\n");
+  print_info ("  -merge A+B,C+D+E   ground-truth labels that count as one region (raw labels, before -gt_map),\n"
+              "                     e.g. two parts that join into one smooth surface           (default: none)\n");
   print_info ("  -json out.json     also write the counts and per-region classifications as JSON\n");
   print_info ("  -h                 this help\n\n");
   print_info ("Prints a table of the ground-truth regions and, last, the summary line\n"
@@ -72,7 +76,7 @@ regionsJson (const std::vector<sq::HooverRegion> &regions)
 
 std::string
 toJson (const sq::HooverResult &r, const std::string &gt_path, const std::string &seg_path,
-        const sq::HooverOptions &options, const std::string &gt_map)
+        const sq::HooverOptions &options, const std::string &gt_map, const std::string &merge)
 {
   auto quoted = [] (const std::string &text) {
     std::string q = "\"";
@@ -102,6 +106,7 @@ toJson (const sq::HooverResult &r, const std::string &gt_path, const std::string
   s += "  \"min_region_size\": " + std::to_string (options.min_region_size) + ",\n";
   s += "  \"ignore_labels\": [" + joinLabels (options.ignore_labels, ", ") + "],\n";
   s += "  \"gt_map\": " + quoted (gt_map) + ",\n";
+  s += "  \"merge\": " + quoted (merge) + ",\n";
   s += "  \"gt_regions\": " + std::to_string (r.gt_regions) + ",\n";
   s += "  \"machine_regions\": " + std::to_string (r.machine_regions) + ",\n";
   s += "  \"correct\": " + std::to_string (r.correct) + ",\n";
@@ -157,6 +162,22 @@ main (int argc, char **argv)
   if (!pcl_sq_tools::parseGtMap (gt_map, options.gt_label_map))
     return pcl_sq_tools::fail (kTool, "-gt_map must be 'none' or 'divN' with N >= 1 (e.g. div10), got '" + gt_map +
                                           "'");
+  std::string merge = "none";
+  parse_argument (argc, argv, "-merge", merge);
+  std::map<std::uint32_t, std::uint32_t> groups;
+  if (!pcl_sq_tools::parseLabelGroups (merge, groups))
+    return pcl_sq_tools::fail (kTool, "-merge must be 'none' or comma-separated groups of two or more distinct "
+                                      "labels joined by '+' (e.g. 3+7,4+8), no label in two groups, got '" +
+                                          merge + "'");
+  if (!groups.empty ())
+  {
+    const std::function<std::uint32_t (std::uint32_t)> then = options.gt_label_map;
+    options.gt_label_map = [groups, then] (std::uint32_t label) {
+      const auto g = groups.find (label);
+      const std::uint32_t joined = g != groups.end () ? g->second : label;
+      return then ? then (joined) : joined;
+    };
+  }
   if (want_json && (json_path.empty () || !pcl_sq_tools::checkNotOverwritingInputs (json_path, {gt_path, seg_path})))
     return json_path.empty () ? pcl_sq_tools::fail (kTool, "-json needs a file name") : 1;
 
@@ -200,7 +221,7 @@ main (int argc, char **argv)
   if (!json_path.empty ())
   {
     pcl_sq_tools::Stage saving ("Saving", json_path);
-    const std::string text = toJson (result, gt_path, seg_path, options, gt_map);
+    const std::string text = toJson (result, gt_path, seg_path, options, gt_map, merge);
     const bool ok = sq::writeTextFileAtomically (json_path, text, error);
     if (!ok)
       return pcl_sq_tools::fail (kTool, error);

@@ -59,6 +59,10 @@ printHelp (const char *name)
   print_info ("  -tolerance F       configuration check: centre offset <= F x the part's largest semi-axis\n"
               "                                                                         (default: %g)\n",
               v.centre_tolerance_factor);
+  print_info ("  -free_space F      with a range image (-cloud, or a raw scan): a matched part fails when more\n"
+              "                     than this fraction of its visible surface lies where the sensor saw\n"
+              "                     through it (the scan's VIEWPOINT is the sensor); 1 = off  (default: %g)\n",
+              v.max_free_space_fraction);
   print_info ("  -trace             print every verified or rejected interpretation to stderr\n");
   print_info ("  -h                 this help\n");
   (void) s;
@@ -110,6 +114,7 @@ main (int argc, char **argv)
   parse_argument (argc, argv, "-max_detections", max_detections);
   parse_argument (argc, argv, "-paper_order", paper_order);
   parse_argument (argc, argv, "-tolerance", verification.centre_tolerance_factor);
+  parse_argument (argc, argv, "-free_space", verification.max_free_space_fraction);
   const bool trace = find_switch (argc, argv, "-trace");
   if (out_path.empty ())
     return pcl_sq_tools::fail (kTool, "missing -o detections.json (see -h)");
@@ -119,11 +124,14 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-paper_order must be 0 or 1");
   if (!(verification.centre_tolerance_factor > 0) || !std::isfinite (verification.centre_tolerance_factor))
     return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
+  if (!(verification.max_free_space_fraction >= 0) || !std::isfinite (verification.max_free_space_fraction))
+    return pcl_sq_tools::fail (kTool, "-free_space must be a number >= 0 (1 or more: no free-space check)");
 
   // Positional arguments: the scene (.pcd, not an option's value) and the models (.json).
   std::vector<std::string> pcds, models;
   std::string unexpected;
-  if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance"},
+  if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
+                                                   "-free_space"},
                                       {"-trace"}, pcds, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
   if (pcds.size () != 1)
@@ -189,6 +197,8 @@ main (int argc, char **argv)
     labelled->width = cloud->width;
     labelled->height = cloud->height;
     labelled->resize (cloud->size ());
+    labelled->sensor_origin_ = cloud->sensor_origin_;
+    labelled->sensor_orientation_ = cloud->sensor_orientation_;
     const auto &labels = segmentation.getLabels ();
     for (std::size_t i = 0; i < cloud->size (); ++i)
     {
@@ -209,6 +219,9 @@ main (int argc, char **argv)
       return pcl_sq_tools::fail (kTool, "'" + cloud_path + "' has no 'label' field");
     labelled.reset (new pcl::PointCloud<pcl::PointXYZL>);
     pcl::fromPCLPointCloud2 (c.blob, *labelled);
+    // The sensor pose (VIEWPOINT) places the rays of the free-space check.
+    labelled->sensor_origin_ = c.origin;
+    labelled->sensor_orientation_ = c.orientation;
     loading_cloud.done (std::to_string (labelled->size ()) + " points");
   }
   if (parts.empty ())

@@ -74,6 +74,14 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] no object models set\n");
     return false;
   }
+  const VerificationOptions &v = verification_options_;
+  if (!(v.max_free_space_fraction >= 0.0) || !(v.free_space_margin_factor >= 0.0) ||
+      !std::isfinite (v.free_space_margin_factor) || v.free_space_samples < 0 || v.min_free_space_samples < 0)
+  {
+    PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] invalid free-space options (fraction "
+               "and margin factor must be numbers >= 0, sample counts >= 0)\n");
+    return false;
+  }
   for (const ObjectModel &model : models_)
   {
     // Models built in code get the file loader's full validation (parts, joint tree, search order, constraints).
@@ -111,8 +119,26 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
   }
 
   std::vector<Eigen::Matrix3Xd> regions;
+  std::shared_ptr<FreeSpaceCheck> free_space;
   if (cloud_)
+  {
     regions = regionsFromCloud (*cloud_, scene_, verification_options_.min_region_points);
+    // Free space needs one viewpoint: an organized cloud (a range image); an unorganized one may merge views.
+    if (verification_options_.max_free_space_fraction < 1.0 && cloud_->isOrganized ())
+    {
+      Eigen::Matrix3Xd points (3, cloud_->size ());
+      for (std::size_t i = 0; i < cloud_->size (); ++i)
+        points.col (i) = (*cloud_)[i].getVector3fMap ().cast<double> ();
+      free_space = std::make_shared<FreeSpaceCheck> ();
+      std::string error;
+      if (!free_space->setObservation (points, cloud_->sensor_origin_.head<3> ().cast<double> (), error))
+      {
+        PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] no free-space check: %s\n",
+                  error.c_str ());
+        free_space.reset ();
+      }
+    }
+  }
 
   const std::size_t m = models_.size ();
   std::vector<std::unique_ptr<InterpretationVerifier>> verifiers;
@@ -124,6 +150,7 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     verifier->setSceneParts (scene_);
     verifier->setRegions (regions);
     verifier->setOptions (verification_options_);
+    verifier->setFreeSpaceCheck (free_space);
     auto search = std::make_unique<InterpretationTreeSearch> ();
     search->setModel (model);
     search->setSceneParts (scene_);
@@ -173,6 +200,7 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     h.pose = r.verification.pose.matrix ();
     h.parts = r.verification.refitted;
     h.part_errors = r.verification.part_error;
+    h.part_free_space = r.verification.part_free_space;
     for (std::size_t i = 0; i < model.parts.size (); ++i)
     {
       PartMatch match;

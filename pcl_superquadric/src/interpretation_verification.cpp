@@ -96,6 +96,7 @@ toString (VerificationStage stage)
   case VerificationStage::JOINT_LIMITS: return "joint_limits";
   case VerificationStage::FIT_ERROR: return "fit_error";
   case VerificationStage::POLE_DISPLACEMENT: return "pole_displacement";
+  case VerificationStage::FREE_SPACE: return "free_space";
   case VerificationStage::NO_POINTS: return "no_points";
   }
   return "unknown";
@@ -105,6 +106,8 @@ void
 InterpretationVerifier::setModel (const ObjectModel &model)
 {
   model_ = model;
+  local_samples_.clear ();
+  free_space_cache_.clear ();
   refit_cache_.clear ();
   rejected_cache_.clear ();
   structure_cache_.clear ();
@@ -154,9 +157,19 @@ InterpretationVerifier::setSceneParts (const std::vector<SuperquadricPart> &part
 }
 
 void
+InterpretationVerifier::setFreeSpaceCheck (const std::shared_ptr<const FreeSpaceCheck> &check)
+{
+  free_space_ = check;
+  free_space_cache_.clear ();
+  rejected_cache_.clear ();
+}
+
+void
 InterpretationVerifier::setOptions (const VerificationOptions &options)
 {
   options_ = options;
+  local_samples_.clear ();
+  free_space_cache_.clear ();
   // Everything remembered depends on the options.
   sampled_.assign (scene_.size (), Eigen::Matrix3Xd ());
   sampled_ready_.assign (scene_.size (), false);
@@ -531,7 +544,61 @@ InterpretationVerifier::refitPart (int j, int scene_index, const SuperquadricFit
                                                        " > E = " + fmt (model_.verification.max_fit_error));
     normalised = fit.rms_distance / model_.verification.max_fit_error;
   }
+  if (free_space_ && free_space_->isReady () && options_.max_free_space_fraction < 1.0)
+  {
+    FreeSpaceCounts counts;
+    const double fraction = freeSpaceFraction (j, scene_index, fit.model, counts);
+    if (fraction >= 0.0)
+    {
+      result.part_free_space[j] = fraction;
+      if (fraction > options_.max_free_space_fraction)
+        return reject (VerificationStage::FREE_SPACE,
+                       what + ": " + std::to_string (counts.violating) + " of " + std::to_string (counts.observed ()) +
+                           " visible surface samples (" + fmt (fraction) + " > " +
+                           fmt (options_.max_free_space_fraction) + ") lie where the sensor saw through");
+    }
+  }
   return true;
+}
+
+double
+InterpretationVerifier::freeSpaceFraction (int part, int scene_index, const Superquadric &refitted,
+                                           FreeSpaceCounts &counts) const
+{
+  auto &cached = free_space_cache_[{part, scene_index}];
+  bool found = false;
+  for (const FreeSpaceCacheEntry &e : cached)
+    if (e.translation == refitted.getTranslation () && e.rotation == refitted.getRotation ())
+    {
+      counts = e.counts;
+      found = true;
+      break;
+    }
+  if (!found)
+  {
+    if (local_samples_.size () != model_.parts.size ())
+      local_samples_.assign (model_.parts.size (), {});
+    std::vector<SurfaceSample> &local = local_samples_[part];
+    if (local.empty () && options_.free_space_samples > 0)
+    {
+      const ModelPart &mp = model_.parts[part];
+      local = sampleSurfaceUniform (Superquadric (mp.size, mp.e1, mp.e2), options_.free_space_samples,
+                                    static_cast<std::uint32_t> (1000 + part));
+    }
+    std::vector<SurfaceSample> world = local;
+    const Eigen::Matrix3d &r = refitted.getRotation ();
+    const Eigen::Vector3d &t = refitted.getTranslation ();
+    for (SurfaceSample &s : world)
+    {
+      s.point = r * s.point + t;
+      s.normal = r * s.normal;
+    }
+    counts = free_space_->evaluate (world, options_.free_space_margin_factor * refitted.getSize ().minCoeff ());
+    cached.push_back ({t, r, counts});
+  }
+  if (static_cast<int> (counts.observed ()) < options_.min_free_space_samples)
+    return -1.0;
+  return counts.violatingFraction ();
 }
 
 VerificationResult
@@ -565,6 +632,7 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
   const SuperquadricFitter fitter = refitter ();
   result.refitted = result.configured;
   result.part_error.assign (n, -1.0);
+  result.part_free_space.assign (n, -1.0);
   double normalised_sum = 0.0;
   for (std::size_t j = 0; j < n; ++j)
   {

@@ -35,12 +35,14 @@ detectionsToJson (const std::vector<RecognitionHypothesis> &detections)
       const Eigen::Vector3d t = sq.getTranslation ();
       const Eigen::Vector3d zyz = sq.getEulerZYZ ();
       const double error = i < h.part_errors.size () ? h.part_errors[i] : -1.0;
+      const double free_space = i < h.part_free_space.size () ? h.part_free_space[i] : -1.0;
       parts.push_back ({{"model_part", i < h.matches.size () ? h.matches[i].model_part : std::string ()},
                         {"a", {sq.getSize ()[0], sq.getSize ()[1], sq.getSize ()[2]}},
                         {"e", {sq.getEpsilon1 (), sq.getEpsilon2 ()}},
                         {"t", {t[0], t[1], t[2]}},
                         {"euler_zyz", {zyz[0], zyz[1], zyz[2]}},
-                        {"error", error >= 0.0 ? json (error) : json (nullptr)}});
+                        {"error", error >= 0.0 ? json (error) : json (nullptr)},
+                        {"free_space", free_space >= 0.0 ? json (free_space) : json (nullptr)}});
     }
     list.push_back ({{"model", h.model_name},
                      {"score", h.score},

@@ -48,6 +48,9 @@ struct RecognitionHypothesis
   std::vector<Superquadric> parts;
   /** Per part: refit error (RMS radial distance or pole displacement, see VerificationResult); -1 = wildcard. */
   std::vector<double> part_errors;
+  /** Per part: the free-space violating fraction of the refitted part (VerificationResult::part_free_space); -1 =
+    * not judged. */
+  std::vector<double> part_free_space;
 };
 
 /** \brief Part-level recognition of articulated objects with interpretation trees (Krivic & Solina, CVIU 2004).
@@ -87,7 +90,9 @@ public:
   const std::vector<SuperquadricPart> &getSceneParts () const { return scene_; }
 
   /** \brief Set the labelled range image used by verification: each point's label names its scene part (NaN
-    * points are skipped). Without it verification samples each scene superquadric's surface. */
+    * points are skipped). Without it verification samples each scene superquadric's surface. When it is organized
+    * (a range image: one viewpoint), its points and sensor_origin_ (a PCD's VIEWPOINT) also give the free-space
+    * check (VerificationOptions::max_free_space_fraction): keep the sensor pose when the cloud is written and read. */
   void setInputCloud (const LabelledCloud::ConstPtr &cloud) { cloud_ = cloud; }
   /** \brief Get the labelled range image (may be null). */
   const LabelledCloud::ConstPtr &getInputCloud () const { return cloud_; }

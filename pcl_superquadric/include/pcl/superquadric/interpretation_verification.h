@@ -4,6 +4,7 @@
  */
 #pragma once
 
+#include <pcl/superquadric/free_space_check.h>
 #include <pcl/superquadric/object_model.h>
 #include <pcl/superquadric/superquadric.h>
 #include <pcl/superquadric/superquadric_fitting.h>
@@ -13,6 +14,7 @@
 #include <Eigen/Geometry>
 
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,6 +34,7 @@ enum class VerificationStage
   JOINT_LIMITS,   ///< a flexible joint's configured angles are outside the model's limits
   FIT_ERROR,      ///< pose-only refit error above E (reliable parts)
   POLE_DISPLACEMENT, ///< pose-only refit moved a pole more than D_i (unreliable parts)
+  FREE_SPACE,     ///< a refitted part's visible surface lies where the sensor saw through it (setFreeSpaceCheck())
   NO_POINTS       ///< a matched part has too few points to refit
 };
 
@@ -53,6 +56,24 @@ struct VerificationOptions
   int min_region_points {12};
   /** Levenberg-Marquardt iterations of each pose-only refit. */
   int refit_iterations {20};
+  /** Free space (only with a FreeSpaceCheck: InterpretationTreeRecognition makes one from an organized input cloud
+    * and its sensor origin): a refitted matched part fails when more than this fraction of its observed surface
+    * samples facing the sensor lie nearer than what the sensor saw along their rays by more than the margin (the
+    * sensor looked through the part). 1 or more turns the check off. A rejected part is a wildcard in the next
+    * interpretation, so a strict value costs a match, not the object, except for one-part models. On the benchmark
+    * sets' ground-truth parts (Table 3 model, labelled scans) 99% of the parts of the accepted detections stay at
+    * or under 0.11 (median 0); README, "Free space", has what stricter values do end to end. */
+  double max_free_space_fraction {0.3};
+  /** Free space: the margin is this factor times the part's smallest semi-axis (so it scales with the model:
+    * millimetres for the figurine, centimetres for a person in metres), and at least the spread of the ranges the
+    * sensor saw around the ray (FreeSpaceCheck::evaluate: its noise and depth steps, and silhouettes). */
+  double free_space_margin_factor {0.5};
+  /** Free space: samples per model part (uniform by area over its closed surface, fixed seed; about half face the
+    * sensor). */
+  int free_space_samples {400};
+  /** Free space: a part with fewer observed samples facing the sensor than this is not judged (mostly hidden, or
+    * outside the image). */
+  int min_free_space_samples {20};
 };
 
 /** \brief Outcome of verifying one interpretation. */
@@ -73,6 +94,9 @@ struct VerificationResult
   /** Per model part: refit RMS radial distance (reliable parts) or pole displacement (unreliable); -1 for
     * wildcards. */
   std::vector<double> part_error;
+  /** Per model part: the free-space violating fraction of the refitted part; -1 when not judged (wildcard, no
+    * FreeSpaceCheck, too few observed samples, or the part failed before). */
+  std::vector<double> part_free_space;
   /** The object pose: the refitted central part's pose. */
   Eigen::Isometry3d pose {Eigen::Isometry3d::Identity ()};
 
@@ -86,7 +110,9 @@ struct VerificationResult
   * configured one; the angle between the main axes of rigidly joined matched parts against the model's
   * (max_rigid_angle); the model's flexible-joint limits where given; a pose-only refit (size and shape fixed,
   * Eq. 4) of each matched model part to the points of its region, rejected when the RMS radial distance exceeds
-  * E for reliable parts, or when a pole moves more than D_i for parts listed in max_pole_displacement.
+  * E for reliable parts, or when a pole moves more than D_i for parts listed in max_pole_displacement; and, beyond
+  * the paper, with a FreeSpaceCheck, each refitted part against the free space the sensor saw (a part the sensor
+  * looked through is not there; VerificationOptions::max_free_space_fraction).
   *
   * Regions are the labelled range points of the matched scene part (setRegions()); without them the points are
   * taken on a regular parameter grid of the scene superquadric's own surface (the whole closed surface, not
@@ -111,6 +137,12 @@ public:
   void setRegions (const std::vector<Eigen::Matrix3Xd> &regions);
   /** \brief Get the regions (empty: surface points are used). */
   const std::vector<Eigen::Matrix3Xd> &getRegions () const { return regions_; }
+
+  /** \brief Set the free-space reasoning over the scene's range image (null, the default: no free-space check).
+    * Shared, read only: several verifiers (one per model) may use one. */
+  void setFreeSpaceCheck (const std::shared_ptr<const FreeSpaceCheck> &check);
+  /** \brief Get the free-space check (may be null). */
+  const std::shared_ptr<const FreeSpaceCheck> &getFreeSpaceCheck () const { return free_space_; }
 
   /** \brief Set the options. */
   void setOptions (const VerificationOptions &options);
@@ -145,6 +177,7 @@ private:
                    const SuperquadricFitter &fitter) const;
   bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
   const Eigen::Matrix3Xd &regionPoints (int scene_index) const;
+  double freeSpaceFraction (int part, int scene_index, const Superquadric &refitted, FreeSpaceCounts &counts) const;
 
   ObjectModel model_;
   std::vector<SuperquadricPart> scene_;
@@ -154,6 +187,15 @@ private:
   mutable std::vector<Eigen::Matrix3Xd> sampled_;
   mutable std::vector<bool> sampled_ready_;
   VerificationOptions options_;
+  std::shared_ptr<const FreeSpaceCheck> free_space_;
+  mutable std::vector<std::vector<SurfaceSample>> local_samples_; // per model part, at the identity pose
+  struct FreeSpaceCacheEntry
+  {
+    Eigen::Vector3d translation;
+    Eigen::Matrix3d rotation;
+    FreeSpaceCounts counts;
+  };
+  mutable std::map<std::pair<int, int>, std::vector<FreeSpaceCacheEntry>> free_space_cache_;
   struct RefitCacheEntry
   {
     Eigen::Vector3d translation;

@@ -1,0 +1,192 @@
+/*
+ * Free-space reasoning over a range image (FreeSpaceCheck): surfaces the sensor looked through, surfaces it saw,
+ * surfaces hidden behind what it saw, rays outside the image; bad observations.
+ */
+#include <pcl/superquadric/free_space_check.h>
+#include <pcl/superquadric/surface_sampling.h>
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace sq = pcl::superquadric;
+using Eigen::Vector3d;
+
+namespace
+{
+constexpr int kSide = 100;
+constexpr double kHalfAngle = 0.3; // radians: rays span tan(+-0.3) in x and y
+
+/** An organized 100 x 100 "scan" from the origin: each ray hits the sphere (if any) or the plane z = 100. */
+Eigen::Matrix3Xd
+scan (bool with_sphere, const Vector3d &centre = Vector3d (0, 0, 50), double radius = 5.0)
+{
+  Eigen::Matrix3Xd points (3, kSide * kSide);
+  for (int v = 0; v < kSide; ++v)
+    for (int u = 0; u < kSide; ++u)
+    {
+      const double ax = -kHalfAngle + 2.0 * kHalfAngle * u / (kSide - 1);
+      const double ay = -kHalfAngle + 2.0 * kHalfAngle * v / (kSide - 1);
+      const Vector3d d = Vector3d (std::tan (ax), std::tan (ay), 1.0).normalized ();
+      double t = 100.0 / d.z ();
+      if (with_sphere)
+      {
+        // |t d - c|^2 = r^2
+        const double b = d.dot (centre);
+        const double disc = b * b - (centre.squaredNorm () - radius * radius);
+        if (disc >= 0.0)
+          t = std::min (t, b - std::sqrt (disc));
+      }
+      points.col (v * kSide + u) = t * d;
+    }
+  return points;
+}
+
+std::vector<sq::SurfaceSample>
+sphereSamples (const Vector3d &centre, double radius)
+{
+  const sq::Superquadric sphere (Vector3d::Constant (radius), 1.0, 1.0, centre, Eigen::Matrix3d::Identity ());
+  return sq::sampleSurfaceUniform (sphere, 600, 3);
+}
+
+sq::FreeSpaceCheck
+observe (const Eigen::Matrix3Xd &points)
+{
+  sq::FreeSpaceCheck check;
+  std::string error;
+  EXPECT_TRUE (check.setObservation (points, Vector3d::Zero (), error)) << error;
+  return check;
+}
+} // namespace
+
+TEST (FreeSpaceCheck, AngularSpacingIsTheImagesRaySpacing)
+{
+  const sq::FreeSpaceCheck check = observe (scan (true));
+  ASSERT_TRUE (check.isReady ());
+  // Neighbouring rays differ by 0.6 / 99 rad in one angle (a little less away from the centre of the image).
+  const double step = 2.0 * kHalfAngle / (kSide - 1);
+  EXPECT_GT (check.getAngularSpacing (), 0.8 * step);
+  EXPECT_LT (check.getAngularSpacing (), 1.05 * step);
+}
+
+TEST (FreeSpaceCheck, TheObservedSurfaceIsExplained)
+{
+  const sq::FreeSpaceCheck check = observe (scan (true));
+  const sq::FreeSpaceCounts c = check.evaluate (sphereSamples (Vector3d (0, 0, 50), 5.0), 2.5);
+  EXPECT_GT (c.observed (), 100u); // a cap of about a quarter of the sphere faces the sensor (cosine >= 0.5)
+  EXPECT_GT (c.back_facing, 400u); // the far half and the silhouette band are not judged
+  EXPECT_LT (c.violatingFraction (), 0.02);
+  EXPECT_GE (c.explained, c.observed () * 95 / 100);
+  EXPECT_EQ (c.no_data, 0u);
+}
+
+TEST (FreeSpaceCheck, ASurfaceWhereTheSensorLookedThroughViolates)
+{
+  // The sphere is claimed where the sensor saw the plane behind it.
+  const sq::FreeSpaceCheck empty = observe (scan (false));
+  const sq::FreeSpaceCounts c = empty.evaluate (sphereSamples (Vector3d (0, 0, 50), 5.0), 2.5);
+  EXPECT_GT (c.observed (), 100u); // a cap of about a quarter of the sphere faces the sensor (cosine >= 0.5)
+  EXPECT_GT (c.violatingFraction (), 0.99);
+  // Beside the real sphere: the same.
+  const sq::FreeSpaceCheck seen = observe (scan (true));
+  EXPECT_GT (seen.evaluate (sphereSamples (Vector3d (12, 0, 50), 5.0), 2.5).violatingFraction (), 0.95);
+  // Half overlapping the real one: about half of its visible surface is in free space.
+  const double half = seen.evaluate (sphereSamples (Vector3d (5, 0, 50), 5.0), 2.5).violatingFraction ();
+  EXPECT_GT (half, 0.2);
+  EXPECT_LT (half, 0.8);
+}
+
+TEST (FreeSpaceCheck, TheSensorsOwnDepthStepsAreNotFreeSpace)
+{
+  // Depth in steps of 3 (a Kinect's disparity steps): every other pixel 1.5 farther, every other 1.5 nearer. With a
+  // margin of 0.5 a fixed comparison would put a third of the observed sphere in free space; the spread of the
+  // ranges around each ray absorbs the steps. Where the sensor saw the plane far behind, it is still free space.
+  auto stepped = [] (bool with_sphere) {
+    Eigen::Matrix3Xd points = scan (with_sphere);
+    for (Eigen::Index i = 0; i < points.cols (); ++i)
+    {
+      const int u = static_cast<int> (i % kSide), v = static_cast<int> (i / kSide);
+      const double r = points.col (i).norm ();
+      points.col (i) *= (r + ((u + v) % 2 ? 1.5 : -1.5)) / r;
+    }
+    return points;
+  };
+  const auto samples = sphereSamples (Vector3d (0, 0, 50), 5.0);
+  const sq::FreeSpaceCounts seen = observe (stepped (true)).evaluate (samples, 0.5);
+  EXPECT_GT (seen.observed (), 100u);
+  EXPECT_LT (seen.violatingFraction (), 0.02);
+  sq::FreeSpaceCheck single = observe (stepped (true));
+  single.setNeighbours (1); // no spread: the steps show
+  EXPECT_GT (single.evaluate (samples, 0.5).violatingFraction (), 0.2);
+  EXPECT_GT (observe (stepped (false)).evaluate (samples, 0.5).violatingFraction (), 0.99);
+}
+
+TEST (FreeSpaceCheck, AHiddenSurfaceIsOccludedNotViolating)
+{
+  const sq::FreeSpaceCheck check = observe (scan (true));
+  // Entirely behind the observed sphere (angular radius 0.043 rad < 0.1 rad of the sphere in front).
+  const sq::FreeSpaceCounts c = check.evaluate (sphereSamples (Vector3d (0, 0, 70), 3.0), 1.5);
+  EXPECT_GT (c.observed (), 100u);
+  EXPECT_EQ (c.violating, 0u);
+  EXPECT_EQ (c.occluded, c.observed ());
+  // Behind the plane: occluded too.
+  EXPECT_EQ (check.evaluate (sphereSamples (Vector3d (20, 0, 150), 5.0), 2.5).violating, 0u);
+}
+
+TEST (FreeSpaceCheck, RaysOutsideTheImageHaveNoData)
+{
+  const sq::FreeSpaceCheck check = observe (scan (true));
+  const sq::FreeSpaceCounts c = check.evaluate (sphereSamples (Vector3d (0, 80, 50), 5.0), 2.5);
+  EXPECT_EQ (c.observed (), 0u);
+  EXPECT_GT (c.no_data, 100u);
+  EXPECT_EQ (c.violatingFraction (), 0.0);
+}
+
+TEST (FreeSpaceCheck, PointOrderDoesNotMatter)
+{
+  Eigen::Matrix3Xd points = scan (true);
+  const sq::FreeSpaceCounts a = observe (points).evaluate (sphereSamples (Vector3d (4, 1, 49), 5.0), 1.0);
+  std::vector<int> order (points.cols ());
+  for (int i = 0; i < points.cols (); ++i)
+    order[i] = i;
+  std::shuffle (order.begin (), order.end (), std::mt19937 (5));
+  Eigen::Matrix3Xd shuffled (3, points.cols ());
+  for (int i = 0; i < points.cols (); ++i)
+    shuffled.col (i) = points.col (order[i]);
+  const sq::FreeSpaceCounts b = observe (shuffled).evaluate (sphereSamples (Vector3d (4, 1, 49), 5.0), 1.0);
+  EXPECT_EQ (a.violating, b.violating);
+  EXPECT_EQ (a.explained, b.explained);
+  EXPECT_EQ (a.occluded, b.occluded);
+  EXPECT_EQ (a.no_data, b.no_data);
+  EXPECT_GT (a.violating, 0u);
+}
+
+TEST (FreeSpaceCheck, BadObservationsAreRefusedWithAReason)
+{
+  const double nan = std::numeric_limits<double>::quiet_NaN ();
+  sq::FreeSpaceCheck check;
+  std::string error;
+  EXPECT_FALSE (check.setObservation (Eigen::Matrix3Xd (3, 0), Vector3d::Zero (), error));
+  EXPECT_FALSE (error.empty ());
+  EXPECT_FALSE (check.setObservation (Eigen::Matrix3Xd::Constant (3, 50, nan), Vector3d::Zero (), error));
+  EXPECT_FALSE (check.setObservation (Eigen::Matrix3Xd::Zero (3, 50), Vector3d::Zero (), error)); // at the origin
+  Eigen::Matrix3Xd one_ray (3, 3);
+  one_ray << 0, 0, 0, 0, 0, 0, 1, 2, 3; // three points on one ray
+  error.clear ();
+  EXPECT_FALSE (check.setObservation (one_ray, Vector3d::Zero (), error));
+  EXPECT_FALSE (error.empty ());
+  EXPECT_FALSE (check.setObservation (scan (true), Vector3d (nan, 0, 0), error));
+  EXPECT_FALSE (check.isReady ());
+  // Not ready: nothing is observed, nothing violates.
+  const auto samples = sphereSamples (Vector3d (0, 0, 50), 5.0);
+  const sq::FreeSpaceCounts c = check.evaluate (samples, 1.0);
+  EXPECT_EQ (c.no_data, samples.size ());
+  EXPECT_EQ (c.violatingFraction (), 0.0);
+  // NaN columns among good ones are skipped.
+  Eigen::Matrix3Xd mixed = scan (true);
+  mixed.col (17) = Vector3d::Constant (nan);
+  EXPECT_TRUE (check.setObservation (mixed, Vector3d::Zero (), error)) << error;
+}
