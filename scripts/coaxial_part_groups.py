@@ -13,22 +13,11 @@ import json
 import math
 import sys
 
+from euler_zyz import rot_zyz
+
 
 def rotation(euler_deg):
-    phi, theta, psi = (math.radians(v) for v in euler_deg)
-
-    def rz(a):
-        c, s = math.cos(a), math.sin(a)
-        return [[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]
-
-    def ry(a):
-        c, s = math.cos(a), math.sin(a)
-        return [[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]]
-
-    def mul(x, y):
-        return [[sum(x[i][k] * y[k][j] for k in range(3)) for j in range(3)] for i in range(3)]
-
-    return mul(mul(rz(phi), ry(theta)), rz(psi))
+    return rot_zyz(*(math.radians(v) for v in euler_deg))
 
 
 def coaxial(p, q, max_angle_deg):

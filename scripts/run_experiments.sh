@@ -27,21 +27,27 @@ out="${1:-$root/out/experiments}"
 sets="$root/out/benchmark_sets"
 bash "$root/scripts/make_benchmark_sets.sh" "$sets" > /dev/null
 tool="${PCL_SQ_BUILD_DIR:-$root/build}/tools/pcl_sq_recognize"
+# recognise BASE SCENE MODEL [options...]: one pcl_sq_recognize run; detections, log, trace and time beside BASE.
+recognise() {
+  local base="$1" scene="$2" model="$3" start
+  shift 3
+  start=$(date +%s%N)
+  "$tool" "$scene" "$model" -o "$base.det.json" -trace "$@" > "$base.log.txt" 2> "$base.trace.txt"
+  echo "$(( ($(date +%s%N) - start) / 1000000 )) ms" > "$base.time.txt"
+}
+# model_for SET FIGURINE_MODEL: the simple set is searched with the H-object, the others with the figurine model.
+model_for() { if [ "$1" = simple ]; then echo "$root/data/models/h_object.json"; else echo "$2"; fi; }
 for mode in $modes; do
   for set in isolated complex negatives simple; do
-    model="$root/data/models/figurine.json"
-    [ "$set" = simple ] && model="$root/data/models/h_object.json"
+    model="$(model_for "$set" "$root/data/models/figurine.json")"
     mkdir -p "$out/$mode/$set"
     for gt in "$sets/$set"/*.gt.pcd; do
       name="$(basename "$gt" .gt.pcd)"
-      base="$out/$mode/$set/$name"
-      extra=()
-      [ "$mode" = gt_scan ] && extra=(-cloud "$sets/$set/$name.pcd")
-      scene="$gt"
-      [ "$mode" = segmented ] && scene="$sets/$set/$name.pcd"
-      start=$(date +%s%N)
-      "$tool" "$scene" "$model" -o "$base.det.json" -trace "${extra[@]}" > "$base.log.txt" 2> "$base.trace.txt"
-      echo "$(( ($(date +%s%N) - start) / 1000000 )) ms" > "$base.time.txt"
+      case "$mode" in
+        gt_surface) recognise "$out/$mode/$set/$name" "$gt" "$model" ;;
+        gt_scan) recognise "$out/$mode/$set/$name" "$gt" "$model" -cloud "$sets/$set/$name.pcd" ;;
+        segmented) recognise "$out/$mode/$set/$name" "$sets/$set/$name.pcd" "$model" ;;
+      esac
     done
     echo "$mode/$set done" >&2
   done
@@ -67,18 +73,13 @@ if [ "$learned" = 1 ]; then
     -o "$out/figurine_learned.json" > "$out/figurine_learned.log"
   echo "learned $out/figurine_learned.json from ${#learn_scans[@]} scans" >&2
   for set in isolated complex negatives simple; do
-    model="$out/figurine_learned.json"
-    [ "$set" = simple ] && model="$root/data/models/h_object.json"
+    model="$(model_for "$set" "$out/figurine_learned.json")"
     mkdir -p "$out/segmented_learned/$set"
+    seg="$out/segmentations/$set"
     for gt in "$sets/$set"/*.gt.pcd; do
       name="$(basename "$gt" .gt.pcd)"
-      seg="$out/segmentations/$set"
       segment "$sets/$set/$name.pcd" "$seg"
-      base="$out/segmented_learned/$set/$name"
-      start=$(date +%s%N)
-      "$tool" "$seg/$name.parts.pcd" "$model" -cloud "$seg/$name.labels.pcd" -o "$base.det.json" -trace \
-        > "$base.log.txt" 2> "$base.trace.txt"
-      echo "$(( ($(date +%s%N) - start) / 1000000 )) ms" > "$base.time.txt"
+      recognise "$out/segmented_learned/$set/$name" "$seg/$name.parts.pcd" "$model" -cloud "$seg/$name.labels.pcd"
     done
     echo "segmented_learned/$set done" >&2
   done
