@@ -81,21 +81,20 @@ parseLabelGroups (const std::string &text, std::map<std::uint32_t, std::uint32_t
       return false;
     std::stringstream members (group);
     std::string item;
-    std::vector<std::uint32_t> labels;
+    std::uint32_t first = 0;
+    std::size_t count = 0;
     while (std::getline (members, item, '+'))
     {
       std::uint32_t label = 0;
-      if (!parseLabel (item, label) || out.count (label) > 0)
+      if (!parseLabel (item, label))
         return false;
-      for (std::uint32_t seen : labels)
-        if (seen == label)
-          return false;
-      labels.push_back (label);
+      if (count++ == 0)
+        first = label;
+      if (!out.emplace (label, first).second) // in this group or an earlier one already
+        return false;
     }
-    if (labels.size () < 2)
+    if (count < 2)
       return false;
-    for (std::uint32_t label : labels)
-      out[label] = labels.front ();
   }
   return !out.empty ();
 }

@@ -47,16 +47,12 @@ FreeSpaceCheck::setObservation (const Eigen::Matrix3Xd &points, const Eigen::Vec
   // Angular spacing: the median nearest-neighbour chord (= angle for small angles) over a strided subset.
   const std::size_t n = directions->size ();
   const std::size_t stride = std::max<std::size_t> (1, n / 4000);
-  std::vector<double> nearest;
+  std::vector<double> positive;
   std::vector<int> index (2);
   std::vector<float> sqr (2);
   for (std::size_t i = 0; i < n; i += stride)
-    if (tree_.nearestKSearch ((*directions)[i], 2, index, sqr) == 2)
-      nearest.push_back (std::sqrt (static_cast<double> (sqr[1])));
-  std::vector<double> positive;
-  for (double d : nearest)
-    if (d > 0.0)
-      positive.push_back (d);
+    if (tree_.nearestKSearch ((*directions)[i], 2, index, sqr) == 2 && sqr[1] > 0.0f)
+      positive.push_back (std::sqrt (static_cast<double> (sqr[1])));
   if (positive.empty ())
   {
     error = "every point lies on one ray from the sensor origin";

@@ -457,16 +457,11 @@ InterpretationVerifier::refit (int part, int scene_index, const Eigen::Matrix3Xd
 {
   // Interpretations that differ elsewhere often configure a part identically: the refit is a pure function of
   // (part, scene part, initial pose), so it is remembered.
-  const Eigen::Vector3d t = initial.getTranslation ();
-  const Eigen::Matrix3d r = initial.getRotation ();
-  auto &entries = refit_cache_[{part, scene_index}];
-  for (const RefitCacheEntry &entry : entries)
-    if (entry.translation == t && entry.rotation == r)
-      return entry.result;
-  RefitCacheEntry entry {t, r, fitter.fit (points, initial)};
-  if (entries.size () < 64)
-    entries.push_back (entry);
-  return entry.result;
+  if (const FitResult *cached = refit_cache_.find (part, scene_index, initial))
+    return *cached;
+  const FitResult result = fitter.fit (points, initial);
+  refit_cache_.insert (part, scene_index, initial, result);
+  return result;
 }
 
 VerificationResult
@@ -565,16 +560,9 @@ double
 InterpretationVerifier::freeSpaceFraction (int part, int scene_index, const Superquadric &refitted,
                                            FreeSpaceCounts &counts) const
 {
-  auto &cached = free_space_cache_[{part, scene_index}];
-  bool found = false;
-  for (const FreeSpaceCacheEntry &e : cached)
-    if (e.translation == refitted.getTranslation () && e.rotation == refitted.getRotation ())
-    {
-      counts = e.counts;
-      found = true;
-      break;
-    }
-  if (!found)
+  if (const FreeSpaceCounts *cached = free_space_cache_.find (part, scene_index, refitted))
+    counts = *cached;
+  else
   {
     if (local_samples_.size () != model_.parts.size ())
       local_samples_.assign (model_.parts.size (), {});
@@ -594,7 +582,7 @@ InterpretationVerifier::freeSpaceFraction (int part, int scene_index, const Supe
       s.normal = r * s.normal;
     }
     counts = free_space_->evaluate (world, options_.free_space_margin_factor * refitted.getSize ().minCoeff ());
-    cached.push_back ({t, r, counts});
+    free_space_cache_.insert (part, scene_index, refitted, counts);
   }
   if (static_cast<int> (counts.observed ()) < options_.min_free_space_samples)
     return -1.0;

@@ -189,20 +189,41 @@ private:
   VerificationOptions options_;
   std::shared_ptr<const FreeSpaceCheck> free_space_;
   mutable std::vector<std::vector<SurfaceSample>> local_samples_; // per model part, at the identity pose
-  struct FreeSpaceCacheEntry
+  /** Values remembered per (model part, scene part) and exact pose, at most 64 poses per pair. */
+  template <typename T>
+  class PoseCache
   {
-    Eigen::Vector3d translation;
-    Eigen::Matrix3d rotation;
-    FreeSpaceCounts counts;
+  public:
+    const T *
+    find (int part, int scene_index, const Superquadric &pose) const
+    {
+      const auto it = entries_.find ({part, scene_index});
+      if (it != entries_.end ())
+        for (const Entry &e : it->second)
+          if (e.translation == pose.getTranslation () && e.rotation == pose.getRotation ())
+            return &e.value;
+      return nullptr;
+    }
+    void
+    insert (int part, int scene_index, const Superquadric &pose, const T &value)
+    {
+      auto &list = entries_[{part, scene_index}];
+      if (list.size () < 64)
+        list.push_back ({pose.getTranslation (), pose.getRotation (), value});
+    }
+    void clear () { entries_.clear (); }
+
+  private:
+    struct Entry
+    {
+      Eigen::Vector3d translation;
+      Eigen::Matrix3d rotation;
+      T value;
+    };
+    std::map<std::pair<int, int>, std::vector<Entry>> entries_;
   };
-  mutable std::map<std::pair<int, int>, std::vector<FreeSpaceCacheEntry>> free_space_cache_;
-  struct RefitCacheEntry
-  {
-    Eigen::Vector3d translation;
-    Eigen::Matrix3d rotation;
-    FitResult result;
-  };
-  mutable std::map<std::pair<int, int>, std::vector<RefitCacheEntry>> refit_cache_;
+  mutable PoseCache<FreeSpaceCounts> free_space_cache_; // by refitted pose
+  mutable PoseCache<FitResult> refit_cache_;            // by initial (configured) pose
   // Rejections by assignment (verification is a pure function of it): the searches run again after a detection
   // revisit the same interpretations. Only the stage and the reason are kept.
   struct Rejection
