@@ -1,6 +1,6 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
-             make_single_part_model learn_model_constraints free_space_check)
+             make_single_part_model learn_model_constraints free_space_check segment_and_evaluate)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -31,4 +31,8 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_free_space_check ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.pcd
                    ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd)
   set_tests_properties(example_free_space_check PROPERTIES PASS_REGULAR_EXPRESSION "part 1 moved: (0\\.[3-9]|1\\.00)")
+  add_test(NAME example_segment_and_evaluate
+           COMMAND example_segment_and_evaluate ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd
+                   ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.gt.pcd)
+  set_tests_properties(example_segment_and_evaluate PROPERTIES PASS_REGULAR_EXPRESSION "correct [1-9].*\n  part [0-9]+ as [0-9]+: volume x")
 endif()

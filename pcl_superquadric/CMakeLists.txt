@@ -23,6 +23,7 @@ add_library(pcl_superquadric
   src/part_deformation.cpp
   src/range_scanner.cpp
   src/segmentation_evaluation.cpp
+  src/part_shape_evaluation.cpp
   # part-level recognition: interpretation trees with verification
   src/part_match_constraints.cpp
   src/free_space_check.cpp

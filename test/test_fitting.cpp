@@ -3,6 +3,7 @@
  * warm start, pose-only refit, and degenerate input.
  */
 #include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/part_model_families.h>
 #include <pcl/superquadric/surface_sampling.h>
 
 #include "scene_rendering.h"
@@ -333,6 +334,100 @@ TEST (FittingAccuracy, ScannedFigurinePartsStayTheSizeOfTheirPoints)
   EXPECT_GE (fitted, 6);
 }
 
+TEST (OneSidedEstimate, PutsTheSolidBehindTheSurfaceItsPointsCurveAwayTo)
+{
+  // The front half of a lying cylinder (7, 7, 17) seen along -y and along +y: the estimate's centre is behind the
+  // surface, on the cylinder's axis, as deep as the cylinder is wide (initialEstimate() puts it in the surface).
+  const Superquadric truth (Eigen::Vector3d (7.0, 7.0, 17.0), 0.3, 1.0, Eigen::Vector3d (10.0, 20.0, 30.0),
+                            Eigen::AngleAxisd (M_PI / 2, Eigen::Vector3d::UnitX ()).toRotationMatrix ()
+                                * Eigen::AngleAxisd (M_PI / 2, Eigen::Vector3d::UnitY ()).toRotationMatrix ());
+  for (const double side : {1.0, -1.0})
+  {
+    const Eigen::Matrix3Xd points = oneSidedSurface (truth, 800, 0.0, Eigen::Vector3d (0.0, side, 0.0), 3);
+    const double box_error =
+        (SuperquadricFitter::initialEstimate (points, 2).getTranslation () - truth.getTranslation ()).norm ();
+    EXPECT_GT (box_error, 2.5) << "side " << side; // what the estimate is for
+    for (const bool from_curvature : {false, true})
+    {
+      // The quadratic height field underestimates the radius of a whole half-cylinder (its rim is steep): the
+      // curvature variant lands between the box estimate and the truth.
+      const Superquadric estimate = SuperquadricFitter::oneSidedEstimate (points, 2, from_curvature);
+      const double error = (estimate.getTranslation () - truth.getTranslation ()).norm ();
+      EXPECT_LT (error, from_curvature ? 0.5 * (box_error + 2.0) : 1.0)
+          << "side " << side << " curvature " << from_curvature << ": " << estimate.getTranslation ().transpose ();
+      Eigen::Vector3d size = estimate.getSize ();
+      std::sort (size.data (), size.data () + 3);
+      EXPECT_NEAR (size[0], 7.0, from_curvature ? 3.0 : 1.0);
+      EXPECT_NEAR (size[1], 7.0, 1.0);
+      EXPECT_NEAR (size[2], 17.0, 1.5);
+    }
+  }
+  // Flat points: nothing to go by, the box estimate.
+  const Eigen::Matrix3Xd flat = noisySurface (Superquadric (Eigen::Vector3d (5.0, 3.0, 1e-3), 0.1, 0.1), 300, 0.0, 4);
+  EXPECT_TRUE (SuperquadricFitter::oneSidedEstimate (flat, 2, true).isValid ());
+}
+
+TEST (FittingAccuracy, ScannedLimbsKeepTheirVolume)
+{
+  // The figurine's limbs scanned from four sides, each fitted the way the segmenter's superquadric family makes a
+  // part's final fit (refine() from its first fit). A half limb seen from the side is fitted nearly as well by
+  // superquadrics two to three times its volume (deeper along the line of sight); started only from the points'
+  // own box, the fit lands there for most limbs, and the recognition's volume constraints then reject the part.
+  // The one-sided restarts (a round solid behind the surface) and the smallest of the equally good restarts keep
+  // the volume near the truth's.
+  const double az[] = {45.0, 135.0, 225.0, 315.0};
+  std::vector<double> ratio, ratio_box_only;
+  FitOptions box_only = SuperquadricFamily::defaultFitOptions ();
+  box_only.one_sided_restarts = false;
+  box_only.restart_volume_tolerance = 0.0;
+  for (const double a : az)
+  {
+    const double r = 459.627, rad = a * M_PI / 180.0;
+    const std::string scene = std::string (R"({"format": "pcl_superquadric.scene", "version": 1, "units": "mm",
+      "seed": 2007, "noise": {"range_sigma": 0.2},
+      "objects": [{"model": "figurine.json", "pose": {"euler_zyz_deg": [86.421, 0, 0], "t": [0, 0, 77]}}],
+      "planes": [{"normal": [0, 0, 1], "point": [0, 0, 0]}],
+      "sensor": {"width": 450, "height": 450, "fov_deg": 30, "look_at": [0, 0, 40], "position": [)") +
+                              std::to_string (r * std::cos (rad)) + ", " + std::to_string (r * std::sin (rad)) +
+                              R"(, 425.673], "up": [0, 0, 1]}})";
+    const ScanResult scan = renderSceneText (scene, sourceDir () + "/data/models");
+    for (const SuperquadricPart &part : scan.parts)
+    {
+      if (part.label <= 2) // head and torso: seen large enough to be well determined
+        continue;
+      std::vector<Eigen::Vector3d> pts;
+      for (const auto &p : scan.cloud)
+        if (p.label == part.label && std::isfinite (p.z))
+          pts.emplace_back (p.x, p.y, p.z);
+      if (pts.size () < 150)
+        continue;
+      Eigen::Matrix3Xd points (3, pts.size ());
+      for (std::size_t i = 0; i < pts.size (); ++i)
+        points.col (i) = pts[i];
+      const SuperquadricFamily family;
+      const auto first = family.fit (points, nullptr);
+      ASSERT_TRUE (first);
+      const auto final_fit = family.refine (points, *first);
+      const FitResult old = SuperquadricFitter (box_only).fit (points);
+      ASSERT_TRUE (final_fit && old.success);
+      ratio.push_back (final_fit->toPart ().model.volume () / part.model.volume ());
+      ratio_box_only.push_back (old.model.volume () / part.model.volume ());
+    }
+  }
+  ASSERT_GE (ratio.size (), 16u);
+  auto quantile = [] (std::vector<double> v, double q) {
+    std::sort (v.begin (), v.end ());
+    return v[static_cast<std::size_t> (q * (v.size () - 1))];
+  };
+  std::cout << "  " << ratio.size () << " limbs, volume / true volume: median " << quantile (ratio, 0.5) << ", 90% "
+            << quantile (ratio, 0.9) << " (from the box only: " << quantile (ratio_box_only, 0.5) << ", "
+            << quantile (ratio_box_only, 0.9) << ")\n";
+  EXPECT_LE (quantile (ratio, 0.5), 1.5);
+  EXPECT_GE (quantile (ratio, 0.5), 0.75);
+  EXPECT_LE (quantile (ratio, 0.9), 3.0);
+  EXPECT_GT (quantile (ratio_box_only, 0.5), 1.5 * quantile (ratio, 0.5)); // what the restarts are for
+}
+
 TEST (FittingAccuracy, AStraightArmIsOneCylinderToTheSensor)
 {
   // Why the ideal sets' segmentation bar is partly out of reach: the ideal figurine's upper arm (5, 5, 13) and
@@ -468,7 +563,9 @@ TEST (FittingBadInput, InvalidOptionsGiveNoFitAndAMessage)
            [] (FitOptions &o) { o.max_size_factor = 0.0; },
            [] (FitOptions &o) { o.max_size_factor = std::nan (""); },
            [] (FitOptions &o) { o.min_epsilon = 0.0; },
-           [] (FitOptions &o) { o.min_epsilon = 1.5; o.max_epsilon = 0.5; }})
+           [] (FitOptions &o) { o.min_epsilon = 1.5; o.max_epsilon = 0.5; },
+           [] (FitOptions &o) { o.restart_volume_tolerance = -0.1; },
+           [] (FitOptions &o) { o.restart_volume_tolerance = std::nan (""); }})
   {
     FitOptions options;
     set (options);

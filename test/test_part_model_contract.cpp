@@ -200,6 +200,27 @@ TYPED_TEST (PartModelContract, WarmStartFromItsOwnResultStaysPut)
   EXPECT_LT (maxDistance (*again, points), 1e-5);
 }
 
+TYPED_TEST (PartModelContract, RefineFitsItsOwnKindAndIsNoWorseThanAPoorStart)
+{
+  // The final fit of a part: from its own exact fit it stays on the surface; from a poor start (the fit of a
+  // fifth of the points, shifted) it still reaches the surface, or at least does not lose to the start.
+  const Eigen::Matrix3Xd points = FamilyTraits<typename TypeParam::Family>::exactSample (this->rng);
+  const auto first = this->family.fit (points, nullptr);
+  ASSERT_TRUE (first);
+  const auto again = this->family.refine (points, *first);
+  ASSERT_TRUE (again);
+  EXPECT_EQ (again->type (), this->family.type ());
+  EXPECT_LT (maxDistance (*again, points), 1e-4);
+  Eigen::Matrix3Xd part = points.leftCols (points.cols () / 5);
+  part.row (0).array () += 0.3;
+  const auto poor = this->family.fit (part, nullptr);
+  ASSERT_TRUE (poor);
+  const auto refined = this->family.refine (points, *poor);
+  ASSERT_TRUE (refined);
+  EXPECT_LE (maxDistance (*refined, points), std::max (1e-4, maxDistance (*poor, points)));
+  EXPECT_FALSE (this->family.refine (points.leftCols (this->family.minimumPoints () - 1), *first));
+}
+
 TYPED_TEST (PartModelContract, DeterministicAndThreadSafe)
 {
   const Eigen::Matrix3Xd points = FamilyTraits<typename TypeParam::Family>::exactSample (this->rng);

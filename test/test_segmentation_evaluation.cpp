@@ -3,6 +3,7 @@
  * tolerance boundaries, ignored labels and small regions, invalid input, and a real labelled scan.
  */
 #include <pcl/superquadric/segmentation_evaluation.h>
+#include <pcl/superquadric/part_shape_evaluation.h>
 
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>
@@ -530,4 +531,44 @@ TEST (HooverEvaluation, RealScanWithTwoLabelsMerged)
   EXPECT_EQ (r.over, 1u);
   EXPECT_EQ (r.correct, self.gt_regions - 1);
   EXPECT_EQ (r.under + r.missed + r.noise, 0u);
+}
+
+TEST (PartShapeEvaluation, ComparesTheSuperquadricsOfCorrectDetectionsOnly)
+{
+  // Ground truth 1, 2, 3; machine 10 detects 1 (twice its size along one axis), 20 detects 2 but is a plane,
+  // 3 is split in two (over-segmented: not compared); 4 has no ground-truth part.
+  Images im;
+  im.add (1, 10, 300).add (2, 20, 300).add (3, 30, 200).add (3, 31, 200).add (4, 40, 300);
+  const sq::HooverResult r = evaluate (im);
+  ASSERT_EQ (r.correct, 3u);
+  auto part = [] (std::uint32_t label, const Eigen::Vector3d &a, sq::PartModelType type) {
+    sq::SuperquadricPart p;
+    p.label = label;
+    p.type = type;
+    p.model = sq::Superquadric (a, 0.5, 1.0);
+    return p;
+  };
+  const std::vector<sq::SuperquadricPart> gt {part (1, {2.0, 1.0, 3.0}, sq::PartModelType::SUPERQUADRIC),
+                                              part (2, {1.0, 1.0, 1.0}, sq::PartModelType::SUPERQUADRIC),
+                                              part (3, {1.0, 1.0, 1.0}, sq::PartModelType::SUPERQUADRIC)};
+  const std::vector<sq::SuperquadricPart> machine {part (10, {1.0, 4.0, 3.0}, sq::PartModelType::SUPERQUADRIC),
+                                                   part (20, {1.0, 1.0, 0.0}, sq::PartModelType::PLANE),
+                                                   part (30, {1.0, 1.0, 1.0}, sq::PartModelType::SUPERQUADRIC),
+                                                   part (40, {1.0, 1.0, 1.0}, sq::PartModelType::SUPERQUADRIC)};
+  const std::vector<sq::PartShapeComparison> c = sq::comparePartShapes (r, gt, machine);
+  ASSERT_EQ (c.size (), 1u);
+  EXPECT_EQ (c[0].gt_label, 1u);
+  EXPECT_EQ (c[0].machine_label, 10u);
+  EXPECT_NEAR (c[0].volume_ratio, 2.0, 1e-12);
+  EXPECT_TRUE (c[0].size_ratio.isApprox (Eigen::Vector3d (1.0, 1.5, 4.0 / 3.0))) << c[0].size_ratio.transpose (); // (1, 3, 4) / (1, 2, 3)
+}
+
+TEST (PartShapeEvaluation, QuantileIsTheNearestRank)
+{
+  EXPECT_EQ (sq::quantile ({}, 0.5), 0.0);
+  EXPECT_EQ (sq::quantile ({3.0, 1.0, 2.0}, 0.5), 2.0);
+  EXPECT_EQ (sq::quantile ({4.0, 1.0, 3.0, 2.0}, 0.5), 2.0);
+  EXPECT_EQ (sq::quantile ({4.0, 1.0, 3.0, 2.0}, 0.9), 4.0);
+  EXPECT_EQ (sq::quantile ({4.0, 1.0, 3.0, 2.0}, 0.0), 1.0);
+  EXPECT_EQ (sq::quantile ({5.0}, 2.0), 5.0);
 }

@@ -64,6 +64,19 @@ else bad "-merge with -gt_map: '$out'"; fi
 out=$("$tool" "$work/gt.pcd" "$work/seg.pcd" -min_size 1 -merge 1+2 -json "$work/merge.json" | tail -1)
 if grep -q '"merge": "1+2"' "$work/merge.json"; then ok; else bad "-merge not in the JSON"; fi
 
+# Part shapes: the bundled scan's ground-truth superquadrics against themselves are the truth (every ratio 1;
+# a part recovered too large is test_segmentation_evaluation's PartShapeEvaluation).
+gt_parts="$data/scans/complex_scene02.gt.pcd"
+out=$("$tool" "$scan" "$scan" -parts "$gt_parts" -gt_parts "$gt_parts" -json "$work/shapes.json")
+if echo "$out" | grep -Eq "part shapes: [1-9][0-9]* correct superquadric detections; volume / true volume median 1.00 \(10%: 1.00, 90%: 1.00\)"
+then ok; else bad "-parts self: $(echo "$out" | grep 'part shapes')"; fi
+if echo "$out" | grep -Eq "^ +[0-9]+ +[0-9]+ +correct +[0-9]+ +1.00  1.00 1.00 1.00$"; then ok; else bad "-parts: no shape column"; fi
+if [ "$(echo "$out" | tail -1 | cut -c1-7)" = "hoover " ]; then ok; else bad "-parts: summary not last"; fi
+if command -v python3 > /dev/null; then
+  if python3 -c "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['part_shapes'])>0 and all(abs(r['volume_ratio']-1)<1e-6 for r in d['part_shapes'])" "$work/shapes.json"
+  then ok; else bad "-parts JSON"; fi
+fi
+
 # Bad input: exit status 1 and an error message each.
 printf 'VERSION .7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 3\nHEIGHT 2\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 6\nDATA ascii\n1 0 1\n2 0 1\n3 0 1\n4 0 1\n5 0 1\n6 0 1\n' > "$work/nolabel.pcd"
 printf 'garbage\x00\x01\x02 not a pcd\n' > "$work/garbage.pcd"
@@ -91,6 +104,12 @@ expect_fail "bad -gt_map" "$scan" "$scan" -gt_map mul3
 for m in 1 1+ +1 1+1 1+2,2+3 1+2, x+2 1+4294967296; do expect_fail "bad -merge '$m'" "$scan" "$scan" -merge "$m"; done
 expect_fail "negative -min_size" "$scan" "$scan" -min_size -4
 expect_fail "-json over an input" "$work/gt.pcd" "$work/seg.pcd" -json "$work/seg.pcd"
+expect_fail "-parts without -gt_parts" "$scan" "$scan" -parts "$gt_parts"
+expect_fail "-gt_parts without -parts" "$scan" "$scan" -gt_parts "$gt_parts"
+expect_fail "-parts with -merge" "$scan" "$scan" -parts "$gt_parts" -gt_parts "$gt_parts" -merge 1+2
+expect_fail "-parts with -gt_map" "$scan" "$scan" -parts "$gt_parts" -gt_parts "$gt_parts" -gt_map div10
+expect_fail "-parts not a superquadric PCD" "$scan" "$scan" -parts "$scan" -gt_parts "$gt_parts"
+expect_fail "-parts missing" "$scan" "$scan" -parts "$work/none.pcd" -gt_parts "$gt_parts"
 if [ "$(head -c 11 "$work/seg.pcd")" = "VERSION .7" ]; then ok; else bad "-json clobbered an input"; fi
 
 echo "tools_evaluate_segmentation: $pass passed, $failures failed"

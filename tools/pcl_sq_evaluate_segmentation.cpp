@@ -6,7 +6,9 @@
 #include "tool_common.h"
 
 #include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/part_shape_evaluation.h>
 #include <pcl/superquadric/segmentation_evaluation.h>
+#include <pcl/superquadric/superquadric_io.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
@@ -45,6 +47,10 @@ printHelp (const char *name)
               "                     (merges the parts of object*10+part labels; -ignore uses raw labels) (default: none)\n");
   print_info ("  -merge A+B,C+D+E   ground-truth labels that count as one region (raw labels, before -gt_map),\n"
               "                     e.g. two parts that join into one smooth surface           (default: none)\n");
+  print_info ("  -parts P.pcd -gt_parts G.pcd  superquadric PCDs of the segmentation's parts (labels as in labels.pcd)\n"
+              "                     and of the ground truth (labels as in gt.pcd): for every correct detection of a\n"
+              "                     superquadric by a superquadric, its volume and sorted semi-axes over the truth's\n"
+              "                     (a 'shape' column and a 'part shapes' line; not with -gt_map or -merge)\n");
   print_info ("  -json out.json     also write the counts and per-region classifications as JSON\n");
   print_info ("  -h                 this help\n\n");
   print_info ("Prints a table of the ground-truth regions and, last, the summary line\n"
@@ -76,7 +82,8 @@ regionsJson (const std::vector<sq::HooverRegion> &regions)
 
 std::string
 toJson (const sq::HooverResult &r, const std::string &gt_path, const std::string &seg_path,
-        const sq::HooverOptions &options, const std::string &gt_map, const std::string &merge)
+        const sq::HooverOptions &options, const std::string &gt_map, const std::string &merge,
+        const std::vector<sq::PartShapeComparison> &shapes)
 {
   auto quoted = [] (const std::string &text) {
     std::string q = "\"";
@@ -120,6 +127,17 @@ toJson (const sq::HooverResult &r, const std::string &gt_path, const std::string
   s += "  \"small_gt_regions\": " + std::to_string (r.small_gt_regions) + ",\n";
   s += "  \"unassigned_pixels\": " + std::to_string (r.unassigned_pixels) + ",\n";
   s += "  \"summary\": " + quoted (r.summary ()) + ",\n";
+  s += "  \"part_shapes\": [";
+  for (std::size_t i = 0; i < shapes.size (); ++i)
+  {
+    char b[256];
+    std::snprintf (b, sizeof (b),
+                   "%s{\"gt_label\": %u, \"machine_label\": %u, \"volume_ratio\": %.6g, \"size_ratio\": [%.6g, %.6g, %.6g]}",
+                   i ? ",\n    " : "\n    ", shapes[i].gt_label, shapes[i].machine_label, shapes[i].volume_ratio,
+                   shapes[i].size_ratio[0], shapes[i].size_ratio[1], shapes[i].size_ratio[2]);
+    s += b;
+  }
+  s += std::string (shapes.empty () ? "]" : "\n  ]") + ",\n";
   s += "  \"gt\": " + regionsJson (r.gt) + ",\n";
   s += "  \"machine\": " + regionsJson (r.machine) + "\n}\n";
   return s;
@@ -133,9 +151,14 @@ main (int argc, char **argv)
     return status;
   std::string json_path;
   const bool want_json = parse_argument (argc, argv, "-json", json_path) > 0;
+  std::string parts_path, gt_parts_path;
+  const bool want_parts = parse_argument (argc, argv, "-parts", parts_path) > 0;
+  const bool want_gt_parts = parse_argument (argc, argv, "-gt_parts", gt_parts_path) > 0;
+  if (want_parts != want_gt_parts || (want_parts && (parts_path.empty () || gt_parts_path.empty ())))
+    return pcl_sq_tools::fail (kTool, "-parts and -gt_parts go together, each with a superquadric PCD file");
   std::vector<std::string> files;
   for (const std::string &f : pcl_sq_tools::filesWithExtension (argc, argv, ".pcd"))
-    if (!want_json || f != json_path)
+    if ((!want_json || f != json_path) && (!want_parts || (f != parts_path && f != gt_parts_path)))
       files.push_back (f);
   if (files.size () != 2)
     return pcl_sq_tools::fail (kTool, "expected exactly two .pcd files: gt.pcd labels.pcd (see -h)");
@@ -178,7 +201,13 @@ main (int argc, char **argv)
       return then ? then (joined) : joined;
     };
   }
-  if (want_json && (json_path.empty () || !pcl_sq_tools::checkNotOverwritingInputs (json_path, {gt_path, seg_path})))
+  if (want_parts && (gt_map != "none" || merge != "none"))
+    return pcl_sq_tools::fail (kTool, "-parts needs ground-truth regions that are single parts: not with -gt_map or "
+                                      "-merge");
+  std::vector<std::string> inputs {gt_path, seg_path};
+  if (want_parts)
+    inputs.insert (inputs.end (), {parts_path, gt_parts_path});
+  if (want_json && (json_path.empty () || !pcl_sq_tools::checkNotOverwritingInputs (json_path, inputs)))
     return json_path.empty () ? pcl_sq_tools::fail (kTool, "-json needs a file name") : 1;
 
   pcl_sq_tools::LoadedCloud gt, seg;
@@ -197,6 +226,18 @@ main (int argc, char **argv)
                                           std::to_string (seg.blob.width) + " x " +
                                           std::to_string (seg.blob.height) + " (WIDTH x HEIGHT must match)");
 
+  std::vector<sq::SuperquadricPart> machine_parts, gt_parts;
+  for (auto [path, parts] : {std::make_pair (&parts_path, &machine_parts), std::make_pair (&gt_parts_path, &gt_parts)})
+  {
+    if (!want_parts)
+      break;
+    pcl_sq_tools::Stage loading ("Loading", *path);
+    std::string why;
+    if (!sq::loadSuperquadricPCD (*path, *parts, why))
+      return pcl_sq_tools::fail (kTool, why);
+    loading.done (std::to_string (parts->size ()) + " parts");
+  }
+
   pcl_sq_tools::Stage evaluating ("Evaluating");
   sq::HooverResult result;
   std::string error;
@@ -205,23 +246,49 @@ main (int argc, char **argv)
   evaluating.done (std::to_string (result.pixels) + " pixels counted, " + std::to_string (result.ignored_pixels) +
                    " ignored, " + std::to_string (result.small_gt_regions) + " small ground-truth regions dropped");
 
-  print_info ("\n  %10s %10s  %-7s  %s\n", "gt label", "pixels", "class", "machine regions");
+  const std::vector<sq::PartShapeComparison> shapes =
+      want_parts ? sq::comparePartShapes (result, gt_parts, machine_parts) : std::vector<sq::PartShapeComparison> ();
+  std::map<std::uint32_t, const sq::PartShapeComparison *> shape_of;
+  for (const sq::PartShapeComparison &c : shapes)
+    shape_of[c.gt_label] = &c;
+  print_info ("\n  %10s %10s  %-7s  %-15s%s\n", "gt label", "pixels", "class", "machine regions",
+              want_parts ? "  shape: volume, sorted semi-axes / true" : "");
   for (const sq::HooverRegion &r : result.gt)
-    print_info ("  %10u %10zu  %-7s  %s\n", r.label, r.size, sq::toString (r.classification),
-                r.matched.empty () ? "-" : joinLabels (r.matched, ",").c_str ());
+  {
+    std::string shape;
+    if (const auto c = shape_of.find (r.label); c != shape_of.end ())
+    {
+      char b[96];
+      std::snprintf (b, sizeof (b), "  %.2f  %.2f %.2f %.2f", c->second->volume_ratio, c->second->size_ratio[0],
+                     c->second->size_ratio[1], c->second->size_ratio[2]);
+      shape = b;
+    }
+    print_info ("  %10u %10zu  %-7s  %-15s%s\n", r.label, r.size, sq::toString (r.classification),
+                r.matched.empty () ? "-" : joinLabels (r.matched, ",").c_str (), shape.c_str ());
+  }
   std::vector<std::uint32_t> noise;
   for (const sq::HooverRegion &r : result.machine)
     if (r.classification == sq::HooverClass::NOISE)
       noise.push_back (r.label);
   if (!noise.empty ())
     print_info ("  noise machine regions: %s\n", joinLabels (noise, ",").c_str ());
-  print_info ("  correct fraction %.4f, %zu unassigned pixels\n\n", result.correct_fraction,
+  print_info ("  correct fraction %.4f, %zu unassigned pixels\n", result.correct_fraction,
               result.unassigned_pixels);
+  if (want_parts)
+  {
+    std::vector<double> volume;
+    for (const sq::PartShapeComparison &c : shapes)
+      volume.push_back (c.volume_ratio);
+    print_info ("  part shapes: %zu correct superquadric detections; volume / true volume median %.2f "
+                "(10%%: %.2f, 90%%: %.2f)\n", shapes.size (), sq::quantile (volume, 0.5), sq::quantile (volume, 0.1),
+                sq::quantile (volume, 0.9));
+  }
+  print_info ("\n");
 
   if (!json_path.empty ())
   {
     pcl_sq_tools::Stage saving ("Saving", json_path);
-    const std::string text = toJson (result, gt_path, seg_path, options, gt_map, merge);
+    const std::string text = toJson (result, gt_path, seg_path, options, gt_map, merge, shapes);
     const bool ok = sq::writeTextFileAtomically (json_path, text, error);
     if (!ok)
       return pcl_sq_tools::fail (kTool, error);

@@ -5,6 +5,7 @@
 
 #include <pcl/superquadric/cloud_conversion.h>
 #include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/part_model_families.h>
 #include <pcl/superquadric/superquadric_io.h>
 #include <pcl/superquadric/surface_sampling.h>
 #include <pcl/superquadric/atomic_file.h>
@@ -36,8 +37,10 @@ printHelp (const char *name)
   print_info ("  -label N           fit only the points whose 'label' field equals N          (default: all points)\n");
   print_info ("  -surface F.pcd     also write the fitted surface as points with normals (x y z normal_* label)\n");
   print_info ("  -spacing S         point spacing of -surface, cloud units      (default: 1/50 of the largest size)\n");
-  print_info ("  -cost sb|radial|approx  Solina-Bajcsy Eq. 4, radial Euclidean distance, or the approximate\n"
-              "                     Euclidean distance the segmenter fits by (keeps one-sided views round) (default: sb)\n");
+  print_info ("  -cost sb|radial|approx  Solina-Bajcsy Eq. 4, radial Euclidean distance, or the segmenter's fit: the\n"
+              "                     approximate Euclidean distance (keeps one-sided views round), restarts also from\n"
+              "                     the solid behind a one-sided surface, the smallest of equally good restarts, as in\n"
+              "                     the final fit of a segmented part (default: sb)\n");
   print_info ("  -emin E, -emax E   bounds of the shape exponents e1, e2              (default: %g, %g)\n",
               d.min_epsilon, d.max_epsilon);
   print_info ("  -max_size F        largest semi-axis, x the points' RMS radius about their centroid (default: %g)\n",
@@ -74,7 +77,11 @@ main (int argc, char **argv)
   if (cost == "radial")
     options.cost = sq::FitCost::RADIAL_DISTANCE;
   else if (cost == "approx")
-    options.cost = sq::FitCost::APPROXIMATE_DISTANCE;
+  {
+    options = sq::SuperquadricFamily::defaultFitOptions (); // the segmenter's final fit of a part:
+    options.one_sided_restarts = true;                         // SuperquadricFamily::refine
+    options.robust = find_switch (argc, argv, "-robust");
+  }
   else if (cost != "sb")
     return pcl_sq_tools::fail (kTool, "-cost must be 'sb', 'radial' or 'approx'");
   if (!pcl_sq_tools::parseOption (argc, argv, "-emin", options.min_epsilon) ||

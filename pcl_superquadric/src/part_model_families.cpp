@@ -32,6 +32,20 @@ SuperquadricFamily::fit (const Eigen::Matrix3Xd &points, const PartModel *previo
   return std::make_unique<SuperquadricPartModel> (result.model);
 }
 
+std::unique_ptr<PartModel>
+SuperquadricFamily::refine (const Eigen::Matrix3Xd &points, const PartModel &previous) const
+{
+  const auto *warm = dynamic_cast<const SuperquadricPartModel *> (&previous);
+  if (!warm)
+    return fit (points, nullptr);
+  FitOptions options = options_;
+  options.one_sided_restarts = true;
+  const FitResult result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
+  if (!result.success)
+    return nullptr;
+  return std::make_unique<SuperquadricPartModel> (result.model);
+}
+
 SuperquadricPart
 PlanePartModel::toPart () const
 {

@@ -1026,27 +1026,25 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     RecoveredPart part;
     part.model = descs[i].model;
     part.indices = members[i];
-    // Final refit on the points the part was given (its description's region may have reached further along
-    // surfaces it does not own, e.g. a strip of the table next to a wall); kept when it explains them better.
-    std::shared_ptr<const PartModel> refitted =
-        families[descs[i].family]->fit (gather (grid, members[i], p.fit_subsample), descs[i].model.get ());
+    // Final fit on the points the part was given (its description's region may have reached further along
+    // surfaces it does not own, e.g. a strip of the table next to a wall, and its warm-started fits may have kept
+    // a shape from its seed). PartModelFamily::refine starts from the part's model, so by the family's own
+    // measure it is about as good or better; the segmenter's distance can disagree (the radial distance of a superquadric
+    // overstates it near the ends of an elongated part), so it does not judge.
     double s = 0.0;
-    for (int idx : members[i])
-      s += best[idx];
-    if (refitted)
+    if (std::shared_ptr<const PartModel> refitted =
+            families[descs[i].family]->refine (gather (grid, members[i], p.fit_subsample), *descs[i].model))
     {
-      double s_refit = 0.0;
+      part.model = refitted;
       for (int idx : members[i])
       {
         const double d = refitted->distance (grid.points[idx]);
-        s_refit += d * d;
-      }
-      if (s_refit <= s)
-      {
-        part.model = refitted;
-        s = s_refit;
+        s += d * d;
       }
     }
+    else
+      for (int idx : members[i])
+        s += best[idx];
     part.rms_distance = std::sqrt (s / members[i].size ());
     const auto label = static_cast<std::uint32_t> (result.parts.size () + 1);
     for (int idx : members[i])

@@ -461,6 +461,23 @@ weightedRmsDistance (const Eigen::Matrix3Xd &points, const std::vector<double> *
   return weightedRms (radialDistances (points, model), weights);
 }
 
+/** RMS distance by which restarts are compared: the approximate Euclidean distance when that is the cost (the
+  * radial one overstates the distance near the ends of elongated parts, and so favours bloated superquadrics),
+  * else the radial distance (the Solina-Bajcsy cost favours small superquadrics). */
+double
+restartScore (const Eigen::Matrix3Xd &points, const Superquadric &model, FitCost cost)
+{
+  if (cost != FitCost::APPROXIMATE_DISTANCE)
+    return weightedRmsDistance (points, nullptr, model);
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+  {
+    const double d = model.approximateDistance (points.col (i));
+    sum += d * d;
+  }
+  return std::sqrt (sum / std::max<Eigen::Index> (1, points.cols ()));
+}
+
 Superquadric
 normalise (const Superquadric &model, const Eigen::Vector3d &centre, double scale)
 {
@@ -861,6 +878,51 @@ SuperquadricFitter::initialEstimate (const Eigen::Matrix3Xd &points, int z_axis)
   return Superquadric (size, 1.0, 1.0, centre, rotation);
 }
 
+Superquadric
+SuperquadricFitter::oneSidedEstimate (const Eigen::Matrix3Xd &points, int z_axis, bool depth_from_curvature)
+{
+  Superquadric estimate = initialEstimate (points, z_axis);
+  if (points.cols () < 6)
+    return estimate;
+  const Eigen::Vector3d centroid = points.rowwise ().mean ();
+  const Eigen::Matrix3Xd centred = points.colwise () - centroid;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (centred * centred.transpose ());
+  const Eigen::Vector3d normal = eig.eigenvectors ().col (0); // smallest spread: the line of sight, roughly
+  const Eigen::VectorXd h = normal.transpose () * centred;
+  const Eigen::VectorXd u = eig.eigenvectors ().col (1).transpose () * centred;
+  const Eigen::VectorXd w = eig.eigenvectors ().col (2).transpose () * centred;
+  // Height field h = c0 + k_u u^2 + k_w w^2: the solid lies on the side the surface's rim bends to.
+  Eigen::MatrixXd design (points.cols (), 3);
+  design.col (0).setOnes ();
+  design.col (1) = u.array ().square ().matrix ();
+  design.col (2) = w.array ().square ().matrix ();
+  const Eigen::Vector3d k = design.colPivHouseholderQr ().solve (h);
+  if (!k.allFinite () || k[1] + k[2] == 0.0)
+    return estimate;
+  const double side = k[1] + k[2] > 0.0 ? 1.0 : -1.0;
+  const double half_u = 0.5 * (u.maxCoeff () - u.minCoeff ());
+  const double half_h = 0.5 * (h.maxCoeff () - h.minCoeff ());
+  double depth = half_u;
+  if (depth_from_curvature)
+  {
+    const double radius = std::abs (k[1]) > 0.0 ? 0.5 / std::abs (k[1]) : 3.0 * half_u;
+    depth = std::clamp (radius, std::max (half_h, 0.3 * half_u), 3.0 * half_u);
+  }
+  // The local axis closest to the line of sight takes the depth.
+  const Eigen::Matrix3d rotation = estimate.getRotation ();
+  Eigen::Index axis = 0;
+  (rotation.transpose () * normal).cwiseAbs ().maxCoeff (&axis);
+  Eigen::Vector3d size = estimate.getSize ();
+  size[axis] = std::max (size[axis], depth);
+  estimate.setSize (size);
+  // The front of the surface (its extreme on the side away from the solid) is the solid's pole.
+  const double front = side > 0.0 ? h.minCoeff () : h.maxCoeff ();
+  const Eigen::Vector3d translation = estimate.getTranslation ();
+  const double current = normal.dot (translation - centroid);
+  estimate.setTranslation (translation + normal * (front + side * size[axis] - current));
+  return estimate;
+}
+
 /** Empty when the options are usable; otherwise why not. */
 static std::string
 invalidOptions (const FitOptions &options)
@@ -871,6 +933,8 @@ invalidOptions (const FitOptions &options)
   if (!(options.min_size_fraction > 0.0) || !(options.max_size_factor > options.min_size_fraction) ||
       !std::isfinite (options.max_size_factor))
     return "invalid fit options: need 0 < min_size_fraction < max_size_factor";
+  if (!(options.restart_volume_tolerance >= 0.0) || !std::isfinite (options.restart_volume_tolerance))
+    return "invalid fit options: need restart_volume_tolerance >= 0";
   return {};
 }
 
@@ -899,6 +963,20 @@ degeneracy (const Eigen::Matrix3Xd &points, int minimum)
 FitResult
 SuperquadricFitter::fit (const Eigen::Matrix3Xd &points) const
 {
+  return fitRestarting (points, nullptr);
+}
+
+FitResult
+SuperquadricFitter::fitWithRestarts (const Eigen::Matrix3Xd &points, const Superquadric &initial) const
+{
+  if (!options_.restarts || !initial.isValid ())
+    return fit (points, initial); // the warm start (or its message)
+  return fitRestarting (points, &initial);
+}
+
+FitResult
+SuperquadricFitter::fitRestarting (const Eigen::Matrix3Xd &points, const Superquadric *initial) const
+{
   FitResult result;
   result.message = invalidOptions (options_);
   if (result.message.empty ())
@@ -926,37 +1004,60 @@ SuperquadricFitter::fit (const Eigen::Matrix3Xd &points) const
   Superquadric best = initialEstimate (support, 2);
   if (options_.restarts)
   {
-    double best_score = std::numeric_limits<double>::infinity ();
+    std::vector<Superquadric> starts;
     for (int axis = 0; axis < 3; ++axis)
+      starts.push_back (initialEstimate (support, axis));
+    if (initial)
     {
-      double score = 0.0;
-      Superquadric candidate;
+      Superquadric start = normalise (*initial, centre, scale);
+      start.setShape (std::clamp (start.getEpsilon1 (), options_.min_epsilon, options_.max_epsilon),
+                      std::clamp (start.getEpsilon2 (), options_.min_epsilon, options_.max_epsilon));
+      start.setSize (start.getSize ().cwiseMax (options_.min_size_fraction).cwiseMin (options_.max_size_factor));
+      starts.push_back (start);
+    }
+    // The solid behind a surface seen from one side, its axis along the surface's largest spread (an elongated
+    // part seen from the side): round, and as deep as the surface's curvature says. (Measured on the figurines'
+    // ground-truth regions, the other axis assignments and rounder ends add nothing.)
+    if (options_.one_sided_restarts && !options_.robust) // robust mode: outliers mislead the surface's side
+      for (const bool from_curvature : {false, true})
+      {
+        Superquadric start = oneSidedEstimate (support, 2, from_curvature);
+        start.setShape (0.5, 1.0);
+        starts.push_back (start);
+      }
+    std::vector<std::pair<double, Superquadric>> outcomes; // (score, model), lower score is better
+    for (const Superquadric &start : starts)
+    {
       if (options_.robust)
       {
         // Robust restarts are scored by the mixture likelihood: a superquadric bloated by outliers explains
         // the surface points badly and scores low.
-        const EmOutcome em = robustRefine (coarse, std::vector<double> (coarse.cols (), 1.0),
-                                           initialEstimate (support, axis), options_.cost, FitMode::FULL, bounds,
-                                           4, 5, options_.tolerance);
+        const EmOutcome em = robustRefine (coarse, std::vector<double> (coarse.cols (), 1.0), start, options_.cost,
+                                           FitMode::FULL, bounds, 4, 5, options_.tolerance);
         result.iterations += em.lm.iterations;
-        candidate = em.lm.model;
-        score = -em.log_likelihood;
+        outcomes.emplace_back (-em.log_likelihood, em.lm.model);
       }
       else
       {
-        const LmOutcome trial = levenbergMarquardt (coarse, nullptr, initialEstimate (support, axis),
-                                                    options_.cost, FitMode::FULL, bounds, 15, options_.tolerance);
+        const LmOutcome trial =
+            levenbergMarquardt (coarse, nullptr, start, options_.cost, FitMode::FULL, bounds, 15, options_.tolerance);
         result.iterations += trial.iterations;
-        candidate = trial.model;
-        // Compare restarts by geometric distance: the Solina-Bajcsy cost favours small superquadrics.
-        score = weightedRmsDistance (coarse, nullptr, trial.model);
-      }
-      if (score < best_score)
-      {
-        best_score = score;
-        best = candidate;
+        outcomes.emplace_back (restartScore (coarse, trial.model, options_.cost), trial.model);
       }
     }
+    double best_score = std::numeric_limits<double>::infinity ();
+    for (const auto &outcome : outcomes)
+      if (outcome.first < best_score)
+      {
+        best_score = outcome.first;
+        best = outcome.second;
+      }
+    // Equally good restarts: the smallest solid (the likelihood is not a distance; robust mode keeps the best).
+    if (!options_.robust && std::isfinite (best_score))
+      for (const auto &outcome : outcomes)
+        if (outcome.first <= best_score * (1.0 + options_.restart_volume_tolerance) &&
+            outcome.second.volume () < best.volume ())
+          best = outcome.second;
   }
   FitResult out = fitFrom (points, denormalise (best, centre, scale), options_.robust ? &density : nullptr);
   out.iterations += result.iterations;

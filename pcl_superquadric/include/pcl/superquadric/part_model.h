@@ -82,6 +82,20 @@ public:
     */
   virtual std::unique_ptr<PartModel>
   fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const = 0;
+
+  /** \brief The final fit of a part to the points it was given, after growing and selection: by default
+    * fit (points, &previous). A family whose warm starts can carry a shape from a small seed that the whole region
+    * no longer supports lets a fresh fit compete (the superquadric family does). The segmenter takes the result
+    * as it is: it must explain the points about as well as \a previous by the family's own measure.
+    * \param[in] points 3xN finite points
+    * \param[in] previous the part's model so far (of this family)
+    * \return the model, or nullptr when the points cannot be fitted
+    */
+  virtual std::unique_ptr<PartModel>
+  refine (const Eigen::Matrix3Xd &points, const PartModel &previous) const
+  {
+    return fit (points, &previous);
+  }
 };
 
 } // namespace superquadric

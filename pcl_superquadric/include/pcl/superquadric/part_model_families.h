@@ -46,7 +46,8 @@ public:
   /** \brief Get the fit options. */
   const FitOptions &getFitOptions () const { return options_; }
 
-  /** \brief The family's default fit options: FitOptions with the APPROXIMATE_DISTANCE cost. The regions of a
+  /** \brief The family's default fit options: FitOptions with the APPROXIMATE_DISTANCE cost and the smallest of
+    * equally good restarts (restart_volume_tolerance 0.03). The regions of a
     * range image are surfaces seen from one side; the Solina-Bajcsy cost (FitOptions' default) weights each
     * point by the inverse of the semi-axis along its normal, so it stretches such a surface's superquadric
     * along the line of sight (a limb of radius 6 seen from the side came out 6 wide and 14 deep), and the
@@ -56,6 +57,7 @@ public:
   {
     FitOptions options;
     options.cost = FitCost::APPROXIMATE_DISTANCE;
+    options.restart_volume_tolerance = 0.03;
     return options;
   }
 
@@ -64,6 +66,11 @@ public:
   std::size_t minimumPoints () const override { return SuperquadricFitter::kMinimumPoints; }
   std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
   std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
+  /** \brief SuperquadricFitter::fitWithRestarts() with the one-sided restarts on: the previous model competes
+    * with fresh starts, among them the solid behind a surface seen from one side, and of the equally good the
+    * smallest wins (FitOptions::restart_volume_tolerance). Only here, not in every seed's and growing fit: there
+    * the one-sided starts cost 45% more time on the PCL tutorial's scene for more, smaller superquadrics. */
+  std::unique_ptr<PartModel> refine (const Eigen::Matrix3Xd &points, const PartModel &previous) const override;
 
 private:
   FitOptions options_;

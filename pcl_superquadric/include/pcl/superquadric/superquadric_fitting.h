@@ -65,6 +65,17 @@ struct FitOptions
   double tolerance {1e-6};
   /** Try the three principal-axis assignments of the local z axis (ignored with a warm start). */
   bool restarts {true};
+  /** With restarts: also start from the solids a surface seen from one side suggests (oneSidedEstimate(), local
+    * z along the largest spread, e1 = 0.5, e2 = 1; depth from a round cross-section and from the curvature). From the points' own box alone, a half limb
+    * converges as often to a superquadric two to three times its volume that passes through the same points
+    * (a thigh (7, 7, 17) came out (19, 26, 10) at a larger RMS than the truth's). Not in robust mode. Off by default (the paper's fitter); the segmenter's
+    * superquadric family turns it on. */
+  bool one_sided_restarts {false};
+  /** With restarts: among the restarts whose RMS distance is within this fraction of the best one's, the one
+    * of the smallest volume is refined (the surface seen does not tell the depth of the solid behind it; the
+    * smallest solid that explains it as well is the one the data support). 0 = the best RMS wins (the default;
+    * the segmenter's superquadric family uses 0.03). */
+  double restart_volume_tolerance {0.0};
   /** Outlier-robust mode: expectation-maximisation over a Gaussian-inlier / uniform-outlier mixture of the
     * radial distances, with annealed inlier scale, alternating with weighted Levenberg-Marquardt. */
   bool robust {false};
@@ -125,16 +136,41 @@ public:
   FitResult
   fit (const Eigen::Matrix3Xd &points, const Superquadric &initial) const;
 
+  /** \brief Fit with the restarts of fit(points), \a initial among the starts (with restarts off: the same as
+    * fit(points, initial)). A superquadric grown from a small seed by warm starts can keep a shape that
+    * the whole region no longer supports (a half limb twice as deep as wide); this lets a fresh start compete.
+    * \param[in] points 3xN finite points; at least 11
+    * \param[in] initial one more start (a previous fit of these or similar points)
+    */
+  FitResult
+  fitWithRestarts (const Eigen::Matrix3Xd &points, const Superquadric &initial) const;
+
   /** \brief Initial estimate from centroid and scatter matrix, local z along principal axis \a z_axis
     * (0 = smallest spread, 2 = largest).
     */
   static Superquadric
   initialEstimate (const Eigen::Matrix3Xd &points, int z_axis);
 
+  /** \brief Initial estimate for a surface seen from one side: as initialEstimate(), but with the semi-axis along
+    * the points' smallest spread (the line of sight) given a depth and the centre moved that far behind the
+    * surface, to the side it curves away to (from a quadratic height field over the points).
+    * \param[in] points 3xN points
+    * \param[in] z_axis principal axis of the local z axis (0 = smallest spread, 2 = largest)
+    * \param[in] depth_from_curvature false: the depth is the half extent along the middle principal axis (a
+    *            round cross-section); true: the radius of curvature across that axis (clamped to the extents)
+    * \return the estimate, with e1 = e2 = 1; initialEstimate()'s when the points are flat
+    */
+  static Superquadric
+  oneSidedEstimate (const Eigen::Matrix3Xd &points, int z_axis, bool depth_from_curvature);
+
   /** \brief Minimum number of points for a full fit. */
   static constexpr int kMinimumPoints = Superquadric::kParameterCount;
 
 private:
+  /** fit(points) and fitWithRestarts(): the restarts, \a initial (when given) among them, then the refinement. */
+  FitResult
+  fitRestarting (const Eigen::Matrix3Xd &points, const Superquadric *initial) const;
+
   /** Warm-start fit; \a density, when given, are the robust mode's initial weights (already computed). */
   FitResult
   fitFrom (const Eigen::Matrix3Xd &points, const Superquadric &initial, const std::vector<double> *density) const;
