@@ -94,6 +94,19 @@ posesWithin (double sigma, double outliers, Scenario scenario, bool robust, doub
   }
   return good;
 }
+/** The finite points of a scan whose ground-truth label is one of \a labels. */
+Eigen::Matrix3Xd
+labelledPoints (const ScanResult &scan, const std::vector<std::uint32_t> &labels)
+{
+  std::vector<Eigen::Vector3d> pts;
+  for (const auto &p : scan.cloud)
+    if (std::isfinite (p.z) && std::find (labels.begin (), labels.end (), p.label) != labels.end ())
+      pts.emplace_back (p.x, p.y, p.z);
+  Eigen::Matrix3Xd points (3, pts.size ());
+  for (std::size_t i = 0; i < pts.size (); ++i)
+    points.col (i) = pts[i];
+  return points;
+}
 } // namespace
 
 class DerivativeTest : public ::testing::TestWithParam<FitCost>
@@ -218,14 +231,8 @@ TEST (FittingAccuracy, OneSidedScannedCylindersKeepTheirDepth)
   {
     if (part.label != 1 && part.label != 100001) // cylinder A of the H-object, the free cylinder
       continue;
-    std::vector<Eigen::Vector3d> pts;
-    for (const auto &p : scan.cloud)
-      if (p.label == part.label && std::isfinite (p.z))
-        pts.emplace_back (p.x, p.y, p.z);
-    ASSERT_GE (pts.size (), 500u);
-    Eigen::Matrix3Xd points (3, pts.size ());
-    for (std::size_t i = 0; i < pts.size (); ++i)
-      points.col (i) = pts[i];
+    const Eigen::Matrix3Xd points = labelledPoints (scan, {part.label});
+    ASSERT_GE (points.cols (), 500);
     FitOptions approximate;
     approximate.cost = FitCost::APPROXIMATE_DISTANCE;
     const FitResult fit = SuperquadricFitter (approximate).fit (points);
@@ -311,15 +318,9 @@ TEST (FittingAccuracy, ScannedFigurinePartsStayTheSizeOfTheirPoints)
   int fitted = 0;
   for (const SuperquadricPart &part : scan.parts)
   {
-    std::vector<Eigen::Vector3d> pts;
-    for (const auto &p : scan.cloud)
-      if (p.label == part.label && std::isfinite (p.z))
-        pts.emplace_back (p.x, p.y, p.z);
-    if (pts.size () < 200)
+    const Eigen::Matrix3Xd points = labelledPoints (scan, {part.label});
+    if (points.cols () < 200)
       continue;
-    Eigen::Matrix3Xd points (3, pts.size ());
-    for (std::size_t i = 0; i < pts.size (); ++i)
-      points.col (i) = pts[i];
     const FitResult fit = SuperquadricFitter ().fit (points);
     ASSERT_TRUE (fit.success);
     ++fitted;
@@ -395,15 +396,9 @@ TEST (FittingAccuracy, ScannedLimbsKeepTheirVolume)
     {
       if (part.label <= 2) // head and torso: seen large enough to be well determined
         continue;
-      std::vector<Eigen::Vector3d> pts;
-      for (const auto &p : scan.cloud)
-        if (p.label == part.label && std::isfinite (p.z))
-          pts.emplace_back (p.x, p.y, p.z);
-      if (pts.size () < 150)
+      const Eigen::Matrix3Xd points = labelledPoints (scan, {part.label});
+      if (points.cols () < 150)
         continue;
-      Eigen::Matrix3Xd points (3, pts.size ());
-      for (std::size_t i = 0; i < pts.size (); ++i)
-        points.col (i) = pts[i];
       const SuperquadricFamily family;
       const auto first = family.fit (points, nullptr);
       ASSERT_TRUE (first);
@@ -445,14 +440,7 @@ TEST (FittingAccuracy, AStraightArmIsOneCylinderToTheSensor)
       "sensor": {"width": 450, "height": 450, "fov_deg": 30, "look_at": [0, 0, 40],
                  "position": [325.005, 325.005, 425.673], "up": [0, 0, 1]}})";
     const ScanResult scan = renderSceneText (scene, sourceDir () + "/data/models");
-    std::vector<Eigen::Vector3d> pts;
-    for (const auto &p : scan.cloud)
-      if ((p.label == 3 || p.label == 7) && std::isfinite (p.z)) // upper_arm_1, forearm_1
-        pts.emplace_back (p.x, p.y, p.z);
-    Eigen::Matrix3Xd points (3, pts.size ());
-    for (std::size_t i = 0; i < pts.size (); ++i)
-      points.col (i) = pts[i];
-    return points;
+    return labelledPoints (scan, {3, 7}); // upper_arm_1, forearm_1
   };
   FitOptions approximate;
   approximate.cost = FitCost::APPROXIMATE_DISTANCE;
