@@ -281,8 +281,9 @@ ensureDisplay (int argc, char **argv)
 int
 run (int argc, char **argv)
 {
-  print_info ("Render a cloud and its superquadric parts to a PNG image. For more information, use: %s -h\n",
-              argv[0]);
+  if (std::getenv (kUnderXvfbVariable) == nullptr) // re-run under xvfb-run: the banner was printed once
+    print_info ("Render a cloud and its superquadric parts to a PNG image. For more information, use: %s -h\n",
+                argv[0]);
   if (argc < 2)
   {
     printHelp (argv[0]);
