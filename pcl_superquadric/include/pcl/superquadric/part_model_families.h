@@ -69,7 +69,7 @@ public:
   /** \brief SuperquadricFitter::fitWithRestarts() with the one-sided restarts on: the previous model competes
     * with fresh starts, among them the solid behind a surface seen from one side, and of the equally good the
     * smallest wins (FitOptions::restart_volume_tolerance). Only here, not in every seed's and growing fit: there
-    * the one-sided starts cost 45% more time on the PCL tutorial's scene for more, smaller superquadrics. */
+    * the one-sided starts cost 55% more time on the PCL tutorial's scene (74 superquadrics instead of 46). */
   std::unique_ptr<PartModel> refine (const Eigen::Matrix3Xd &points, const PartModel &previous) const override;
 
 private:
