@@ -1,6 +1,8 @@
 #include "label_options.h"
 
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace pcl_sq_tools
 {
@@ -28,6 +30,21 @@ parseLabel (const std::string &text, std::uint32_t &label)
   label = static_cast<std::uint32_t> (v);
   return true;
 }
+
+/** The items of \a text between separators; false when it is empty or ends with one (an empty last item). Empty
+  * items elsewhere are kept (and fail as labels). */
+bool
+splitItems (const std::string &text, char separator, std::vector<std::string> &items)
+{
+  items.clear ();
+  if (text.empty () || text.back () == separator)
+    return false;
+  std::stringstream ss (text);
+  std::string item;
+  while (std::getline (ss, item, separator))
+    items.push_back (item);
+  return true;
+}
 } // namespace
 
 bool
@@ -36,11 +53,10 @@ parseLabelList (const std::string &text, std::vector<std::uint32_t> &out)
   out.clear ();
   if (text == "none")
     return true;
-  if (text.empty () || text.back () == ',')
+  std::vector<std::string> items;
+  if (!splitItems (text, ',', items))
     return false;
-  std::stringstream ss (text);
-  std::string item;
-  while (std::getline (ss, item, ','))
+  for (const std::string &item : items)
   {
     std::uint32_t label = 0;
     if (!parseLabel (item, label))
@@ -71,30 +87,24 @@ parseLabelGroups (const std::string &text, std::map<std::uint32_t, std::uint32_t
   out.clear ();
   if (text == "none")
     return true;
-  if (text.empty () || text.back () == ',')
+  std::vector<std::string> groups, members;
+  if (!splitItems (text, ',', groups))
     return false;
-  std::stringstream groups (text);
-  std::string group;
-  while (std::getline (groups, group, ','))
+  for (const std::string &group : groups)
   {
-    if (group.empty () || group.back () == '+')
+    if (!splitItems (group, '+', members) || members.size () < 2)
       return false;
-    std::stringstream members (group);
-    std::string item;
     std::uint32_t first = 0;
-    std::size_t count = 0;
-    while (std::getline (members, item, '+'))
+    for (std::size_t k = 0; k < members.size (); ++k)
     {
       std::uint32_t label = 0;
-      if (!parseLabel (item, label))
+      if (!parseLabel (members[k], label))
         return false;
-      if (count++ == 0)
+      if (k == 0)
         first = label;
       if (!out.emplace (label, first).second) // in this group or an earlier one already
         return false;
     }
-    if (count < 2)
-      return false;
   }
   return !out.empty ();
 }

@@ -227,16 +227,15 @@ main (int argc, char **argv)
                                           std::to_string (seg.blob.height) + " (WIDTH x HEIGHT must match)");
 
   std::vector<sq::SuperquadricPart> machine_parts, gt_parts;
-  for (auto [path, parts] : {std::make_pair (&parts_path, &machine_parts), std::make_pair (&gt_parts_path, &gt_parts)})
-  {
-    if (!want_parts)
-      break;
-    pcl_sq_tools::Stage loading ("Loading", *path);
-    std::string why;
-    if (!sq::loadSuperquadricPCD (*path, *parts, why))
-      return pcl_sq_tools::fail (kTool, why);
-    loading.done (std::to_string (parts->size ()) + " parts");
-  }
+  if (want_parts)
+    for (auto [path, parts] : {std::make_pair (&parts_path, &machine_parts), std::make_pair (&gt_parts_path, &gt_parts)})
+    {
+      pcl_sq_tools::Stage loading ("Loading", *path);
+      std::string why;
+      if (!sq::loadSuperquadricPCD (*path, *parts, why))
+        return pcl_sq_tools::fail (kTool, why);
+      loading.done (std::to_string (parts->size ()) + " parts");
+    }
 
   pcl_sq_tools::Stage evaluating ("Evaluating");
   sq::HooverResult result;

@@ -78,8 +78,7 @@ main (int argc, char **argv)
     options.cost = sq::FitCost::RADIAL_DISTANCE;
   else if (cost == "approx")
   {
-    options = sq::SuperquadricFamily::defaultFitOptions (); // the segmenter's final fit of a part:
-    options.one_sided_restarts = true;                         // SuperquadricFamily::refine
+    options = sq::SuperquadricFamily::finalFitOptions (); // the segmenter's final fit of a part
     options.robust = find_switch (argc, argv, "-robust");
   }
   else if (cost != "sb")

@@ -38,9 +38,8 @@ SuperquadricFamily::refine (const Eigen::Matrix3Xd &points, const PartModel &pre
   const auto *warm = dynamic_cast<const SuperquadricPartModel *> (&previous);
   if (!warm)
     return fit (points, nullptr);
-  FitOptions options = options_;
-  options.one_sided_restarts = true;
-  const FitResult result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
+  const FitResult result =
+      SuperquadricFitter (finalFitOptions (options_)).fitWithRestarts (points, warm->getSuperquadric ());
   if (!result.success)
     return nullptr;
   return std::make_unique<SuperquadricPartModel> (result.model);

@@ -469,13 +469,10 @@ restartScore (const Eigen::Matrix3Xd &points, const Superquadric &model, FitCost
 {
   if (cost != FitCost::APPROXIMATE_DISTANCE)
     return weightedRmsDistance (points, nullptr, model);
-  double sum = 0.0;
+  std::vector<double> distance (points.cols ());
   for (Eigen::Index i = 0; i < points.cols (); ++i)
-  {
-    const double d = model.approximateDistance (points.col (i));
-    sum += d * d;
-  }
-  return std::sqrt (sum / std::max<Eigen::Index> (1, points.cols ()));
+    distance[i] = model.approximateDistance (points.col (i));
+  return weightedRms (distance, nullptr);
 }
 
 Superquadric
@@ -923,6 +920,17 @@ SuperquadricFitter::oneSidedEstimate (const Eigen::Matrix3Xd &points, int z_axis
   return estimate;
 }
 
+/** A normalised starting superquadric brought inside the fit's bounds (exponents, and sizes relative to the
+  * points' RMS radius of 1). */
+static Superquadric
+withinBounds (Superquadric model, const FitOptions &options)
+{
+  model.setShape (std::clamp (model.getEpsilon1 (), options.min_epsilon, options.max_epsilon),
+                  std::clamp (model.getEpsilon2 (), options.min_epsilon, options.max_epsilon));
+  model.setSize (model.getSize ().cwiseMax (options.min_size_fraction).cwiseMin (options.max_size_factor));
+  return model;
+}
+
 /** Empty when the options are usable; otherwise why not. */
 static std::string
 invalidOptions (const FitOptions &options)
@@ -1008,13 +1016,7 @@ SuperquadricFitter::fitRestarting (const Eigen::Matrix3Xd &points, const Superqu
     for (int axis = 0; axis < 3; ++axis)
       starts.push_back (initialEstimate (support, axis));
     if (initial)
-    {
-      Superquadric start = normalise (*initial, centre, scale);
-      start.setShape (std::clamp (start.getEpsilon1 (), options_.min_epsilon, options_.max_epsilon),
-                      std::clamp (start.getEpsilon2 (), options_.min_epsilon, options_.max_epsilon));
-      start.setSize (start.getSize ().cwiseMax (options_.min_size_fraction).cwiseMin (options_.max_size_factor));
-      starts.push_back (start);
-    }
+      starts.push_back (withinBounds (normalise (*initial, centre, scale), options_));
     // The solid behind a surface seen from one side, its axis along the surface's largest spread (an elongated
     // part seen from the side): round, and as deep as the surface's curvature says. (Measured on the figurines'
     // ground-truth regions, the other axis assignments and rounder ends add nothing.)
@@ -1096,11 +1098,7 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
 
   Superquadric model = normalise (initial, centre, scale);
   if (options_.mode == FitMode::FULL)
-  {
-    model.setShape (std::clamp (model.getEpsilon1 (), options_.min_epsilon, options_.max_epsilon),
-                    std::clamp (model.getEpsilon2 (), options_.min_epsilon, options_.max_epsilon));
-    model.setSize (model.getSize ().cwiseMax (options_.min_size_fraction).cwiseMin (options_.max_size_factor));
-  }
+    model = withinBounds (model, options_);
 
   LmOutcome lm;
   std::vector<double> weights;

@@ -61,12 +61,20 @@ public:
     return options;
   }
 
+  /** \brief The options of a part's final fit (refine()): \a options with the one-sided restarts on. */
+  static FitOptions
+  finalFitOptions (FitOptions options = defaultFitOptions ())
+  {
+    options.one_sided_restarts = true;
+    return options;
+  }
+
   std::string name () const override { return "superquadric"; }
   PartModelType type () const override { return PartModelType::SUPERQUADRIC; }
   std::size_t minimumPoints () const override { return SuperquadricFitter::kMinimumPoints; }
   std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
   std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
-  /** \brief SuperquadricFitter::fitWithRestarts() with the one-sided restarts on: the previous model competes
+  /** \brief SuperquadricFitter::fitWithRestarts() with finalFitOptions(): the previous model competes
     * with fresh starts, among them the solid behind a surface seen from one side, and of the equally good the
     * smallest wins (FitOptions::restart_volume_tolerance). Only here, not in every seed's and growing fit: there
     * the one-sided starts cost 55% more time on the PCL tutorial's scene (74 superquadrics instead of 46). */
