@@ -46,6 +46,14 @@ target_compile_options(pcl_superquadric PRIVATE -Wall -Wextra)
 # Eigen must not spawn its own threads: parallelism is ours (OpenMP over points and seeds), and results
 # must not depend on the thread count.
 target_compile_definitions(pcl_superquadric PUBLIC EIGEN_DONT_PARALLELIZE)
+# PCL before 1.14 is built as C++14, where PCL_MAKE_ALIGNED_OPERATOR_NEW gives its classes (PointCloud, ...)
+# Eigen's aligned operator new/delete. In a C++17 translation unit Eigen leaves that macro empty, so an object
+# allocated inside a PCL library and released by a template instantiated here (a shared_ptr's deleter) was freed
+# with the global operator delete: ASan's alloc-dealloc-mismatch in GeometricConsistencyGrouping. PCL 1.14 fixed
+# it by exporting this definition (PointCloudLibrary/pcl#5793); it is PUBLIC so that our users get it too.
+if(PCL_VERSION VERSION_LESS 1.14)
+  target_compile_definitions(pcl_superquadric PUBLIC EIGEN_HAS_CXX17_OVERALIGN=0)
+endif()
 set_target_properties(pcl_superquadric PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 
 install(TARGETS pcl_superquadric EXPORT pcl_superquadricTargets
