@@ -187,6 +187,46 @@ TEST (RecoverAndSelect, ReseedingExplainsWhatTheFirstPassLeft)
   EXPECT_FALSE (recoverAndSelect (grid, kFamilies, bad, result, error));
 }
 
+TEST (RecoverAndSelect, CurvedPartsAreNotLeftToPlaneStrips)
+{
+  // The figurine's torso and limbs are curved (cross-section exponent 0.9-1): a plane seed on them grows into a strip
+  // and stops there. A superquadric fitted to the strip together with its whole neighbourhood fails where that
+  // reaches across the edges onto the arms and the neck, so the strip used to stay a plane and the rest of the torso
+  // unexplained (13% of the figurine's points over these four views). The family switch also fits the strip alone
+  // and grows it one stage (6.6%).
+  const double radius = 459.627, height = 425.673;
+  std::size_t figurine = 0, lost = 0;
+  for (int k = 0; k < 4; ++k)
+  {
+    const double azimuth = (-90.0 + 45.0 * k) * M_PI / 180.0;
+    std::string scene = test::figurineViewScene ();
+    const std::string old_position = "\"position\": [325.005, 325.005, 425.673]";
+    const std::size_t at = scene.find (old_position);
+    ASSERT_NE (at, std::string::npos);
+    scene.replace (at, old_position.size (),
+                   "\"position\": [" + std::to_string (radius * std::cos (azimuth)) + ", " +
+                       std::to_string (radius * std::sin (azimuth)) + ", " + std::to_string (height) + "]");
+    const ScanResult scan = test::renderSceneText (scene, test::sourceDir () + "/data/models");
+    RecoverAndSelectResult result;
+    std::string error;
+    ASSERT_TRUE (recoverAndSelect (toGrid (scan.cloud), kFamilies, {}, result, error)) << error;
+    std::size_t view_figurine = 0, view_lost = 0;
+    for (std::size_t i = 0; i < scan.cloud.size (); ++i)
+    {
+      if (!std::isfinite (scan.cloud[i].x) || scan.cloud[i].label == 0)
+        continue; // the table
+      ++view_figurine;
+      const std::uint32_t l = result.labels[i];
+      view_lost += l == 0 || result.parts[l - 1].model->type () == PartModelType::PLANE;
+    }
+    std::cout << "  view " << k << ": " << view_lost << " of " << view_figurine
+              << " figurine points unexplained or on planes\n";
+    figurine += view_figurine;
+    lost += view_lost;
+  }
+  EXPECT_LT (static_cast<double> (lost), 0.09 * static_cast<double> (figurine));
+}
+
 TEST (RecoverAndSelect, SameResultWhateverTheThreadCount)
 {
   const ScanResult scan = twoObjectScan ();

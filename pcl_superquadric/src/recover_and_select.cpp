@@ -244,8 +244,9 @@ refit (const OrganizedPoints &grid, const PartModelFamily &family, std::size_t f
 
 /** One growing stage of a description: add compatible neighbouring points up to \a depth rings and refit with
   * its family (warm start); keep the result while the error stays below the threshold. When the description
-  * stops growing, try once the other families on its region and unfiltered neighbourhood (a plane cannot grow
-  * around a cylinder, a superquadric can) and switch when that describes more points more compactly. */
+  * stops growing, try once the other families (a plane cannot grow around a cylinder, a superquadric can): each is
+  * fitted to the region and its unfiltered neighbourhood, and to the region alone and grown one stage from there;
+  * the description switches to the trial that describes more points more compactly. */
 void
 growDescription (Description &desc, const OrganizedPoints &grid,
                  const std::vector<std::shared_ptr<const PartModelFamily>> &families, double tau, double max_rms,
@@ -297,6 +298,26 @@ growDescription (Description &desc, const OrganizedPoints &grid,
     {
       best_value = value;
       best = std::move (trial);
+    }
+    // The unfiltered neighbourhood reaches across edges onto other parts, where one fit to all of it fails. So the
+    // family also fits the region alone and is judged one growing stage ahead: a plane strip on a figurine's
+    // torso becomes the superquadric that grows over the rest of it.
+    if (upperValue (desc.region.size () + around.size (), *families[f], p) <= best_value)
+      continue;
+    Description own = refit (grid, *families[f], f, nullptr, desc.region, tau, p, value);
+    if (!own.model || own.rms > max_rms)
+      continue;
+    const std::vector<int> ahead = neighbourhood (own, grid, own.model.get (), tau, max_step, depth, scratch);
+    if (ahead.empty ())
+      continue;
+    std::vector<int> grown_candidates = own.region;
+    grown_candidates.insert (grown_candidates.end (), ahead.begin (), ahead.end ());
+    std::sort (grown_candidates.begin (), grown_candidates.end ());
+    Description grown = refit (grid, *families[f], f, own.model.get (), grown_candidates, tau, p, value);
+    if (grown.model && grown.rms <= max_rms && value > best_value)
+    {
+      best_value = value;
+      best = std::move (grown);
     }
   }
   if (best.model)
