@@ -221,6 +221,16 @@ neighbourhood (const Description &desc, const OrganizedPoints &grid, const PartM
   return added;
 }
 
+/** A region and points added to it, as one sorted index list. */
+std::vector<int>
+joined (const std::vector<int> &region, const std::vector<int> &added)
+{
+  std::vector<int> all = region;
+  all.insert (all.end (), added.begin (), added.end ());
+  std::sort (all.begin (), all.end ());
+  return all;
+}
+
 /** Fits family \a f to the candidate points; the description of its inliers. */
 Description
 refit (const OrganizedPoints &grid, const PartModelFamily &family, std::size_t f, const PartModel *warm,
@@ -258,9 +268,7 @@ growDescription (Description &desc, const OrganizedPoints &grid,
   std::vector<int> added = neighbourhood (desc, grid, desc.model.get (), tau, max_step, depth, scratch, claims, self);
   if (!added.empty ())
   {
-    std::vector<int> candidates = desc.region;
-    candidates.insert (candidates.end (), added.begin (), added.end ());
-    std::sort (candidates.begin (), candidates.end ());
+    const std::vector<int> candidates = joined (desc.region, added);
     double value = 0.0;
     Description grown = refit (grid, *families[desc.family], desc.family, desc.model.get (), candidates, tau, p, value);
     if (grown.model && grown.rms <= max_rms && grown.region.size () > desc.region.size ())
@@ -282,9 +290,7 @@ growDescription (Description &desc, const OrganizedPoints &grid,
     return;
   desc.switch_tried = true;
   std::vector<int> around = neighbourhood (desc, grid, nullptr, tau, max_step, depth, scratch);
-  std::vector<int> candidates = desc.region;
-  candidates.insert (candidates.end (), around.begin (), around.end ());
-  std::sort (candidates.begin (), candidates.end ());
+  const std::vector<int> candidates = joined (desc.region, around);
   const double current = descriptionValue (desc.sqr_distance, desc.model->parameterCount (), tau, p);
   double best_value = current;
   Description best;
@@ -302,7 +308,7 @@ growDescription (Description &desc, const OrganizedPoints &grid,
     // The unfiltered neighbourhood reaches across edges onto other parts, where one fit to all of it fails. So the
     // family also fits the region alone and is judged one growing stage ahead: a plane strip on a figurine's
     // torso becomes the superquadric that grows over the rest of it.
-    if (upperValue (desc.region.size () + around.size (), *families[f], p) <= best_value)
+    if (upperValue (candidates.size (), *families[f], p) <= best_value)
       continue;
     Description own = refit (grid, *families[f], f, nullptr, desc.region, tau, p, value);
     if (!own.model || own.rms > max_rms)
@@ -310,10 +316,7 @@ growDescription (Description &desc, const OrganizedPoints &grid,
     const std::vector<int> ahead = neighbourhood (own, grid, own.model.get (), tau, max_step, depth, scratch);
     if (ahead.empty ())
       continue;
-    std::vector<int> grown_candidates = own.region;
-    grown_candidates.insert (grown_candidates.end (), ahead.begin (), ahead.end ());
-    std::sort (grown_candidates.begin (), grown_candidates.end ());
-    Description grown = refit (grid, *families[f], f, own.model.get (), grown_candidates, tau, p, value);
+    Description grown = refit (grid, *families[f], f, own.model.get (), joined (own.region, ahead), tau, p, value);
     if (grown.model && grown.rms <= max_rms && value > best_value)
     {
       best_value = value;
