@@ -17,5 +17,5 @@ for f in a b; do
   test -s "$work/$f.json"
   [ "$(head -c 8 "$work/$f.png" | od -An -tx1 | tr -d ' \n')" = "89504e470d0a1a0a" ] || { echo "$f.png is not a PNG"; exit 1; }
 done
-! cmp -s "$work/a.png" "$work/b.png"
+if cmp -s "$work/a.png" "$work/b.png"; then echo "the two renders are identical"; exit 1; fi
 echo "tools_recognize_render: 1 passed, 0 failed"
