@@ -41,6 +41,18 @@ grep -q "Recognizing" "$work/log.txt"
 # Deterministic.
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" "$models/h_object.json" -o "$work/det2.json" > /dev/null 2>&1
 cmp "$work/det.json" "$work/det2.json"
+# -trace: verified and rejected interpretations on stderr; -trace_all also the inconsistent matches, with the
+# constraint each fails; neither changes the detections.
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" "$models/h_object.json" -o "$work/det_t.json" -trace \
+  > /dev/null 2> "$work/trace.txt"
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" "$models/h_object.json" -o "$work/det_ta.json" -trace_all \
+  > /dev/null 2> "$work/trace_all.txt"
+cmp "$work/det.json" "$work/det_t.json"
+cmp "$work/det.json" "$work/det_ta.json"
+grep -q " verified \[accepted\]" "$work/trace.txt"
+if grep -q " inconsistent " "$work/trace.txt"; then echo "-trace printed inconsistent matches" >&2; exit 1; fi
+grep -Eq " inconsistent \[accepted\] (volume|extended volume|size|shape|distance)" "$work/trace_all.txt"
+[ "$(wc -l < "$work/trace_all.txt")" -gt "$(wc -l < "$work/trace.txt")" ]
 # With the labelled scan for verification, and the paper's search order.
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3.json" -cloud "$scans/complex_scene02.pcd" > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) >= 1, d" "$work/det3.json"

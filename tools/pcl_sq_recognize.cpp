@@ -64,6 +64,8 @@ printHelp (const char *name)
               "                     through it (the scan's VIEWPOINT is the sensor); 1 = off  (default: %g)\n",
               v.max_free_space_fraction);
   print_info ("  -trace             print every verified or rejected interpretation to stderr\n");
+  print_info ("  -trace_all         as -trace, and also every inconsistent match with the constraint it\n"
+              "                     fails and every structural prune (long: for diagnosing a miss)\n");
   print_info ("  -h                 this help\n");
   (void) s;
 }
@@ -115,7 +117,8 @@ main (int argc, char **argv)
   parse_argument (argc, argv, "-paper_order", paper_order);
   parse_argument (argc, argv, "-tolerance", verification.centre_tolerance_factor);
   parse_argument (argc, argv, "-free_space", verification.max_free_space_fraction);
-  const bool trace = find_switch (argc, argv, "-trace");
+  const bool trace_all = find_switch (argc, argv, "-trace_all");
+  const bool trace = trace_all || find_switch (argc, argv, "-trace");
   if (out_path.empty ())
     return pcl_sq_tools::fail (kTool, "missing -o detections.json (see -h)");
   if (!(max_detections >= 1 && max_detections <= 100000) || std::floor (max_detections) != max_detections)
@@ -132,7 +135,7 @@ main (int argc, char **argv)
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
                                                    "-free_space"},
-                                      {"-trace"}, pcds, models, unexpected))
+                                      {"-trace", "-trace_all"}, pcds, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
   if (pcds.size () != 1)
     return pcl_sq_tools::fail (kTool, "expected one scene .pcd file (see -h)");
@@ -234,6 +237,7 @@ main (int argc, char **argv)
   if (labelled)
     recognition.setInputCloud (labelled);
   sq::SearchOptions search;
+  search.trace_inconsistent = trace_all;
   if (paper_order == 1)
   {
     search.best_first = false;
@@ -244,8 +248,8 @@ main (int argc, char **argv)
   recognition.setVerificationOptions (verification);
   recognition.setMaxDetections (static_cast<int> (max_detections));
   if (trace)
-    recognition.setTraceCallback ([] (const sq::SearchTraceEntry &e) {
-      if (e.event == sq::SearchEvent::INCONSISTENT || e.event == sq::SearchEvent::PRUNED_STRUCTURE)
+    recognition.setTraceCallback ([trace_all] (const sq::SearchTraceEntry &e) {
+      if (!trace_all && (e.event == sq::SearchEvent::INCONSISTENT || e.event == sq::SearchEvent::PRUNED_STRUCTURE))
         return;
       std::string labels;
       for (const auto l : e.labels)
