@@ -402,6 +402,96 @@ TEST (ModelLearning, MinRealMatchesFromTheRecoveredCounts)
   EXPECT_EQ (learned.verification.min_real_matches, 3);
 }
 
+TEST (ModelLearning, MinConnectedMatchesCountsOnlyPartsJoinedToTheCentralPart)
+{
+  // A chain body - arm - hand and one body - leg - foot.
+  const char *const chain = R"({
+    "format": "pcl_superquadric.object_model", "version": 1, "name": "chain", "units": "mm",
+    "parts": [{"name": "body", "a": [10, 8, 15], "e": [0.5, 0.5]}, {"name": "arm", "a": [4, 4, 12], "e": [0.3, 1.0]},
+              {"name": "hand", "a": [3, 3, 4], "e": [0.5, 1.0]}, {"name": "leg", "a": [5, 5, 14], "e": [0.3, 1.0]},
+              {"name": "foot", "a": [3, 3, 5], "e": [0.5, 1.0]}],
+    "central_part": "body",
+    "joints": [{"parent": "body", "child": "arm", "r_parent": [0, 0, 15], "r_child": [0, 0, -12], "type": "flexible"},
+               {"parent": "arm", "child": "hand", "r_parent": [0, 0, 12], "r_child": [0, 0, -4], "type": "flexible"},
+               {"parent": "body", "child": "leg", "r_parent": [0, 0, -15], "r_child": [0, 0, 14], "type": "flexible"},
+               {"parent": "leg", "child": "foot", "r_parent": [0, 0, -14], "r_child": [0, 0, 5], "type": "flexible"}],
+    "search_order": ["body", "arm", "hand", "leg", "foot"],
+    "constraints": {"body": {"volume": [1, 100000]}, "arm": {"volume": [1, 100000]},
+                    "hand": {"volume": [1, 100000]}, "leg": {"volume": [1, 100000]}, "foot": {"volume": [1, 100000]}},
+    "verification": {"min_real_matches": 1}
+  })";
+  sq::ObjectModel model;
+  std::string error;
+  ASSERT_TRUE (sq::parseObjectModel (chain, model, error)) << error;
+  sq::ModelLearning learning;
+  learning.setInputModel (model);
+  sq::LearningOptions options;
+  options.learn_verification = false;
+  options.max_centre_offset = 0.0; // the hand-made examples' points lie on a line
+  options.min_real_matches = 1;
+  options.p_quantile = 0.0;
+  learning.setOptions (options);
+  // Recovered labels 1..5 hold the points of model parts 0..4 (body, arm, hand, leg, foot).
+  const auto example = [] (const std::vector<int> &recovered) {
+    std::vector<std::pair<std::uint32_t, int>> points;
+    std::vector<sq::SuperquadricPart> parts;
+    for (const int p : recovered)
+    {
+      add (points, 40, static_cast<std::uint32_t> (p + 1), p);
+      parts.push_back (part (static_cast<std::uint32_t> (p + 1)));
+    }
+    return handExample (points, parts);
+  };
+  const std::vector<sq::LearningExample> examples {
+      example ({0, 1, 2, 3}), // all four, all joined
+      example ({0, 2, 3}),    // the hand without its arm: 3 recovered, 2 joined (body, leg)
+      example ({1, 2, 3}),    // no body: not counted for P_c
+      example ({0, 1, 2})};   // 3 recovered, 3 joined
+  sq::ObjectModel learned;
+  sq::LearningReport report;
+  ASSERT_TRUE (learning.learn (examples, learned, report));
+  EXPECT_EQ (report.recovered_per_example, (std::vector<int> {4, 3, 3, 3}));
+  EXPECT_EQ (report.connected_per_example, (std::vector<int> {4, 2, -1, 3}));
+  EXPECT_EQ (learned.verification.min_real_matches, 3);
+  EXPECT_EQ (learned.verification.min_connected_matches, 2); // the lowest joined count (P - 1 = 2 as well)
+  EXPECT_EQ (report.min_connected_matches, 2);
+  EXPECT_NE (sq::toText (report).find ("P_c = 2"), std::string::npos) << sq::toText (report);
+  // The highest quantile: P = 4, and P_c the highest joined count, 4, capped at P - 1.
+  options.p_quantile = 1.0;
+  learning.setOptions (options);
+  ASSERT_TRUE (learning.learn (examples, learned, report));
+  EXPECT_EQ (learned.verification.min_real_matches, 4);
+  EXPECT_EQ (learned.verification.min_connected_matches, 3);
+  // The median: P = 3; the median joined count (3) capped at 2.
+  options.p_quantile = 0.5;
+  learning.setOptions (options);
+  ASSERT_TRUE (learning.learn (examples, learned, report));
+  EXPECT_EQ (learned.verification.min_real_matches, 3);
+  EXPECT_EQ (learned.verification.min_connected_matches, 2);
+  // Below the cap: the highest quantile over examples whose joined counts stay low (P = 4, P - 1 = 3, P_c = 2).
+  options.p_quantile = 1.0;
+  learning.setOptions (options);
+  const std::vector<sq::LearningExample> loose {example ({1, 2, 3, 4}), example ({0, 2, 4}), example ({0, 3})};
+  ASSERT_TRUE (learning.learn (loose, learned, report));
+  EXPECT_EQ (report.connected_per_example, (std::vector<int> {-1, 1, 2}));
+  EXPECT_EQ (learned.verification.min_real_matches, 4);
+  EXPECT_EQ (learned.verification.min_connected_matches, 2);
+  // P = 1 (an arm alone, the lowest quantile): P_c = 0, not checked.
+  options.p_quantile = 0.0;
+  learning.setOptions (options);
+  std::vector<sq::LearningExample> more = examples;
+  more.push_back (example ({1}));
+  ASSERT_TRUE (learning.learn (more, learned, report));
+  EXPECT_EQ (learned.verification.min_real_matches, 1);
+  EXPECT_EQ (learned.verification.min_connected_matches, 0);
+  // Off: 0, and the learned model is written without it.
+  options.learn_min_connected = false;
+  learning.setOptions (options);
+  ASSERT_TRUE (learning.learn (examples, learned, report));
+  EXPECT_EQ (learned.verification.min_connected_matches, 0);
+  EXPECT_EQ (sq::toJson (learned).find ("min_connected_matches"), std::string::npos);
+}
+
 TEST (ModelLearning, VerificationThresholdsAndTheLearnedModelRecognisesItsExamples)
 {
   const sq::ObjectModel model = toyModel ();

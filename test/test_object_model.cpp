@@ -173,6 +173,7 @@ expectModelsEqual (const ObjectModel &a, const ObjectModel &b)
     }
   }
   EXPECT_EQ (a.verification.min_real_matches, b.verification.min_real_matches);
+  EXPECT_EQ (a.verification.min_connected_matches, b.verification.min_connected_matches);
   EXPECT_EQ (a.verification.max_fit_error, b.verification.max_fit_error);
   EXPECT_EQ (a.verification.max_pole_displacement, b.verification.max_pole_displacement);
   EXPECT_NEAR (a.verification.max_rigid_angle, b.verification.max_rigid_angle, 1e-12);
@@ -992,6 +993,33 @@ TEST (ObjectModelValidation, MinRealMatchesOutOfRange)
   expectJsonError (j, "verification.min_real_matches", "integer");
   j["verification"]["min_real_matches"] = 18446744073709551615ull;
   expectJsonError (j, "verification.min_real_matches", "range");
+}
+
+TEST (ObjectModelValidation, MinConnectedMatches)
+{
+  // Absent: 0, not checked (the paper's verification); present: an integer in [0, P].
+  ObjectModel m;
+  std::string error;
+  json j = baseJson ();
+  ASSERT_TRUE (parseObjectModel (j.dump (), m, error)) << error;
+  EXPECT_EQ (m.verification.min_connected_matches, 0);
+  j["verification"]["min_connected_matches"] = 2;
+  ASSERT_TRUE (parseObjectModel (j.dump (), m, error)) << error;
+  EXPECT_EQ (m.verification.min_connected_matches, 2);
+  // Written back only when set, and read back equal.
+  ObjectModel back;
+  ASSERT_TRUE (parseObjectModel (toJson (m), back, error)) << error;
+  EXPECT_EQ (back.verification.min_connected_matches, 2);
+  EXPECT_NE (toJson (m).find ("\"min_connected_matches\": 2"), std::string::npos);
+  m.verification.min_connected_matches = 0;
+  EXPECT_EQ (toJson (m).find ("min_connected_matches"), std::string::npos);
+  // P = 2 in the base model.
+  j["verification"]["min_connected_matches"] = 3;
+  expectJsonError (j, "verification.min_connected_matches", "[0, 2]");
+  j["verification"]["min_connected_matches"] = -1;
+  expectJsonError (j, "verification.min_connected_matches", "[0, 2]");
+  j["verification"]["min_connected_matches"] = 1.5;
+  expectJsonError (j, "verification.min_connected_matches", "integer");
 }
 
 TEST (ObjectModelValidation, OtherVerificationValues)

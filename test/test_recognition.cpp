@@ -503,6 +503,29 @@ simulateFigurine (bool with_figurine, std::uint64_t seed)
   EXPECT_TRUE (sq::renderScene (scene, result, error, 2)) << error;
   return result;
 }
+
+/** The correct interpretation of a simulated figurine scan: each scene part's labelled range points, and per model
+  * part the scene part with its label when it has at least 50 points (figurine part p carries label p + 1). */
+void
+correctInterpretation (const sq::ObjectModel &figurine, const sq::ScanResult &scan,
+                       std::vector<Eigen::Matrix3Xd> &regions, std::vector<int> &assignment)
+{
+  regions.assign (scan.parts.size (), Eigen::Matrix3Xd ());
+  assignment.assign (figurine.parts.size (), -1);
+  for (std::size_t s = 0; s < scan.parts.size (); ++s)
+  {
+    std::vector<Vector3d> points;
+    for (const auto &p : scan.cloud)
+      if (p.label == scan.parts[s].label && std::isfinite (p.z))
+        points.emplace_back (p.x, p.y, p.z);
+    regions[s].resize (3, static_cast<Eigen::Index> (points.size ()));
+    for (std::size_t i = 0; i < points.size (); ++i)
+      regions[s].col (static_cast<Eigen::Index> (i)) = points[i];
+    const auto label = scan.parts[s].label;
+    if (label >= 1 && label <= figurine.parts.size () && points.size () >= 50)
+      assignment[label - 1] = static_cast<int> (s);
+  }
+}
 } // namespace
 
 TEST (FigurineRecognition, SimulatedScanWithRangeImageVerification)
@@ -538,22 +561,9 @@ TEST (FigurineRecognition, FreeSpaceRejectsPartsTheSensorLookedThrough)
   const sq::ObjectModel figurine = loadModel ("figurine.json");
   const sq::ScanResult scan = simulateFigurine (true, 7);
   const sq::ScanResult empty = simulateFigurine (false, 7);
-  std::vector<Eigen::Matrix3Xd> regions (scan.parts.size ());
-  std::vector<int> assignment (figurine.parts.size (), -1);
-  for (std::size_t s = 0; s < scan.parts.size (); ++s)
-  {
-    std::vector<Vector3d> points;
-    for (const auto &p : scan.cloud)
-      if (p.label == scan.parts[s].label && std::isfinite (p.z))
-        points.emplace_back (p.x, p.y, p.z);
-    regions[s].resize (3, static_cast<Eigen::Index> (points.size ()));
-    for (std::size_t i = 0; i < points.size (); ++i)
-      regions[s].col (static_cast<Eigen::Index> (i)) = points[i];
-    // Figurine part p carries label p + 1 (object 0).
-    const auto label = scan.parts[s].label;
-    if (label >= 1 && label <= figurine.parts.size () && points.size () >= 50)
-      assignment[label - 1] = static_cast<int> (s);
-  }
+  std::vector<Eigen::Matrix3Xd> regions;
+  std::vector<int> assignment;
+  correctInterpretation (figurine, scan, regions, assignment);
   ASSERT_GE (std::count_if (assignment.begin (), assignment.end (), [] (int a) { return a >= 0; }), 8);
   auto freeSpace = [] (const pcl::PointCloud<pcl::PointXYZL> &cloud) {
     Eigen::Matrix3Xd points (3, cloud.size ());
@@ -589,6 +599,54 @@ TEST (FigurineRecognition, FreeSpaceRejectsPartsTheSensorLookedThrough)
   verifier.setOptions (sq::VerificationOptions ());
   verifier.setFreeSpaceCheck (nullptr);
   EXPECT_TRUE (verifier.verify (assignment).accepted ());
+}
+
+TEST (FigurineRecognition, MinConnectedMatchesIgnoresMatchesBelowAWildcard)
+{
+  // The correct interpretation with two limbs' upper parts made wildcards: the parts below them stay matched but
+  // are joined to the torso through no matched joint.
+  sq::ObjectModel figurine = loadModel ("figurine.json");
+  const sq::ScanResult scan = simulateFigurine (true, 7);
+  std::vector<Eigen::Matrix3Xd> regions;
+  std::vector<int> assignment;
+  correctInterpretation (figurine, scan, regions, assignment);
+  ASSERT_GE (assignment[figurine.partIndex ("torso")], 0);
+  const int all = static_cast<int> (std::count_if (assignment.begin (), assignment.end (), [] (int a) { return a >= 0; }));
+  std::vector<int> cut = assignment;
+  int limbs = 0;
+  for (const auto &limb : std::vector<std::pair<std::string, std::string>> {
+           {"upper_arm_1", "forearm_1"}, {"upper_arm_2", "forearm_2"}, {"thigh_1", "shank_1"}, {"thigh_2", "shank_2"}})
+    if (limbs < 2 && assignment[figurine.partIndex (limb.first)] >= 0 && assignment[figurine.partIndex (limb.second)] >= 0)
+    {
+      cut[figurine.partIndex (limb.first)] = -1;
+      ++limbs;
+    }
+  ASSERT_EQ (limbs, 2) << "the simulated view shows fewer than two whole limbs";
+  sq::InterpretationVerifier verifier;
+  verifier.setModel (figurine);
+  verifier.setSceneParts (scan.parts);
+  verifier.setRegions (regions);
+  verifier.setOptions (sq::VerificationOptions ());
+  EXPECT_EQ (verifier.connectedMatches (assignment), all);
+  EXPECT_EQ (verifier.connectedMatches (cut), all - 4); // two wildcards, two matches below them
+  std::vector<int> no_torso = assignment;
+  no_torso[figurine.partIndex ("torso")] = -1;
+  EXPECT_EQ (verifier.connectedMatches (no_torso), 0); // the central part a wildcard
+  ASSERT_TRUE (verifier.verify (cut).accepted ()) << verifier.verify (cut).reason; // Table 4: no P_c
+
+  // P = P_c = the joined count: accepted; one more: rejected at the size stage, although P alone would pass.
+  figurine.verification.min_real_matches = all - 4;
+  figurine.verification.min_connected_matches = all - 4;
+  verifier.setModel (figurine);
+  EXPECT_TRUE (verifier.verify (cut).accepted ());
+  figurine.verification.min_connected_matches = all - 3;
+  figurine.verification.min_real_matches = all - 3;
+  verifier.setModel (figurine);
+  const sq::VerificationResult rejected = verifier.verify (cut);
+  EXPECT_EQ (rejected.real_matches, all - 2);
+  EXPECT_EQ (rejected.stage, sq::VerificationStage::SIZE);
+  EXPECT_NE (rejected.reason.find ("P_c"), std::string::npos) << rejected.reason;
+  EXPECT_TRUE (verifier.verify (assignment).accepted ()) << verifier.verify (assignment).reason;
 }
 
 TEST (FigurineRecognition, Deterministic)

@@ -76,6 +76,9 @@ printHelp (const char *name)
               o.p_quantile);
   print_info ("  -min_P N             ... but at least N                                   (default: %d)\n",
               o.min_real_matches);
+  print_info ("  -connected 0|1       learn P_c, the least number of matches joined to the central part\n"
+              "                       through matched joints (the same quantile, at most P); 0 writes none\n"
+              "                                                                        (default: 1)\n");
   print_info ("  -verification 0|1    learn E and D_i from refits of the correct interpretation (default: 1)\n");
   print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
               o.verification.centre_tolerance_factor);
@@ -183,7 +186,7 @@ main (int argc, char **argv)
   const bool gt_parts = find_switch (argc, argv, "-gt_parts");
   sq::LearningOptions options;
   options.all_constraints = find_switch (argc, argv, "-all_constraints");
-  int object = -1, verification = 1, threads = 0;
+  int object = -1, verification = 1, connected = 1, threads = 0;
   double threshold = 0.0;
   if (!pcl_sq_tools::parseOption (argc, argv, "-object", object) ||
       !pcl_sq_tools::parseOption (argc, argv, "-margin", options.margin) ||
@@ -197,10 +200,12 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-p_quantile", options.p_quantile) ||
       !pcl_sq_tools::parseOption (argc, argv, "-min_P", options.min_real_matches) ||
       !pcl_sq_tools::parseOption (argc, argv, "-verification", verification) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threads", threads))
     return 1;
   options.learn_verification = verification == 1;
+  options.learn_min_connected = connected == 1;
   if (out_path.empty ())
     return pcl_sq_tools::fail (kTool, "missing -o learned.json (see -h)");
   if (find_argument (argc, argv, "-object") >= 0 && !(object >= 0 && object < 10000000))
@@ -224,6 +229,8 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-min_points, -min_observations and -min_P must be >= 1");
   if (verification != 0 && verification != 1)
     return pcl_sq_tools::fail (kTool, "-verification must be 0 or 1");
+  if (connected != 0 && connected != 1)
+    return pcl_sq_tools::fail (kTool, "-connected must be 0 or 1");
   if (!inRange (threshold, 0.0, 1e15))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (threads < 0 || threads > 1024)
@@ -236,7 +243,7 @@ main (int argc, char **argv)
   std::vector<std::string> scans, models;
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
-                                      "-min_observations", "-p_quantile", "-min_P", "-verification", "-threshold",
+                                      "-min_observations", "-p_quantile", "-min_P", "-verification", "-connected", "-threshold",
                                       "-threads"};
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, valued, {"-gt_parts", "-all_constraints"}, scans, models, unexpected))
@@ -349,7 +356,8 @@ main (int argc, char **argv)
   sq::LearningReport report;
   if (!learner.learn (examples, learned, report))
     return pcl_sq_tools::fail (kTool, "learning failed (see the message above)");
-  learning.done ("P = " + std::to_string (report.min_real_matches));
+  learning.done ("P = " + std::to_string (report.min_real_matches) + ", P_c = " +
+                 std::to_string (report.min_connected_matches));
   print_info ("%s", sq::toText (report).c_str ());
 
   // The learned model, with a description of how it was made (parseObjectModel reads it like any model).
@@ -362,6 +370,7 @@ main (int argc, char **argv)
               << " as the input model: margin " << options.margin << ", trim " << options.trim << ", min_overlap "
               << options.min_overlap << ", min_observations " << options.min_observations << ", P quantile "
               << options.p_quantile << " (at least " << options.min_real_matches << ")"
+              << (options.learn_min_connected ? ", P_c learned" : ", no P_c")
               << (options.learn_verification ? ", E and D_i learned" : ", verification kept")
               << (options.all_constraints ? ", all constraints" : "") << ". Not learned (kept from the input):";
   int kept = 0;

@@ -589,6 +589,26 @@ InterpretationVerifier::freeSpaceFraction (int part, int scene_index, const Supe
   return counts.violatingFraction ();
 }
 
+int
+InterpretationVerifier::connectedMatches (const std::vector<int> &assignment) const
+{
+  if (central_ < 0 || assignment.size () != model_.parts.size () || assignment[central_] < 0)
+    return 0;
+  // The joints form a tree rooted at the central part (loadObjectModel checks it): walk the matched subtree.
+  std::vector<int> stack {central_};
+  int connected = 0;
+  while (!stack.empty ())
+  {
+    const int p = stack.back ();
+    stack.pop_back ();
+    ++connected;
+    for (const int k : child_joints_[static_cast<std::size_t> (p)])
+      if (assignment[static_cast<std::size_t> (joint_child_[k])] >= 0)
+        stack.push_back (joint_child_[k]);
+  }
+  return connected;
+}
+
 VerificationResult
 InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) const
 {
@@ -612,6 +632,14 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
                                                 std::to_string (model_.verification.min_real_matches));
   if (central_ < 0 || assignment[central_] < 0)
     return reject (VerificationStage::CENTRAL_PART, "the central part '" + model_.central_part + "' is a wildcard");
+  if (model_.verification.min_connected_matches > 0)
+  {
+    const int connected = connectedMatches (assignment);
+    if (connected < model_.verification.min_connected_matches)
+      return reject (VerificationStage::SIZE, std::to_string (connected) +
+                                                  " matches joined to the central part through matched joints < P_c = " +
+                                                  std::to_string (model_.verification.min_connected_matches));
+  }
 
   if (!checkStructureInto (assignment, result))
     return result;

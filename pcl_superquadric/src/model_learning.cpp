@@ -434,6 +434,19 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
       }
     }
     report.recovered_per_example.push_back (recovered);
+    int connected = 0;
+    for (int p = 0; p < n; ++p)
+    {
+      // Joined when every part from p up to the central part is recovered (the joints form a tree).
+      int q = p;
+      while (q >= 0 && rep[q] >= 0 && q != central)
+      {
+        const Joint *joint = model_.parentJoint (model_.parts[q].name);
+        q = joint ? model_.partIndex (joint->parent) : -1;
+      }
+      connected += q == central && rep[central] >= 0;
+    }
+    report.connected_per_example.push_back (rep[central] >= 0 ? connected : -1);
     if (o.learn_verification && rep[central] >= 0)
     {
       InterpretationVerifier verifier;
@@ -531,6 +544,27 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
   out.verification.min_real_matches = std::max (1, std::min (n, std::max (o.min_real_matches, counts[at])));
   report.min_real_matches = out.verification.min_real_matches;
   report.min_real_matches_learned = true;
+  // P_c, the same quantile of the joined counts.
+  out.verification.min_connected_matches = 0;
+  if (o.learn_min_connected)
+  {
+    // Over the examples whose central part was recovered: without it no interpretation can be verified.
+    std::vector<int> joined;
+    for (const int c : report.connected_per_example)
+      if (c >= 0)
+        joined.push_back (c);
+    std::sort (joined.begin (), joined.end ());
+    // At most P - 1: one of P matches may hang below a wildcard (an upper and a lower limb recovered as one
+    // part and matched as the lower is common), so P_c = 0 (not checked) for P = 1.
+    if (!joined.empty ())
+    {
+      const std::size_t q =
+          static_cast<std::size_t> (std::floor (o.p_quantile * static_cast<double> (joined.size () - 1)));
+      out.verification.min_connected_matches =
+          std::max (0, std::min (out.verification.min_real_matches - 1, joined[q]));
+    }
+  }
+  report.min_connected_matches = out.verification.min_connected_matches;
   learned = out;
   return true;
 }
@@ -543,6 +577,9 @@ toText (const LearningReport &report)
     << " with the central part recovered and refitted; model parts recovered per example:";
   for (const int r : report.recovered_per_example)
     s << " " << r;
+  s << "\njoined to the central part through recovered joints, per example:";
+  for (const int r : report.connected_per_example)
+    s << " " << (r >= 0 ? std::to_string (r) : std::string ("-"));
   s << "\n";
   for (const PartLearningReport &p : report.parts)
   {
@@ -568,7 +605,7 @@ toText (const LearningReport &report)
         s << "[" << q.written.min << ", " << q.written.max << "]\n";
     }
   }
-  s << "P = " << report.min_real_matches << "\n";
+  s << "P = " << report.min_real_matches << ", P_c = " << report.min_connected_matches << "\n";
   return s.str ();
 }
 

@@ -36,6 +36,7 @@
  *     },                                                               search_order, at most once per part
  *     "verification": {                                optional; all keys optional
  *       "min_real_matches": 5,                         P, integer in [1, number of parts] (default 1)
+ *       "min_connected_matches": 4,                    P_c, integer in [0, P] (default 0 = not checked)
  *       "max_fit_error": 2.5,                          E > 0 (default 2.5)
  *       "max_pole_displacement": {"torso": 3},         D_i >= 0 per part name (unreliable parts)
  *       "max_rigid_angle_deg": 20}                     in [0, 180] (default 20.05 = 0.35 rad)
@@ -458,7 +459,8 @@ parseVerification (const json &root, ObjectModel &model, const PartNames &names)
     return;
   requireObject (*ver, "verification");
   checkKeys (*ver, "verification",
-             {"min_real_matches", "max_fit_error", "max_pole_displacement", "max_rigid_angle_deg"});
+             {"min_real_matches", "min_connected_matches", "max_fit_error", "max_pole_displacement",
+              "max_rigid_angle_deg"});
   VerificationParameters &vp = model.verification;
   if (const json *p = optionalKey (*ver, "min_real_matches"))
   {
@@ -467,6 +469,14 @@ parseVerification (const json &root, ObjectModel &model, const PartNames &names)
       fail ("verification.min_real_matches",
             "must be in [1, " + std::to_string (model.parts.size ()) + "] (the number of parts)");
     vp.min_real_matches = static_cast<int> (v);
+  }
+  if (const json *p = optionalKey (*ver, "min_connected_matches"))
+  {
+    const long long v = getInteger (*p, "verification.min_connected_matches");
+    if (v < 0 || v > vp.min_real_matches)
+      fail ("verification.min_connected_matches",
+            "must be in [0, " + std::to_string (vp.min_real_matches) + "] (0 to min_real_matches)");
+    vp.min_connected_matches = static_cast<int> (v);
   }
   if (const json *e = optionalKey (*ver, "max_fit_error"))
   {
@@ -792,6 +802,8 @@ toJson (const ObjectModel &model)
     root["constraints"] = constraints;
     ojson ver;
     ver["min_real_matches"] = model.verification.min_real_matches;
+    if (model.verification.min_connected_matches > 0)
+      ver["min_connected_matches"] = model.verification.min_connected_matches;
     ver["max_fit_error"] = model.verification.max_fit_error;
     ojson poles = ojson::object ();
     for (const auto &kv : model.verification.max_pole_displacement)

@@ -27,7 +27,7 @@ namespace superquadric
 enum class VerificationStage
 {
   ACCEPTED,
-  SIZE,           ///< fewer than P real matches
+  SIZE,           ///< fewer than P real matches (or than P_c matches joined to the central part)
   CENTRAL_PART,   ///< the central part is a wildcard (the object pose cannot be configured)
   CONFIGURATION,  ///< a matched scene part is too far from where the configured model puts its part
   RIGID_JOINT,    ///< the angle between the main axes of rigidly joined parts differs from the model's
@@ -166,6 +166,13 @@ public:
     * matched (otherwise the model is placed at the origin). */
   std::vector<Superquadric>
   configure (const std::vector<int> &assignment) const;
+
+  /** \brief Matched parts joined to the central part through matched joints, the central part included (0 when
+    * the central part is a wildcard or the assignment does not cover the model); checked against
+    * VerificationParameters::min_connected_matches.
+    * \param[in] assignment scene part index per model part, -1 = wildcard */
+  int
+  connectedMatches (const std::vector<int> &assignment) const;
 
 private:
   static constexpr std::size_t kMaxCachedRejections = 200000;

@@ -79,6 +79,11 @@ struct LearningOptions
   double p_quantile {0.1};
   /** ... but never below this (nor above the number of parts). */
   int min_real_matches {3};
+  /** P_c (VerificationParameters::min_connected_matches): the same p_quantile, over the examples whose central
+    * part is recovered, of the number of recovered parts joined to it through recovered joints, at most P - 1 (one
+    * of P matches may hang below a wildcard: an upper and a lower limb recovered as one part are matched as the
+    * lower); false writes 0 (not checked, the paper's verification). */
+  bool learn_min_connected {true};
   /** Learn E and D_i from the pose-only refit of the correctly assigned parts (InterpretationVerifier with P = 1
     * and E, D_i open); false keeps the input's verification parameters. */
   bool learn_verification {true};
@@ -131,6 +136,9 @@ struct LearningReport
   int examples {0};
   /** Per example: the number of model parts recovered. */
   std::vector<int> recovered_per_example;
+  /** Per example: the recovered parts joined to the recovered central part through recovered joints (-1 when the
+    * central part is not recovered; such examples do not count for P_c). */
+  std::vector<int> connected_per_example;
   /** Examples whose (structurally consistent part of the) correct interpretation was refitted (gave E / D
     * observations). */
   int verified_examples {0};
@@ -138,6 +146,8 @@ struct LearningReport
   /** P as written, and whether it was learned. */
   int min_real_matches {0};
   bool min_real_matches_learned {false};
+  /** P_c as written (0 = not checked). */
+  int min_connected_matches {0};
 };
 
 /** \brief Learns an object model's match constraints (V, V', S, H, D; Sec. 2.5 of Krivic & Solina 2004) and
