@@ -69,8 +69,9 @@ def main():
             continue
         m = json.load(open(os.path.join(out_dir, model + ".json")))
         v = m.get("verification", {})
-        print("`%s.json`: P = %s, E = %s, D = %s.\n" % (model, v.get("min_real_matches"), v.get("max_fit_error"),
-                                                     json.dumps(v.get("max_pole_displacement", {}))))
+        print("`%s.json`: P = %s, P_c = %s, E = %s, D = %s.\n" % (
+            model, v.get("min_real_matches"), v.get("min_connected_matches", 0), v.get("max_fit_error"),
+            json.dumps(v.get("max_pole_displacement", {}))))
         print("```\n" + json.dumps(m.get("constraints", {}), indent=None)[:4000] + "\n```\n")
     clutter = os.environ.get("CLUTTER_SETS", "").split()
     if clutter:

@@ -492,6 +492,31 @@ TEST (ModelLearning, MinConnectedMatchesCountsOnlyPartsJoinedToTheCentralPart)
   EXPECT_EQ (sq::toJson (learned).find ("min_connected_matches"), std::string::npos);
 }
 
+TEST (ModelLearning, TheInputsPcDoesNotFilterTheVerificationObservations)
+{
+  // E and D_i come from refits of the correct interpretations with P, P_c, E and D_i open: an input model whose P_c
+  // exceeds what the examples show (body and arm joined: 2) changes nothing.
+  const sq::ObjectModel model = toyModel ();
+  sq::ObjectModel strict = model;
+  strict.verification.min_connected_matches = 3;
+  sq::LearningOptions options;
+  options.min_real_matches = 2;
+  const std::vector<sq::LearningExample> examples = toyExamples (model, 8, 0.08, 11);
+  sq::ModelLearning learning;
+  learning.setOptions (options);
+  sq::ObjectModel plain_learned, strict_learned;
+  sq::LearningReport plain_report, strict_report;
+  learning.setInputModel (model);
+  ASSERT_TRUE (learning.learn (examples, plain_learned, plain_report));
+  learning.setInputModel (strict);
+  ASSERT_TRUE (learning.learn (examples, strict_learned, strict_report));
+  EXPECT_EQ (plain_report.verified_examples, 8);
+  EXPECT_EQ (strict_report.verified_examples, 8);
+  EXPECT_EQ (strict_learned.verification.max_fit_error, plain_learned.verification.max_fit_error);
+  EXPECT_EQ (strict_learned.verification.max_pole_displacement, plain_learned.verification.max_pole_displacement);
+  EXPECT_EQ (strict_learned.verification.min_connected_matches, 1); // learned: P = 2, so at most 1
+}
+
 TEST (ModelLearning, VerificationThresholdsAndTheLearnedModelRecognisesItsExamples)
 {
   const sq::ObjectModel model = toyModel ();

@@ -17,6 +17,8 @@
 #include <fstream>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "test_paths.h"
 
@@ -1014,12 +1016,11 @@ TEST (ObjectModelValidation, MinConnectedMatches)
   m.verification.min_connected_matches = 0;
   EXPECT_EQ (toJson (m).find ("min_connected_matches"), std::string::npos);
   // P = 2 in the base model.
-  j["verification"]["min_connected_matches"] = 3;
-  expectJsonError (j, "verification.min_connected_matches", "[0, 2]");
-  j["verification"]["min_connected_matches"] = -1;
-  expectJsonError (j, "verification.min_connected_matches", "[0, 2]");
-  j["verification"]["min_connected_matches"] = 1.5;
-  expectJsonError (j, "verification.min_connected_matches", "integer");
+  for (const auto &bad : std::vector<std::pair<json, std::string>> {{3, "[0, 2]"}, {-1, "[0, 2]"}, {1.5, "integer"}})
+  {
+    j["verification"]["min_connected_matches"] = bad.first;
+    expectJsonError (j, "verification.min_connected_matches", bad.second);
+  }
 }
 
 TEST (ObjectModelValidation, OtherVerificationValues)

@@ -77,7 +77,8 @@ printHelp (const char *name)
   print_info ("  -min_P N             ... but at least N                                   (default: %d)\n",
               o.min_real_matches);
   print_info ("  -connected 0|1       learn P_c, the least number of matches joined to the central part\n"
-              "                       through matched joints (the same quantile, at most P); 0 writes none\n"
+              "                       through matched joints (the same quantile, at most P - 1: none when\n"
+              "                       P = 1); 0 writes none (P_c not checked, even if the input has one)\n"
               "                                                                        (default: 1)\n");
   print_info ("  -verification 0|1    learn E and D_i from refits of the correct interpretation (default: 1)\n");
   print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
@@ -370,7 +371,7 @@ main (int argc, char **argv)
               << " as the input model: margin " << options.margin << ", trim " << options.trim << ", min_overlap "
               << options.min_overlap << ", min_observations " << options.min_observations << ", P quantile "
               << options.p_quantile << " (at least " << options.min_real_matches << ")"
-              << (options.learn_min_connected ? ", P_c learned" : ", no P_c")
+              << (report.min_connected_matches > 0 ? ", P_c learned" : ", no P_c")
               << (options.learn_verification ? ", E and D_i learned" : ", verification kept")
               << (options.all_constraints ? ", all constraints" : "") << ". Not learned (kept from the input):";
   int kept = 0;

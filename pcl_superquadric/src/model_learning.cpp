@@ -241,13 +241,14 @@ struct PartSamples
   int off_centre {0};
 };
 
-/** Verification model: P, E and D_i open, so that the refit errors of the correct interpretation can be read (the
-  * structural checks stay as the model has them). */
+/** Verification model: P, P_c, E and D_i open, so that the refit errors of the correct interpretation can be read
+  * (the structural checks stay as the model has them). */
 ObjectModel
 openVerificationModel (const ObjectModel &model)
 {
   ObjectModel open = model;
   open.verification.min_real_matches = 1;
+  open.verification.min_connected_matches = 0;
   open.verification.max_fit_error = 1e12;
   for (auto &d : open.verification.max_pole_displacement)
     d.second = 1e12;

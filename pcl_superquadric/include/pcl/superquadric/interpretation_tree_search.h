@@ -70,7 +70,7 @@ struct SearchOptions
   /** Trace INCONSISTENT events as well (many in large scenes; off by default). */
   bool trace_inconsistent {false};
   /** Verify interpretations (off: every consistent leaf counts as verified with score = real matches, which
-    * measures the bare tree search; the size threshold P still applies). */
+    * measures the bare tree search; the size threshold P still applies, P_c, a verification step, does not). */
   bool verify {true};
   /** Largest number of tree nodes expanded per search. */
   std::uint64_t max_nodes {20000000};

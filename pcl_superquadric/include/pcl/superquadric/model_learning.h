@@ -163,7 +163,7 @@ struct LearningReport
   * the input's S_i (observed for V' when the part has neighbours there, else for V, as the matcher applies
   * them), and the distances between representatives' centres for the D_ij constraints. With
   * \c learn_verification the representatives form the interpretation that is verified (InterpretationVerifier
-  * with the range points of each recovered part, P, E and D_i open, the structural checks as the recognition
+  * with the range points of each recovered part, P, P_c, E and D_i open, the structural checks as the recognition
   * runs them): from the central part (which must be recovered), each representative in search order joins it
   * when the interpretation still passes the structural checks, and the pose-only refit of that interpretation
   * gives the observations: the refit errors of parts without D_i for E, the pole displacements for D_i.
@@ -171,7 +171,9 @@ struct LearningReport
   * Intervals: the observed values, far outliers (\c outlier_factor, on a log scale) and \c trim of each tail
   * dropped, widened by the relative \c margin; thresholds
   * E and D_i: the trimmed maximum times (1 + margin). P: the \c p_quantile of the per-example number of
-  * recovered model parts, within [min_real_matches, number of parts]. A quantity with fewer than
+  * recovered model parts, within [min_real_matches, number of parts]. P_c (\c learn_min_connected): the same
+  * quantile, over the examples whose central part is recovered, of the recovered parts joined to it through
+  * recovered joints, at most P - 1 (0, not checked, when P = 1). A quantity with fewer than
   * \c min_observations observations keeps the input's value; S_i and the rigid-joint angle are kept.
   * Deterministic, and independent of the order of the examples (observations are sorted).
   */

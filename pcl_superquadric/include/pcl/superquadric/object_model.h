@@ -97,8 +97,9 @@ struct VerificationParameters
   /** P: the least number of real (non-wildcard) matches of an accepted interpretation. */
   int min_real_matches {1};
   /** P_c (beyond the paper; 0 = not checked): the least number of matched parts joined to the central part
-    * through matched joints, the central part included. A match whose joint parent is a wildcard is checked by
-    * no distance constraint and only loosely by the configuration; P_c keeps such matches from making up P. */
+    * through matched joints, the central part included. A match whose joint parent is a wildcard is checked by no
+    * distance constraint to that parent (where, as in the figurine and human models, D_ij goes to the joint
+    * parent: by none) and only loosely by the configuration; P_c keeps such matches from making up P. */
   int min_connected_matches {0};
   /** E: the largest fitting error of the pose-only refit for parts with reliable reconstruction. */
   double max_fit_error {2.5};
