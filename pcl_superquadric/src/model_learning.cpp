@@ -241,6 +241,14 @@ struct PartSamples
   int off_centre {0};
 };
 
+/** The value at index floor (q (n - 1)) of the sorted \a values (not empty). */
+int
+quantile (std::vector<int> values, double q)
+{
+  std::sort (values.begin (), values.end ());
+  return values[static_cast<std::size_t> (std::floor (q * static_cast<double> (values.size () - 1)))];
+}
+
 /** Verification model: P, P_c, E and D_i open, so that the refit errors of the correct interpretation can be read
   * (the structural checks stay as the model has them). */
 ObjectModel
@@ -358,6 +366,8 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
   report.examples = static_cast<int> (examples.size ());
   const ObjectModel open = openVerificationModel (model_);
   const VerificationOptions verification_options = o.verification;
+  InterpretationVerifier joints; // only its model: the recovered parts joined to the central part
+  joints.setModel (open);
   for (const LearningExample &example : examples)
   {
     Overlaps overlaps;
@@ -435,19 +445,7 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
       }
     }
     report.recovered_per_example.push_back (recovered);
-    int connected = 0;
-    for (int p = 0; p < n; ++p)
-    {
-      // Joined when every part from p up to the central part is recovered (the joints form a tree).
-      int q = p;
-      while (q >= 0 && rep[q] >= 0 && q != central)
-      {
-        const Joint *joint = model_.parentJoint (model_.parts[q].name);
-        q = joint ? model_.partIndex (joint->parent) : -1;
-      }
-      connected += q == central && rep[central] >= 0;
-    }
-    report.connected_per_example.push_back (rep[central] >= 0 ? connected : -1);
+    report.connected_per_example.push_back (rep[central] >= 0 ? joints.connectedMatches (rep) : -1);
     if (o.learn_verification && rep[central] >= 0)
     {
       InterpretationVerifier verifier;
@@ -538,11 +536,8 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     report.parts.push_back (pr);
   }
   // P.
-  std::vector<int> counts = report.recovered_per_example;
-  std::sort (counts.begin (), counts.end ());
-  const std::size_t at =
-      static_cast<std::size_t> (std::floor (o.p_quantile * static_cast<double> (counts.size () - 1)));
-  out.verification.min_real_matches = std::max (1, std::min (n, std::max (o.min_real_matches, counts[at])));
+  out.verification.min_real_matches =
+      std::max (1, std::min (n, std::max (o.min_real_matches, quantile (report.recovered_per_example, o.p_quantile))));
   report.min_real_matches = out.verification.min_real_matches;
   report.min_real_matches_learned = true;
   // P_c, the same quantile of the joined counts.
@@ -554,16 +549,11 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     for (const int c : report.connected_per_example)
       if (c >= 0)
         joined.push_back (c);
-    std::sort (joined.begin (), joined.end ());
     // At most P - 1: one of P matches may hang below a wildcard (an upper and a lower limb recovered as one
     // part and matched as the lower is common), so P_c = 0 (not checked) for P = 1.
     if (!joined.empty ())
-    {
-      const std::size_t q =
-          static_cast<std::size_t> (std::floor (o.p_quantile * static_cast<double> (joined.size () - 1)));
       out.verification.min_connected_matches =
-          std::max (0, std::min (out.verification.min_real_matches - 1, joined[q]));
-    }
+          std::max (0, std::min (out.verification.min_real_matches - 1, quantile (joined, o.p_quantile)));
   }
   report.min_connected_matches = out.verification.min_connected_matches;
   learned = out;
