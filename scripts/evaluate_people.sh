@@ -9,7 +9,8 @@
 # (pcl_sq_learn_model -segmented) on both. Scores with scripts/evaluate_people.py; writes OUT/report.md.
 # Segmentations already in OUT/seg and OUT/seg_learn are reused.
 #
-# Usage: scripts/evaluate_people.sh OUT        env: BUILD (default build), SEGMENTED (1), THREADS (scanner, 2)
+# Usage: scripts/evaluate_people.sh OUT        env: BUILD (default build), SEGMENTED (1), THREADS (scanner, 2),
+#        RECOGNIZE_OPTIONS and LEARN_OPTIONS (extra options of every pcl_sq_recognize / pcl_sq_learn_model run)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${BUILD:-$root/build}/tools"
@@ -21,8 +22,8 @@ start=$(date +%s)
 "$bin/pcl_sq_make_sets" "$sets" -sensor kinect -sets people_learn,people -threads "${THREADS:-2}" > "$out/make_sets.log"
 learn=("$sets"/people_learn/scene??.pcd)
 # The committed model's options, and the tool's defaults (p_quantile 0.1) for comparison.
-"$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts -p_quantile 0.02 -o "$out/learned_gt.json" > "$out/learned_gt.log" 2>&1
-"$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts -o "$out/learned_gt_default.json" > "$out/learned_gt_default.log" 2>&1
+"$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts -p_quantile 0.02 ${LEARN_OPTIONS:-} -o "$out/learned_gt.json" > "$out/learned_gt.log" 2>&1
+"$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts ${LEARN_OPTIONS:-} -o "$out/learned_gt_default.json" > "$out/learned_gt_default.log" 2>&1
 same=$(python3 - "$model" "$out/learned_gt.json" <<'PY'
 import json, sys
 def norm(x):
@@ -39,7 +40,7 @@ run_gt () { # name model
   local dir="$out/det_$1"; mkdir -p "$dir"
   for gt in "$sets"/people/scene??.gt.pcd; do
     local n; n="$(basename "$gt" .gt.pcd)"
-    "$bin/pcl_sq_recognize" "$gt" "$2" -cloud "$sets/people/$n.pcd" -o "$dir/$n.det.json" > "$dir/$n.log" 2>&1
+    "$bin/pcl_sq_recognize" "$gt" "$2" -cloud "$sets/people/$n.pcd" ${RECOGNIZE_OPTIONS:-} -o "$dir/$n.det.json" > "$dir/$n.log" 2>&1
   done
   summary+=("| $1 | ground truth | $(python3 "$root/scripts/evaluate_people.py" "$sets/people" "$dir" gt -json "$dir/score.json") |")
 }
@@ -59,14 +60,14 @@ if [ "${SEGMENTED:-1}" != 0 ]; then
     [ -s "$segl/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$segl/$n.labels.pcd" "$segl/$n.parts.pcd" \
         -threshold 0.01 -threads 1 > "$segl/$n.log" 2>&1
   done
-  "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -segmented "$segl" -o "$out/learned_seg.json" > "$out/learned_seg.log" 2>&1
+  "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -segmented "$segl" ${LEARN_OPTIONS:-} -o "$out/learned_seg.json" > "$out/learned_seg.log" 2>&1
   run_gt learned_seg "$out/learned_seg.json"
   for m in committed learned_default learned_seg; do
     mf="$model"; [ "$m" = committed ] || mf="$out/$m.json"; [ "$m" = learned_default ] && mf="$out/learned_gt_default.json"
     dir="$out/det_seg_$m"; mkdir -p "$dir"
     for parts in "$seg"/scene??.parts.pcd; do
       n="$(basename "$parts" .parts.pcd)"
-      "$bin/pcl_sq_recognize" "$parts" "$mf" -cloud "$seg/$n.labels.pcd" -o "$dir/$n.det.json" > "$dir/$n.log" 2>&1
+      "$bin/pcl_sq_recognize" "$parts" "$mf" -cloud "$seg/$n.labels.pcd" ${RECOGNIZE_OPTIONS:-} -o "$dir/$n.det.json" > "$dir/$n.log" 2>&1
     done
     summary+=("| $m | segmented | $(python3 "$root/scripts/evaluate_people.py" "$sets/people" "$dir" segmented -json "$dir/score.json") |")
   done

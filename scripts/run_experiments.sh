@@ -9,7 +9,8 @@
 # (pcl_sq_learn_model -segmented) from the segmentations of a separate learning set (pcl_sq_make_sets -sets
 # isolated -seed 7: other orientations and part deformations, the same seven postures; out_dir/learning_set) and
 # every raw scan of the isolated, complex and negatives sets is segmented (out_dir/segmentations) and searched
-# with that model, out_dir/figurine_learned.json).
+# with that model, out_dir/figurine_learned.json). Environment: RECOGNIZE_OPTIONS, extra options of every
+# pcl_sq_recognize run; LEARN_OPTIONS, of pcl_sq_learn_model (e.g. "-anchor_depth 1" in both).
 set -euo pipefail
 command -v python3 > /dev/null || { echo "run_experiments.sh: the report needs python3 (apt-get install python3)" >&2; exit 1; }
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -32,7 +33,8 @@ recognise() {
   local base="$1" scene="$2" model="$3" start
   shift 3
   start=$(date +%s%N)
-  "$tool" "$scene" "$model" -o "$base.det.json" -trace "$@" > "$base.log.txt" 2> "$base.trace.txt"
+  # shellcheck disable=SC2086 # RECOGNIZE_OPTIONS: extra options, word-split on purpose
+  "$tool" "$scene" "$model" -o "$base.det.json" -trace "$@" ${RECOGNIZE_OPTIONS:-} > "$base.log.txt" 2> "$base.trace.txt"
   echo "$(( ($(date +%s%N) - start) / 1000000 )) ms" > "$base.time.txt"
 }
 # model_for SET FIGURINE_MODEL: the simple set is searched with the H-object, the others with the figurine model.
@@ -69,7 +71,8 @@ if [ "$learned" = 1 ]; then
     segment "$scan" "$learning/segmentations"
     learn_scans+=("$scan")
   done
-  "$bin/pcl_sq_learn_model" "$root/data/models/figurine.json" "${learn_scans[@]}" -segmented "$learning/segmentations" \
+  # shellcheck disable=SC2086 # LEARN_OPTIONS: extra options, word-split on purpose
+  "$bin/pcl_sq_learn_model" "$root/data/models/figurine.json" "${learn_scans[@]}" -segmented "$learning/segmentations" ${LEARN_OPTIONS:-} \
     -o "$out/figurine_learned.json" > "$out/figurine_learned.log"
   echo "learned $out/figurine_learned.json from ${#learn_scans[@]} scans" >&2
   for set in isolated complex negatives simple; do

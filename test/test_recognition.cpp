@@ -601,6 +601,76 @@ TEST (FigurineRecognition, FreeSpaceRejectsPartsTheSensorLookedThrough)
   EXPECT_TRUE (verifier.verify (assignment).accepted ());
 }
 
+TEST (FigurineRecognition, DepthAnchoringUndoesATorsoRecoveredTooDeep)
+{
+  // The correct interpretation of a simulated scan, with the torso's scene superquadric made as a one-sided view
+  // allows: deeper along the line of sight, its front surface (what the sensor saw) where it was, so its centre
+  // lies behind the true one. The paper's configuration (from the scene superquadrics' centres) then puts the
+  // whole model behind the figurine; anchored on the torso's range points it stays where the figurine is.
+  const sq::ObjectModel figurine = loadModel ("figurine.json");
+  const sq::ScanResult scan = simulateFigurine (true, 7);
+  std::vector<Eigen::Matrix3Xd> regions;
+  std::vector<int> assignment;
+  correctInterpretation (figurine, scan, regions, assignment);
+  const int torso = figurine.partIndex ("torso");
+  ASSERT_GE (assignment[torso], 0);
+  std::vector<sq::SuperquadricPart> parts = scan.parts;
+  sq::Superquadric &deep = parts[assignment[torso]].model;
+  const Vector3d origin = scan.cloud.sensor_origin_.head<3> ().cast<double> ();
+  const Vector3d truth = deep.getTranslation ();
+  const Vector3d ray = (truth - origin).normalized ();
+  int k = 0; // the semi-axis nearest the line of sight
+  (deep.getRotation ().transpose () * ray).cwiseAbs ().maxCoeff (&k);
+  Vector3d size = deep.getSize ();
+  const double extra = 1.5 * size[k]; // 2.5 times as deep
+  size[k] += extra;
+  deep.setSize (size);
+  deep.setTranslation (truth + extra * ray);
+
+  sq::VerificationOptions anchoring;
+  anchoring.anchor_depth = true;
+  sq::InterpretationVerifier verifier;
+  verifier.setModel (figurine);
+  verifier.setSceneParts (parts);
+  verifier.setRegions (regions);
+  verifier.setOptions (anchoring);
+  // No sensor origin: the scene superquadrics' centres, as the paper; the deep centre drags the model back.
+  EXPECT_FALSE (verifier.hasSensorOrigin ());
+  EXPECT_EQ ((verifier.sceneCentre (torso, assignment[torso]) - deep.getTranslation ()).norm (), 0.0);
+  const sq::VerificationResult paper = verifier.verify (assignment);
+  EXPECT_EQ (paper.stage, sq::VerificationStage::CONFIGURATION) << paper.reason;
+
+  verifier.setSensorOrigin (origin);
+  const Vector3d anchored = verifier.sceneCentre (torso, assignment[torso]);
+  EXPECT_LT ((anchored - truth).norm (), 0.25 * extra) << "anchored " << anchored.transpose () << ", truth "
+                                                       << truth.transpose () << ", deep "
+                                                       << deep.getTranslation ().transpose ();
+  // Only along the ray: across it the scene superquadric's centre stays.
+  const Vector3d moved = anchored - deep.getTranslation ();
+  EXPECT_LT ((moved - moved.dot (ray) * ray).norm (), 1e-9);
+  const sq::VerificationResult result = verifier.verify (assignment);
+  ASSERT_TRUE (result.accepted ()) << result.reason;
+  EXPECT_LT ((result.pose.translation () - truth).norm (), 3.0);
+
+  // The option off (the default): the paper's configuration again, origin or not.
+  verifier.setOptions (sq::VerificationOptions ());
+  EXPECT_EQ ((verifier.sceneCentre (torso, assignment[torso]) - deep.getTranslation ()).norm (), 0.0);
+  EXPECT_EQ (verifier.verify (assignment).stage, sq::VerificationStage::CONFIGURATION);
+  // Forgetting the origin turns it off too.
+  verifier.setOptions (anchoring);
+  verifier.clearSensorOrigin ();
+  EXPECT_EQ (verifier.verify (assignment).stage, sq::VerificationStage::CONFIGURATION);
+  verifier.setSensorOrigin (origin);
+  // Parts of the undisturbed scan hardly move (their superquadrics are the truth).
+  verifier.setSceneParts (scan.parts);
+  for (std::size_t j = 0; j < assignment.size (); ++j)
+    if (assignment[j] >= 0)
+      EXPECT_LT ((verifier.sceneCentre (static_cast<int> (j), assignment[j]) -
+                  scan.parts[assignment[j]].model.getTranslation ()).norm (), 2.0)
+          << figurine.parts[j].name;
+  EXPECT_TRUE (verifier.verify (assignment).accepted ());
+}
+
 TEST (FigurineRecognition, MinConnectedMatchesIgnoresMatchesBelowAWildcard)
 {
   // The correct interpretation with two limbs' upper parts made wildcards: the parts below them stay matched but

@@ -63,6 +63,16 @@ json_ok "import json,sys; d=json.load(open(sys.argv[1])); f=[p['free_space'] for
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']), d" "$work/det.json"
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3off.json" -cloud "$scans/complex_scene02.pcd" -free_space 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']), d" "$work/det3off.json"
+# Depth anchoring (-anchor_depth 1) needs the range image: without it the result is the default's byte for byte;
+# with it the figurines are still found; -anchor_depth 0 is the default.
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_anchor_nocloud.json" -anchor_depth 1 > /dev/null 2>&1
+cmp "$work/det.json" "$work/det_anchor_nocloud.json"
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3_a0.json" -cloud "$scans/complex_scene02.pcd" -anchor_depth 0 > /dev/null 2>&1
+cmp "$work/det3.json" "$work/det3_a0.json"
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3_a1.json" -cloud "$scans/complex_scene02.pcd" -anchor_depth 1 > /dev/null 2>&1
+if command -v python3 > /dev/null; then
+  python3 -c "import json,sys; a=json.load(open(sys.argv[1]))['detections']; b=json.load(open(sys.argv[2]))['detections']; assert len(a) == len(b) >= 1 and all(x['model'] == 'figurine' for x in a), (a, b)" "$work/det3_a1.json" "$work/det3.json"
+else grep -q '"model": "figurine"' "$work/det3_a1.json"; fi
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
 grep -c '"model": "figurine"' "$work/det4.json" | grep -qx 1
@@ -95,6 +105,7 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -tolerance nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -free_space -0.5
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -free_space nan
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -anchor_depth 2
 expect_fail "$tool" "$data/clouds/superellipsoid_one_sided.pcd" "$models/figurine.json" -o "$work/keep.json" # unorganized
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n' > "$work/xyz.pcd"
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -cloud "$work/xyz.pcd" # no label

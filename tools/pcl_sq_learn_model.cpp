@@ -83,6 +83,9 @@ printHelp (const char *name)
   print_info ("  -verification 0|1    learn E and D_i from refits of the correct interpretation (default: 1)\n");
   print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
               o.verification.centre_tolerance_factor);
+  print_info ("  -anchor_depth 0|1    E/D_i: the configuration's depth anchoring, as pcl_sq_recognize's\n"
+              "                                                                        (default: %d)\n",
+              o.verification.anchor_depth ? 1 : 0);
   print_info ("  -all_constraints     also learn S and H for every part and D to each joint parent\n");
   print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");
   print_info ("  -threads N           segmentation threads, 0 = all cores (no effect on results) (default: 0)\n");
@@ -158,6 +161,8 @@ loadLabelled (const std::string &path, pcl::PointCloud<pcl::PointXYZL>::Ptr &clo
   cloud.reset (new pcl::PointCloud<pcl::PointXYZL>);
   cloud->width = xyz.width;
   cloud->height = xyz.height;
+  cloud->sensor_origin_ = loaded.origin;
+  cloud->sensor_orientation_ = loaded.orientation;
   cloud->resize (xyz.size ());
   for (std::size_t i = 0; i < xyz.size (); ++i)
   {
@@ -188,6 +193,7 @@ main (int argc, char **argv)
   sq::LearningOptions options;
   options.all_constraints = find_switch (argc, argv, "-all_constraints");
   int object = -1, verification = 1, connected = 1, threads = 0;
+  int anchor_depth = options.verification.anchor_depth ? 1 : 0;
   double threshold = 0.0;
   if (!pcl_sq_tools::parseOption (argc, argv, "-object", object) ||
       !pcl_sq_tools::parseOption (argc, argv, "-margin", options.margin) ||
@@ -202,6 +208,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-min_P", options.min_real_matches) ||
       !pcl_sq_tools::parseOption (argc, argv, "-verification", verification) ||
       !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threads", threads))
     return 1;
@@ -232,6 +239,9 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-verification must be 0 or 1");
   if (connected != 0 && connected != 1)
     return pcl_sq_tools::fail (kTool, "-connected must be 0 or 1");
+  if (anchor_depth != 0 && anchor_depth != 1)
+    return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
+  options.verification.anchor_depth = anchor_depth == 1;
   if (!inRange (threshold, 0.0, 1e15))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (threads < 0 || threads > 1024)
@@ -244,7 +254,7 @@ main (int argc, char **argv)
   std::vector<std::string> scans, models;
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
-                                      "-min_observations", "-p_quantile", "-min_P", "-verification", "-connected", "-threshold",
+                                      "-min_observations", "-p_quantile", "-min_P", "-verification", "-connected", "-anchor_depth", "-threshold",
                                       "-threads"};
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, valued, {"-gt_parts", "-all_constraints"}, scans, models, unexpected))

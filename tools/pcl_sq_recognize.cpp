@@ -63,6 +63,11 @@ printHelp (const char *name)
               "                     than this fraction of its visible surface lies where the sensor saw\n"
               "                     through it (the scan's VIEWPOINT is the sensor); 1 = off  (default: %g)\n",
               v.max_free_space_fraction);
+  print_info ("  -anchor_depth 0|1  with a range image: 1 = the configuration takes each matched part's centre\n"
+              "                     along the line of sight from a pose-only refit of the model part to its\n"
+              "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
+              "                     0 = the scene superquadrics' centres (the paper's Eq. 3)  (default: %d)\n",
+              v.anchor_depth ? 1 : 0);
   print_info ("  -trace             print every verified or rejected interpretation to stderr\n");
   print_info ("  -trace_all         as -trace, and also every inconsistent match with the constraint it\n"
               "                     fails and every structural prune (long: for diagnosing a miss)\n");
@@ -113,10 +118,13 @@ main (int argc, char **argv)
   parse_argument (argc, argv, "-render", render_path);
   double max_detections = 16, paper_order = 0;
   sq::VerificationOptions verification;
-  parse_argument (argc, argv, "-max_detections", max_detections);
-  parse_argument (argc, argv, "-paper_order", paper_order);
-  parse_argument (argc, argv, "-tolerance", verification.centre_tolerance_factor);
-  parse_argument (argc, argv, "-free_space", verification.max_free_space_fraction);
+  double anchor_depth = verification.anchor_depth ? 1 : 0;
+  if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth))
+    return 1;
   const bool trace_all = find_switch (argc, argv, "-trace_all");
   const bool trace = trace_all || find_switch (argc, argv, "-trace");
   if (out_path.empty ())
@@ -129,12 +137,15 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
   if (!(verification.max_free_space_fraction >= 0) || !std::isfinite (verification.max_free_space_fraction))
     return pcl_sq_tools::fail (kTool, "-free_space must be a number >= 0 (1 or more: no free-space check)");
+  if (anchor_depth != 0 && anchor_depth != 1)
+    return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
+  verification.anchor_depth = anchor_depth == 1;
 
   // Positional arguments: the scene (.pcd, not an option's value) and the models (.json).
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
-                                                   "-free_space"},
+                                                   "-free_space", "-anchor_depth"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
   if (pcds.size () != 1)

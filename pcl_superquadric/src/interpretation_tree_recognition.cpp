@@ -149,6 +149,8 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     verifier->setModel (model);
     verifier->setSceneParts (scene_);
     verifier->setRegions (regions);
+    if (cloud_)
+      verifier->setSensorOrigin (cloud_->sensor_origin_.head<3> ().cast<double> ());
     verifier->setOptions (verification_options_);
     verifier->setFreeSpaceCheck (free_space);
     auto search = std::make_unique<InterpretationTreeSearch> ();

@@ -111,6 +111,7 @@ InterpretationVerifier::setModel (const ObjectModel &model)
   refit_cache_.clear ();
   rejected_cache_.clear ();
   structure_cache_.clear ();
+  centre_cache_.clear ();
   const std::size_t n = model_.parts.size ();
   central_ = model_.partIndex (model_.central_part);
   parent_joint_.assign (n, -1);
@@ -152,6 +153,7 @@ InterpretationVerifier::setSceneParts (const std::vector<SuperquadricPart> &part
   refit_cache_.clear ();
   rejected_cache_.clear ();
   structure_cache_.clear ();
+  centre_cache_.clear ();
   sampled_.assign (parts.size (), Eigen::Matrix3Xd ());
   sampled_ready_.assign (parts.size (), false);
 }
@@ -176,6 +178,7 @@ InterpretationVerifier::setOptions (const VerificationOptions &options)
   refit_cache_.clear ();
   rejected_cache_.clear ();
   structure_cache_.clear ();
+  centre_cache_.clear ();
 }
 
 void
@@ -185,6 +188,79 @@ InterpretationVerifier::setRegions (const std::vector<Eigen::Matrix3Xd> &regions
   refit_cache_.clear ();
   rejected_cache_.clear ();
   structure_cache_.clear ();
+  centre_cache_.clear ();
+}
+
+void
+InterpretationVerifier::setSensorOrigin (const Eigen::Vector3d &origin)
+{
+  has_origin_ = origin.allFinite ();
+  origin_ = has_origin_ ? origin : Eigen::Vector3d::Zero ();
+  refit_cache_.clear ();
+  rejected_cache_.clear ();
+  structure_cache_.clear ();
+  centre_cache_.clear ();
+}
+
+void
+InterpretationVerifier::clearSensorOrigin ()
+{
+  has_origin_ = false;
+  origin_.setZero ();
+  refit_cache_.clear ();
+  rejected_cache_.clear ();
+  structure_cache_.clear ();
+  centre_cache_.clear ();
+}
+
+Eigen::Vector3d
+InterpretationVerifier::sceneCentre (int part, int scene_index) const
+{
+  const Superquadric &scene = scene_[scene_index].model;
+  const Eigen::Vector3d centre = scene.getTranslation ();
+  if (!options_.anchor_depth || !has_origin_ || regions_.empty () || part < 0 ||
+      part >= static_cast<int> (model_.parts.size ()))
+    return centre;
+  const auto key = std::make_pair (part, scene_index);
+  const auto cached = centre_cache_.find (key);
+  if (cached != centre_cache_.end ())
+    return cached->second;
+  Eigen::Vector3d anchored = centre;
+  const Eigen::Vector3d ray = centre - origin_;
+  const Eigen::Matrix3Xd points = refitPoints (scene_index);
+  if (ray.norm () > 0.0 && points.cols () >= options_.min_region_points)
+  {
+    // The model part, its main axis along the scene part's, at the scene part's centre; refitted pose only.
+    const ModelPart &mp = model_.parts[part];
+    Superquadric initial (mp.size, mp.e1, mp.e2);
+    initial.setRotation (scene.getRotation () *
+                         Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (main_axis_[part]),
+                                                             Eigen::Vector3d::Unit (scene_axis_index_[scene_index]))
+                             .toRotationMatrix ());
+    initial.setTranslation (centre);
+    const FitResult fit = refitter ().fit (points, initial);
+    const Eigen::Vector3d d = ray.normalized ();
+    const double shift = fit.success ? (fit.model.getTranslation () - centre).dot (d) : 0.0;
+    // A refit that ran off (farther than the scene part is large) says nothing about the depth.
+    if (std::isfinite (shift) && std::abs (shift) <= scene.getSize ().maxCoeff ())
+      anchored = centre + shift * d;
+  }
+  centre_cache_.emplace (key, anchored);
+  return anchored;
+}
+
+Eigen::Matrix3Xd
+InterpretationVerifier::refitPoints (int scene_index) const
+{
+  const Eigen::Matrix3Xd &all = regionPoints (scene_index);
+  if (all.cols () <= options_.max_region_points)
+    return all;
+  // An evenly strided subset: deterministic, and spread over the whole region.
+  const Eigen::Index m = options_.max_region_points;
+  Eigen::Matrix3Xd points (3, m);
+  for (Eigen::Index c = 0; c < m; ++c)
+    points.col (c) = all.col (c * all.cols () / m);
+  return points;
 }
 
 const Eigen::Matrix3Xd &
@@ -230,7 +306,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
   // part's axes (the scene part's main axis when nothing else is known) and the roll about it is solved in
   // closed form so that the joints of the matched children come out nearest to where the scene says.
   const Superquadric &central_scene = scene_[assignment[central_]].model;
-  const Eigen::Vector3d c0 = central_scene.getTranslation ();
+  const Eigen::Vector3d c0 = sceneCentre (central_, assignment[central_]);
   const int kc = main_axis_[central_];
   std::vector<Eigen::Vector3d> v, w; // R v ~ w for each matched child
   for (const int k : child_joints_[central_])
@@ -239,8 +315,8 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
     const int j = joint_child_[k];
     if (assignment[j] < 0)
       continue;
-    const Superquadric &child_scene = scene_[assignment[j]].model;
-    const Eigen::Vector3d t = child_scene.getTranslation () - c0;
+    const Eigen::Vector3d child_centre = sceneCentre (j, assignment[j]);
+    const Eigen::Vector3d t = child_centre - c0;
     if (joint.type == JointType::RIGID)
     {
       v.push_back (joint.parent_offset - rotationFromEulerZYZ (joint.rotation_zyz) * joint.child_offset);
@@ -252,8 +328,8 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
       // parent.
       const Eigen::Vector3d uj = scene_axis_[assignment[j]];
       const double along = joint.child_offset[main_axis_[j]];
-      const Eigen::Vector3d plus = child_scene.getTranslation () + along * uj;
-      const Eigen::Vector3d minus = child_scene.getTranslation () - along * uj;
+      const Eigen::Vector3d plus = child_centre + along * uj;
+      const Eigen::Vector3d minus = child_centre - along * uj;
       const double sigma = (plus - c0).norm () <= (minus - c0).norm () ? 1.0 : -1.0;
       v.push_back (joint.parent_offset);
       w.push_back (t + sigma * along * uj);
@@ -328,7 +404,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
         if (assignment[j] >= 0)
         {
           axis = scene_axis_[assignment[j]];
-          target = scene_[assignment[j]].model.getTranslation ();
+          target = sceneCentre (j, assignment[j]);
         }
         else
           for (const int g : child_joints_[j])
@@ -336,7 +412,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
             const int gi = joint_child_[g];
             if (assignment[gi] >= 0)
             {
-              target = scene_[assignment[gi]].model.getTranslation ();
+              target = sceneCentre (gi, assignment[gi]);
               if ((target - p).norm () > 1e-9)
               {
                 axis = (target - p).normalized ();
@@ -390,7 +466,7 @@ InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, 
     if (assignment[j] < 0)
       continue;
     const double offset =
-        (result.configured[j].getTranslation () - scene_[assignment[j]].model.getTranslation ()).norm ();
+        (result.configured[j].getTranslation () - sceneCentre (static_cast<int> (j), assignment[j])).norm ();
     const double tolerance = options_.centre_tolerance_factor * model_.parts[j].size.maxCoeff ();
     if (offset > tolerance)
       return reject (VerificationStage::CONFIGURATION,
@@ -504,19 +580,10 @@ InterpretationVerifier::refitPart (int j, int scene_index, const SuperquadricFit
     return false;
   };
   const std::string what = "part '" + model_.parts[j].name + "' (scene " + std::to_string (scene_[scene_index].label) + ")";
-  const Eigen::Matrix3Xd &all = regionPoints (scene_index);
-  if (all.cols () < options_.min_region_points)
-    return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (all.cols ()) + " points");
-  Eigen::Matrix3Xd points;
-  if (all.cols () > options_.max_region_points)
-  {
-    const Eigen::Index m = options_.max_region_points;
-    points.resize (3, m);
-    for (Eigen::Index c = 0; c < m; ++c)
-      points.col (c) = all.col (c * all.cols () / m);
-  }
-  else
-    points = all;
+  const Eigen::Index available = regionPoints (scene_index).cols ();
+  if (available < options_.min_region_points)
+    return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (available) + " points");
+  const Eigen::Matrix3Xd points = refitPoints (scene_index);
   const FitResult fit = refit (j, scene_index, points, result.configured[j], fitter);
   if (!fit.success)
     return reject (VerificationStage::NO_POINTS, what + ": refit failed: " + fit.message);

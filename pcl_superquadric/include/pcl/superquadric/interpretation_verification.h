@@ -48,6 +48,16 @@ struct VerificationOptions
   /** Configuration check: a matched scene part's centre may lie at most this factor times the model part's
     * largest semi-axis away from the centre the configured model gives that part. */
   double centre_tolerance_factor {1.0};
+  /** Configuration, beyond the paper: with regions (setRegions()) and a sensor origin (setSensorOrigin()), the
+    * centre of a matched scene part is taken along the line of sight from a pose-only refit of the model part to
+    * the part's region, not from the scene superquadric. A scan sees one side of a part; the recovered
+    * superquadric may be deeper than the part and its centre lie behind the true one, which moves the whole
+    * configured model along the ray. Only the
+    * component along the ray changes: across it the scene superquadric's centre is what the data fix. False (the
+    * default): the scene superquadrics' centres (the paper's Eq. 3). Learn the model's D_i with the same setting
+    * (LearningOptions::verification): the poles move less from an anchored configuration. On the benchmark sets
+    * it gives more good fits and fewer detections end to end (README, "Recognition"), so it is not the default. */
+  bool anchor_depth {false};
   /** Refit: at most this many points of a region are used (an evenly strided subset, deterministic). */
   int max_region_points {200};
   /** Without a range image: about this many points on a regular (eta, omega) grid of the scene superquadric. */
@@ -138,6 +148,24 @@ public:
   /** \brief Get the regions (empty: surface points are used). */
   const std::vector<Eigen::Matrix3Xd> &getRegions () const { return regions_; }
 
+  /** \brief Set the sensor origin of the regions' range image (world frame; PointCloud::sensor_origin_), used by
+    * VerificationOptions::anchor_depth. Without it (the default) the centres are the scene superquadrics'. */
+  void setSensorOrigin (const Eigen::Vector3d &origin);
+  /** \brief Forget the sensor origin (centres are the scene superquadrics'). */
+  void clearSensorOrigin ();
+  /** \brief True when a sensor origin is set. */
+  bool hasSensorOrigin () const { return has_origin_; }
+  /** \brief Get the sensor origin (meaningful when hasSensorOrigin()). */
+  const Eigen::Vector3d &getSensorOrigin () const { return origin_; }
+
+  /** \brief The centre the configuration uses for scene part \a scene_index matched as model part \a part: the
+    * scene superquadric's centre, moved along the line of sight when VerificationOptions::anchor_depth applies
+    * (remembered per pair).
+    * \param[in] part index into the model's parts
+    * \param[in] scene_index index into the scene parts */
+  Eigen::Vector3d
+  sceneCentre (int part, int scene_index) const;
+
   /** \brief Set the free-space reasoning over the scene's range image (null, the default: no free-space check).
     * Shared, read only: several verifiers (one per model) may use one. */
   void setFreeSpaceCheck (const std::shared_ptr<const FreeSpaceCheck> &check);
@@ -184,6 +212,7 @@ private:
                    const SuperquadricFitter &fitter) const;
   bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
   const Eigen::Matrix3Xd &regionPoints (int scene_index) const;
+  Eigen::Matrix3Xd refitPoints (int scene_index) const;
   double freeSpaceFraction (int part, int scene_index, const Superquadric &refitted, FreeSpaceCounts &counts) const;
 
   ObjectModel model_;
@@ -195,6 +224,9 @@ private:
   mutable std::vector<bool> sampled_ready_;
   VerificationOptions options_;
   std::shared_ptr<const FreeSpaceCheck> free_space_;
+  bool has_origin_ {false};
+  Eigen::Vector3d origin_ {Eigen::Vector3d::Zero ()};
+  mutable std::map<std::pair<int, int>, Eigen::Vector3d> centre_cache_; // by (model part, scene part)
   mutable std::vector<std::vector<SurfaceSample>> local_samples_; // per model part, at the identity pose
   /** Values remembered per (model part, scene part) and exact pose, at most 64 poses per pair. */
   template <typename T>
