@@ -10,7 +10,8 @@
 # Segmentations already in OUT/seg and OUT/seg_learn are reused.
 #
 # Usage: scripts/evaluate_people.sh OUT        env: BUILD (default build), SEGMENTED (1), THREADS (scanner, 2),
-#        RECOGNIZE_OPTIONS and LEARN_OPTIONS (extra options of every pcl_sq_recognize / pcl_sq_learn_model run)
+#        RECOGNIZE_OPTIONS and LEARN_OPTIONS (extra options of every pcl_sq_recognize / pcl_sq_learn_model run),
+#        SEGMENT_THRESHOLD (pcl_sq_segment -threshold, default 0.01; segmentations in OUT are reused whatever it is)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${BUILD:-$root/build}/tools"
@@ -51,14 +52,14 @@ if [ "${SEGMENTED:-1}" != 0 ]; then
   for scan in "$sets"/people/scene??.pcd; do
     n="$(basename "$scan" .pcd)"
     [ -s "$seg/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$seg/$n.labels.pcd" "$seg/$n.parts.pcd" \
-        -threshold 0.01 -threads 1 > "$seg/$n.log" 2>&1
+        -threshold "${SEGMENT_THRESHOLD:-0.01}" -threads 1 > "$seg/$n.log" 2>&1
   done
   # Constraints learned from the segmentation of the learning scans (-segmented; default options).
   segl="$out/seg_learn"; mkdir -p "$segl"
   for scan in "${learn[@]}"; do
     n="$(basename "$scan" .pcd)"
     [ -s "$segl/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$segl/$n.labels.pcd" "$segl/$n.parts.pcd" \
-        -threshold 0.01 -threads 1 > "$segl/$n.log" 2>&1
+        -threshold "${SEGMENT_THRESHOLD:-0.01}" -threads 1 > "$segl/$n.log" 2>&1
   done
   "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -segmented "$segl" ${LEARN_OPTIONS:-} -o "$out/learned_seg.json" > "$out/learned_seg.log" 2>&1
   run_gt learned_seg "$out/learned_seg.json"
@@ -71,6 +72,7 @@ if [ "${SEGMENTED:-1}" != 0 ]; then
     done
     summary+=("| $m | segmented | $(python3 "$root/scripts/evaluate_people.py" "$sets/people" "$dir" segmented -json "$dir/score.json") |")
   done
+  structure="Segmentation of the fully visible people (scripts/people_part_structure.py): $(python3 "$root/scripts/people_part_structure.py" "$sets/people" "$seg")"
 fi
 {
   echo "# Human model on the synthetic people sets"
@@ -83,6 +85,7 @@ fi
   echo "|---|---|---|"
   printf '%s\n' "${summary[@]}"
   echo
+  [ -z "${structure:-}" ] || { echo "$structure"; echo; }
   echo "Elapsed: $(( $(date +%s) - start )) s"
 } > "$out/report.md"
 cat "$out/report.md"
