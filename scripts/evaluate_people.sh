@@ -61,6 +61,7 @@ if [ "${SEGMENTED:-1}" != 0 ]; then
     [ -s "$segl/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$segl/$n.labels.pcd" "$segl/$n.parts.pcd" \
         -threshold "${SEGMENT_THRESHOLD:-0.01}" -threads 1 > "$segl/$n.log" 2>&1
   done
+  # shellcheck disable=SC2086 # LEARN_OPTIONS / RECOGNIZE_OPTIONS: extra options, word-split on purpose
   "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -segmented "$segl" ${LEARN_OPTIONS:-} -o "$out/learned_seg.json" > "$out/learned_seg.log" 2>&1
   run_gt learned_seg "$out/learned_seg.json"
   for m in committed learned_default learned_seg; do
@@ -72,7 +73,7 @@ if [ "${SEGMENTED:-1}" != 0 ]; then
     done
     summary+=("| $m | segmented | $(python3 "$root/scripts/evaluate_people.py" "$sets/people" "$dir" segmented -json "$dir/score.json") |")
   done
-  structure="Segmentation of the fully visible people (scripts/people_part_structure.py): $(python3 "$root/scripts/people_part_structure.py" "$sets/people" "$seg")"
+  structure="Segmentation of the fully visible people (scripts/people_part_structure.py): $(python3 "$root/scripts/people_part_structure.py" "$sets/people" "$seg" 2>&1 || echo "failed")"
 fi
 {
   echo "# Human model on the synthetic people sets"

@@ -29,10 +29,11 @@ add_test(NAME segmentation_set_script
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/segmentation_set_script.sh ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE_DIR:pcl_sq_fit>/..)
 set_tests_properties(segmentation_set_script PROPERTIES TIMEOUT 600)
-# The ground-truth groups that pcl_sq_evaluate_segmentation -merge scores as one region (straight tubes).
+# How a segmentation cuts up the people of a people set (scripts/people_part_structure.py).
 add_test(NAME people_part_structure
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/people_part_structure.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(people_part_structure PROPERTIES SKIP_RETURN_CODE 77)
+# The ground-truth groups that pcl_sq_evaluate_segmentation -merge scores as one region (straight tubes).
 add_test(NAME coaxial_part_groups
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/coaxial_part_groups.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(coaxial_part_groups PROPERTIES SKIP_RETURN_CODE 77)

@@ -652,6 +652,30 @@ TEST (FigurineRecognition, DepthAnchoringUndoesATorsoRecoveredTooDeep)
   ASSERT_TRUE (result.accepted ()) << result.reason;
   EXPECT_LT ((result.pose.translation () - truth).norm (), 3.0);
 
+  // What is remembered goes with what it depends on: new scene parts, another origin (each compared with a fresh
+  // verifier right after the anchored centre of the deep torso was remembered).
+  {
+    sq::InterpretationVerifier fresh;
+    fresh.setModel (figurine);
+    fresh.setSceneParts (scan.parts);
+    fresh.setRegions (regions);
+    fresh.setOptions (anchoring);
+    fresh.setSensorOrigin (origin);
+    verifier.setSceneParts (scan.parts);
+    EXPECT_EQ (verifier.sceneCentre (torso, assignment[torso]), fresh.sceneCentre (torso, assignment[torso]));
+    verifier.setSceneParts (parts);
+    EXPECT_EQ (verifier.sceneCentre (torso, assignment[torso]), anchored);
+    const Vector3d elsewhere = origin + Vector3d (200.0, 0.0, 0.0);
+    verifier.setSensorOrigin (elsewhere);
+    fresh.setSceneParts (parts);
+    fresh.setSensorOrigin (elsewhere);
+    const Vector3d seen_elsewhere = verifier.sceneCentre (torso, assignment[torso]);
+    EXPECT_EQ (seen_elsewhere, fresh.sceneCentre (torso, assignment[torso]));
+    EXPECT_GT ((seen_elsewhere - anchored).norm (), 1e-6); // another ray, another point on it
+    verifier.setSensorOrigin (origin);
+    EXPECT_FALSE (verifier.sceneCentre (torso, static_cast<int> (parts.size ())).allFinite ()); // no such part
+  }
+
   // The option off (the default): the paper's configuration again, origin or not.
   verifier.setOptions (sq::VerificationOptions ());
   EXPECT_EQ ((verifier.sceneCentre (torso, assignment[torso]) - deep.getTranslation ()).norm (), 0.0);

@@ -65,8 +65,10 @@ json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_spa
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']), d" "$work/det3off.json"
 # Depth anchoring (-anchor_depth 1) needs the range image: without it the result is the default's byte for byte;
 # with it the figurines are still found; -anchor_depth 0 is the default.
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_nocloud.json" > /dev/null 2>&1
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_anchor_nocloud.json" -anchor_depth 1 > /dev/null 2>&1
-cmp "$work/det.json" "$work/det_anchor_nocloud.json"
+grep -q '"model": "figurine"' "$work/det_nocloud.json"
+cmp "$work/det_nocloud.json" "$work/det_anchor_nocloud.json"
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3_a0.json" -cloud "$scans/complex_scene02.pcd" -anchor_depth 0 > /dev/null 2>&1
 cmp "$work/det3.json" "$work/det3_a0.json"
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3_a1.json" -cloud "$scans/complex_scene02.pcd" -anchor_depth 1 > /dev/null 2>&1

@@ -83,8 +83,7 @@ printHelp (const char *name)
   print_info ("  -verification 0|1    learn E and D_i from refits of the correct interpretation (default: 1)\n");
   print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
               o.verification.centre_tolerance_factor);
-  print_info ("  -anchor_depth 0|1    E/D_i: the configuration's depth anchoring, as pcl_sq_recognize's\n"
-              "                                                                        (default: %d)\n",
+  print_info ("  -anchor_depth 0|1    E/D_i: depth anchoring, as pcl_sq_recognize's      (default: %d)\n",
               o.verification.anchor_depth ? 1 : 0);
   print_info ("  -all_constraints     also learn S and H for every part and D to each joint parent\n");
   print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");

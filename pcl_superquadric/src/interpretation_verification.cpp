@@ -216,9 +216,11 @@ InterpretationVerifier::clearSensorOrigin ()
 Eigen::Vector3d
 InterpretationVerifier::sceneCentre (int part, int scene_index) const
 {
+  if (scene_index < 0 || scene_index >= static_cast<int> (scene_.size ()))
+    return Eigen::Vector3d::Constant (std::numeric_limits<double>::quiet_NaN ());
   const Superquadric &scene = scene_[scene_index].model;
   const Eigen::Vector3d centre = scene.getTranslation ();
-  if (!options_.anchor_depth || !has_origin_ || regions_.empty () || part < 0 ||
+  if (!options_.anchor_depth || !has_origin_ || regions_.size () != scene_.size () || part < 0 ||
       part >= static_cast<int> (model_.parts.size ()))
     return centre;
   const auto key = std::make_pair (part, scene_index);
@@ -227,9 +229,9 @@ InterpretationVerifier::sceneCentre (int part, int scene_index) const
     return cached->second;
   Eigen::Vector3d anchored = centre;
   const Eigen::Vector3d ray = centre - origin_;
-  const Eigen::Matrix3Xd points = refitPoints (scene_index);
-  if (ray.norm () > 0.0 && points.cols () >= options_.min_region_points)
+  if (ray.norm () > 0.0 && regionPoints (scene_index).cols () >= options_.min_region_points)
   {
+    const Eigen::Matrix3Xd points = refitPoints (scene_index);
     // The model part, its main axis along the scene part's, at the scene part's centre; refitted pose only.
     const ModelPart &mp = model_.parts[part];
     Superquadric initial (mp.size, mp.e1, mp.e2);

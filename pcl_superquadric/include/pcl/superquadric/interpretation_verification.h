@@ -130,7 +130,8 @@ struct VerificationResult
   */
 class InterpretationVerifier
 {
-  // verify () is const but remembers refits and sampled surfaces: not for concurrent use of one object.
+  // verify (), checkStructure (), configure () and sceneCentre () are const but remember refits, centres and
+  // sampled surfaces: not for concurrent use of one object.
 public:
   /** \brief Set the object model (validated, see loadObjectModel()). */
   void setModel (const ObjectModel &model);
@@ -149,7 +150,8 @@ public:
   const std::vector<Eigen::Matrix3Xd> &getRegions () const { return regions_; }
 
   /** \brief Set the sensor origin of the regions' range image (world frame; PointCloud::sensor_origin_), used by
-    * VerificationOptions::anchor_depth. Without it (the default) the centres are the scene superquadrics'. */
+    * VerificationOptions::anchor_depth. Without it (the default) the centres are the scene superquadrics'. A
+    * non-finite origin is the same as clearSensorOrigin(). */
   void setSensorOrigin (const Eigen::Vector3d &origin);
   /** \brief Forget the sensor origin (centres are the scene superquadrics'). */
   void clearSensorOrigin ();
@@ -160,9 +162,12 @@ public:
 
   /** \brief The centre the configuration uses for scene part \a scene_index matched as model part \a part: the
     * scene superquadric's centre, moved along the line of sight when VerificationOptions::anchor_depth applies
-    * (remembered per pair).
+    * (remembered per pair). The anchoring refit starts with the model part's main axis on the scene part's main
+    * axis, whatever axis the configuration later chooses for the central part (only the depth of its result is
+    * used). Not for concurrent use (it fills a cache), like verify(), checkStructure() and configure().
     * \param[in] part index into the model's parts
-    * \param[in] scene_index index into the scene parts */
+    * \param[in] scene_index index into the scene parts
+    * \return the centre; NaN when \a scene_index is out of range */
   Eigen::Vector3d
   sceneCentre (int part, int scene_index) const;
 
