@@ -16,6 +16,7 @@
 #   CLUTTER=1  also recognise, on ground-truth parts, in the complex and negatives sets (generated beside the
 #              isolated one unless SETS_DIR has them): none of their scans is learned from
 #   LEARN_OPTIONS  extra pcl_sq_learn_model options for both learned models (e.g. "-min_P 5 -all_constraints")
+#   RECOGNIZE_OPTIONS  extra pcl_sq_recognize options for every recognition (e.g. "-anchor_depth 1")
 # Segmentations are kept in OUT/seg and reused when present (segmenting one 450 x 450 scan takes 5-20 s).
 set -euo pipefail
 command -v python3 > /dev/null || { echo "compare_learned_model.sh: needs python3" >&2; exit 1; }
@@ -80,7 +81,8 @@ for m in $models; do
       else
         scene="$out/seg/$name.parts.pcd"; cloud="$out/seg/$name.labels.pcd"
       fi
-      "$bin/pcl_sq_recognize" "$scene" "$out/$m.json" -cloud "$cloud" -o "$dir/$name.det.json" -trace \
+      # shellcheck disable=SC2086 # RECOGNIZE_OPTIONS: extra options, word-split on purpose
+      "$bin/pcl_sq_recognize" "$scene" "$out/$m.json" -cloud "$cloud" -o "$dir/$name.det.json" -trace ${RECOGNIZE_OPTIONS:-} \
         > "$dir/$name.log.txt" 2> "$dir/$name.trace.txt"
     done
   done
@@ -96,7 +98,8 @@ if [ "${CLUTTER:-0}" = 1 ]; then
       mkdir -p "$dir"
       for gt in "$sets/$set"/*.gt.pcd; do
         name="$(basename "$gt" .gt.pcd)"
-        "$bin/pcl_sq_recognize" "$gt" "$out/$m.json" -cloud "$sets/$set/$name.pcd" -o "$dir/$name.det.json" -trace \
+        # shellcheck disable=SC2086
+        "$bin/pcl_sq_recognize" "$gt" "$out/$m.json" -cloud "$sets/$set/$name.pcd" -o "$dir/$name.det.json" -trace ${RECOGNIZE_OPTIONS:-} \
           > "$dir/$name.log.txt" 2> "$dir/$name.trace.txt"
       done
     done
