@@ -108,10 +108,7 @@ InterpretationVerifier::setModel (const ObjectModel &model)
   model_ = model;
   local_samples_.clear ();
   free_space_cache_.clear ();
-  refit_cache_.clear ();
-  rejected_cache_.clear ();
-  structure_cache_.clear ();
-  centre_cache_.clear ();
+  forgetInterpretations ();
   const std::size_t n = model_.parts.size ();
   central_ = model_.partIndex (model_.central_part);
   parent_joint_.assign (n, -1);
@@ -150,10 +147,7 @@ InterpretationVerifier::setSceneParts (const std::vector<SuperquadricPart> &part
     scene_axis_index_.push_back (k);
     scene_axis_.push_back (part.model.getRotation ().col (k));
   }
-  refit_cache_.clear ();
-  rejected_cache_.clear ();
-  structure_cache_.clear ();
-  centre_cache_.clear ();
+  forgetInterpretations ();
   sampled_.assign (parts.size (), Eigen::Matrix3Xd ());
   sampled_ready_.assign (parts.size (), false);
 }
@@ -175,16 +169,19 @@ InterpretationVerifier::setOptions (const VerificationOptions &options)
   // Everything remembered depends on the options.
   sampled_.assign (scene_.size (), Eigen::Matrix3Xd ());
   sampled_ready_.assign (scene_.size (), false);
-  refit_cache_.clear ();
-  rejected_cache_.clear ();
-  structure_cache_.clear ();
-  centre_cache_.clear ();
+  forgetInterpretations ();
 }
 
 void
 InterpretationVerifier::setRegions (const std::vector<Eigen::Matrix3Xd> &regions)
 {
   regions_ = regions;
+  forgetInterpretations ();
+}
+
+void
+InterpretationVerifier::forgetInterpretations ()
+{
   refit_cache_.clear ();
   rejected_cache_.clear ();
   structure_cache_.clear ();
@@ -196,21 +193,22 @@ InterpretationVerifier::setSensorOrigin (const Eigen::Vector3d &origin)
 {
   has_origin_ = origin.allFinite ();
   origin_ = has_origin_ ? origin : Eigen::Vector3d::Zero ();
-  refit_cache_.clear ();
-  rejected_cache_.clear ();
-  structure_cache_.clear ();
-  centre_cache_.clear ();
+  forgetInterpretations ();
 }
 
 void
 InterpretationVerifier::clearSensorOrigin ()
 {
-  has_origin_ = false;
-  origin_.setZero ();
-  refit_cache_.clear ();
-  rejected_cache_.clear ();
-  structure_cache_.clear ();
-  centre_cache_.clear ();
+  setSensorOrigin (Eigen::Vector3d::Constant (std::numeric_limits<double>::quiet_NaN ()));
+}
+
+Eigen::Matrix3d
+InterpretationVerifier::alignedRotation (int part, int scene_index) const
+{
+  return scene_[scene_index].model.getRotation () *
+         Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (main_axis_[part]),
+                                             Eigen::Vector3d::Unit (scene_axis_index_[scene_index]))
+             .toRotationMatrix ();
 }
 
 Eigen::Vector3d
@@ -235,10 +233,7 @@ InterpretationVerifier::sceneCentre (int part, int scene_index) const
     // The model part, its main axis along the scene part's, at the scene part's centre; refitted pose only.
     const ModelPart &mp = model_.parts[part];
     Superquadric initial (mp.size, mp.e1, mp.e2);
-    initial.setRotation (scene.getRotation () *
-                         Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (main_axis_[part]),
-                                                             Eigen::Vector3d::Unit (scene_axis_index_[scene_index]))
-                             .toRotationMatrix ());
+    initial.setRotation (alignedRotation (part, scene_index));
     initial.setTranslation (centre);
     const FitResult fit = refitter ().fit (points, initial);
     const Eigen::Vector3d d = ray.normalized ();
@@ -337,11 +332,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
       w.push_back (t + sigma * along * uj);
     }
   }
-  Eigen::Matrix3d best_rotation = central_scene.getRotation () *
-                                  Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (kc),
-                                                                      Eigen::Vector3d::Unit (
-                                                                          scene_axis_index_[assignment[central_]]))
-                                      .toRotationMatrix ();
+  Eigen::Matrix3d best_rotation = alignedRotation (central_, assignment[central_]);
   if (!v.empty ())
   {
     double best_residual = std::numeric_limits<double>::infinity ();

@@ -218,6 +218,9 @@ private:
   bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
   const Eigen::Matrix3Xd &regionPoints (int scene_index) const;
   Eigen::Matrix3Xd refitPoints (int scene_index) const;
+  void forgetInterpretations (); // everything remembered per interpretation or (part, scene part) pair
+  Eigen::Matrix3d alignedRotation (int part, int scene_index) const; // the scene part's rotation, the model part's
+                                                                     // main axis turned onto the scene part's
   double freeSpaceFraction (int part, int scene_index, const Superquadric &refitted, FreeSpaceCounts &counts) const;
 
   ObjectModel model_;
