@@ -1,6 +1,7 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
-             make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring)
+             make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring
+             smooth_quantised_depth)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -41,4 +42,8 @@ if(PCL_SQ_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd)
   set_tests_properties(example_depth_anchoring PROPERTIES PASS_REGULAR_EXPRESSION
                        "twice as deep, paper: configuration[^\n]*\ntorso twice as deep, anchored: (accepted|pole_displacement|fit_error)")
+  add_test(NAME example_smooth_quantised_depth
+           COMMAND example_smooth_quantised_depth ${PROJECT_SOURCE_DIR}/data/scenes/person_kinect.json)
+  set_tests_properties(example_smooth_quantised_depth PROPERTIES PASS_REGULAR_EXPRESSION
+                       "smoothed: [0-9]+ parts[^\n]*, [1-9][0-9]* points smoothed\n.*one segment: [0-9]+ as scanned, [0-9]+ smoothed")
 endif()

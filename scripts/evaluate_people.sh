@@ -4,14 +4,15 @@
 # superquadrics of people_learn (pcl_sq_learn_model -gt_parts), checks that this reproduces the committed model,
 # recognises people (pcl_sq_recognize) in the 20 test scenes on their ground-truth parts with the committed model
 # and with the default learning options, and, unless SEGMENTED=0, end to end: each test scan segmented with
-# pcl_sq_segment -threshold 0.01 -threads 1 (about 20-30 s a scan on the shared 2-core machine), then recognised
+# pcl_sq_segment -threshold 0.01 -smooth 3 -threads 1 (a few seconds a scan), then recognised
 # on the segmented parts, and the constraints learned from the segmentation of the 40 learning scans
 # (pcl_sq_learn_model -segmented) on both. Scores with scripts/evaluate_people.py; writes OUT/report.md.
 # Segmentations already in OUT/seg and OUT/seg_learn are reused.
 #
 # Usage: scripts/evaluate_people.sh OUT        env: BUILD (default build), SEGMENTED (1), THREADS (scanner, 2),
 #        RECOGNIZE_OPTIONS and LEARN_OPTIONS (extra options of every pcl_sq_recognize / pcl_sq_learn_model run),
-#        SEGMENT_THRESHOLD (pcl_sq_segment -threshold, default 0.01; segmentations in OUT are reused whatever it is)
+#        SEGMENT_THRESHOLD (pcl_sq_segment -threshold, default 0.01), SEGMENT_SMOOTH (pcl_sq_segment -smooth, default
+#        3; 0 = off) -- segmentations in OUT are reused whatever they are; REUSE_SETS=1 keeps existing sets in OUT/sets
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${BUILD:-$root/build}/tools"
@@ -20,7 +21,8 @@ model="$root/data/models/human.json"
 mkdir -p "$out"
 sets="$out/sets"
 start=$(date +%s)
-"$bin/pcl_sq_make_sets" "$sets" -sensor kinect -sets people_learn,people -threads "${THREADS:-2}" > "$out/make_sets.log"
+[ "${REUSE_SETS:-0}" = 1 ] && [ -s "$sets/people/scene20.people.json" ] ||
+  "$bin/pcl_sq_make_sets" "$sets" -sensor kinect -sets people_learn,people -threads "${THREADS:-2}" > "$out/make_sets.log"
 learn=("$sets"/people_learn/scene??.pcd)
 # The committed model's options, and the tool's defaults (p_quantile 0.1) for comparison.
 "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts -p_quantile 0.02 ${LEARN_OPTIONS:-} -o "$out/learned_gt.json" > "$out/learned_gt.log" 2>&1
@@ -52,14 +54,14 @@ if [ "${SEGMENTED:-1}" != 0 ]; then
   for scan in "$sets"/people/scene??.pcd; do
     n="$(basename "$scan" .pcd)"
     [ -s "$seg/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$seg/$n.labels.pcd" "$seg/$n.parts.pcd" \
-        -threshold "${SEGMENT_THRESHOLD:-0.01}" -threads 1 > "$seg/$n.log" 2>&1
+        -threshold "${SEGMENT_THRESHOLD:-0.01}" -smooth "${SEGMENT_SMOOTH:-3}" -threads 1 > "$seg/$n.log" 2>&1
   done
   # Constraints learned from the segmentation of the learning scans (-segmented; default options).
   segl="$out/seg_learn"; mkdir -p "$segl"
   for scan in "${learn[@]}"; do
     n="$(basename "$scan" .pcd)"
     [ -s "$segl/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$segl/$n.labels.pcd" "$segl/$n.parts.pcd" \
-        -threshold "${SEGMENT_THRESHOLD:-0.01}" -threads 1 > "$segl/$n.log" 2>&1
+        -threshold "${SEGMENT_THRESHOLD:-0.01}" -smooth "${SEGMENT_SMOOTH:-3}" -threads 1 > "$segl/$n.log" 2>&1
   done
   # shellcheck disable=SC2086 # LEARN_OPTIONS / RECOGNIZE_OPTIONS: extra options, word-split on purpose
   "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -segmented "$segl" ${LEARN_OPTIONS:-} -o "$out/learned_seg.json" > "$out/learned_seg.log" 2>&1

@@ -4,7 +4,8 @@ forearm, thigh and shank) whether the two come out as separate parts, as one par
 several (fragmented), and what share of each torso's points its largest piece holds.
 
 usage: people_part_structure.py PEOPLE_SET_DIR SEG_DIR
-  PEOPLE_SET_DIR: pcl_sq_make_sets -sets people output (X.pcd, X.people.json);
+  PEOPLE_SET_DIR: pcl_sq_make_sets -sets people output (X.pcd, X.people.json): the fully visible people; or a set
+  without X.people.json (people_learn): then every person of X.gt.json, whatever its visibility;
   SEG_DIR: pcl_sq_segment output X.labels.pcd (its label field the segmentation's, input_label the truth).
 A part "holds" a model part when it has at least half of that model part's points; pairs with fewer than 30
 points in either part are not counted. Standard library only.
@@ -94,15 +95,21 @@ def main():
         sys.exit(__doc__)
     set_dir, seg_dir = sys.argv[1:]
     pairs, torso_share = Counter(), []
-    for people_file in sorted(glob.glob(os.path.join(set_dir, "*.people.json"))):
-        name = os.path.basename(people_file)[: -len(".people.json")]
+    files = sorted(glob.glob(os.path.join(set_dir, "*.people.json")))
+    visibility = bool(files)
+    if not visibility:
+        files = sorted(glob.glob(os.path.join(set_dir, "*.gt.json")))
+    for people_file in files:
+        name = os.path.basename(people_file).split(".")[0]
         fields = read_fields(os.path.join(seg_dir, name + ".labels.pcd"), ["label", "input_label"])
         by_truth = {}
         for seg, truth in zip(fields["label"], fields["input_label"]):
             by_truth.setdefault(truth, Counter())[seg] += 1
-        for person in json.load(open(people_file))["people"]:
-            if not person["fully_visible"]:
-                continue
+        if visibility:
+            people = [p for p in json.load(open(people_file))["people"] if p["fully_visible"]]
+        else:
+            people = [o for o in json.load(open(people_file))["objects"] if o.get("model_name") == "human"]
+        for person in people:
             labels = {p["name"]: p["label"] for p in person["parts"]}
 
             def largest(part):

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # scripts/people_part_structure.py: limb pairs counted as separate, merged or fragmented and the torso's largest
 # piece, on a labelled cloud built here (ASCII, and the same cloud binary_compressed); people not fully visible
-# and parts under 30 points are left out; bad usage exits non-zero.
+# and parts under 30 points are left out; a set without X.people.json (people_learn) falls back to X.gt.json and
+# counts every person; bad usage exits non-zero.
 set -u
 root="$1"
 script="$root/scripts/people_part_structure.py"
 command -v python3 > /dev/null || { echo "no python3: skipped"; exit 77; }
 work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/set" "$work/seg" "$work/segc"
+mkdir -p "$work/set" "$work/seg" "$work/segc" "$work/learnset"
 python3 - "$work" <<'PY'
 import json, struct, sys
 w = sys.argv[1]
@@ -26,6 +27,12 @@ people = {"format": "pcl_superquadric.people_ground_truth", "version": 1, "peopl
     {"object": 0, "fully_visible": True, "parts": [{"name": n, "label": i + 1} for i, n in enumerate(names)]},
     {"object": 1, "fully_visible": False, "parts": [{"name": n, "label": 101 + i} for i, n in enumerate(names)]}]}
 json.dump(people, open(w + "/set/scene01.people.json", "w"))
+# The same people as a scan's ground truth only (no visibility): objects with their parts' names and labels.
+gt = {"format": "pcl_superquadric.scan_ground_truth", "version": 1, "objects": [
+    {"model_name": "human", "parts": [{"name": n, "label": i + 1} for i, n in enumerate(names)]},
+    {"model_name": "human", "parts": [{"name": n, "label": 101 + i} for i, n in enumerate(names)]},
+    {"model_name": "figurine", "parts": [{"name": "torso", "label": 201}]}]}
+json.dump(gt, open(w + "/learnset/scene01.gt.json", "w"))
 head = "VERSION 0.7\nFIELDS label x y z input_label\nSIZE 4 4 4 4 4\nTYPE U F F F U\nCOUNT 1 1 1 1 1\nWIDTH %d\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS %d\n" % (len(pts), len(pts))
 with open(w + "/seg/scene01.labels.pcd", "w") as f:
     f.write(head + "DATA ascii\n" + "".join("%d 0 0 1 %d\n" % p for p in pts))
@@ -42,5 +49,10 @@ for seg in seg segc; do
   got=$(python3 "$script" "$work/set" "$work/$seg" 2>&1)
   [ "$got" = "$want" ] || { echo "FAIL ($seg): got '$got', want '$want'"; failures=$((failures + 1)); }
 done
+# Fallback to scene01.gt.json: the second person counts too (its torso, label 102, wholly in segment 11: share 1.00;
+# its upper arm has no forearm points, so no pair), the figurine object does not.
+want_all="limb pairs: 1 separate, 1 merged, 1 fragmented (of 3); torso's largest piece: median 0.88 of its points (0.75-1.00, 2 torsos)"
+got=$(python3 "$script" "$work/learnset" "$work/seg" 2>&1)
+[ "$got" = "$want_all" ] || { echo "FAIL (gt.json fallback): got '$got', want '$want_all'"; failures=$((failures + 1)); }
 if python3 "$script" "$work/set" > /dev/null 2>&1; then echo "FAIL: one argument accepted"; failures=$((failures + 1)); fi
-[ "$failures" -eq 0 ] && echo "people_part_structure: 3 passed" || exit 1
+[ "$failures" -eq 0 ] && echo "people_part_structure: 4 passed" || exit 1

@@ -46,6 +46,14 @@ for label in 100001 200001; do
   grep -E "^ +$label +[0-9]+ +correct" eval.txt > /dev/null || { echo "ground-truth part $label not a correct detection"; exit 1; }
 done
 
+# Smoothed first (-smooth 3): the depth is quantised, so points move, and the objects stay correct detections.
+"$bin/pcl_sq_segment" scan.pcd labels_s.pcd parts_s.pcd -smooth 3 > segment_s.log 2>&1 || { cat segment_s.log; exit 1; }
+grep -q "smoothed [1-9][0-9]* points" segment_s.log || { cat segment_s.log; echo "no point smoothed"; exit 1; }
+"$bin/pcl_sq_evaluate_segmentation" scan.pcd labels_s.pcd > eval_s.txt
+for label in 100001 200001; do
+  grep -E "^ +$label +[0-9]+ +correct" eval_s.txt > /dev/null || { cat eval_s.txt; echo "smoothed: $label not correct"; exit 1; }
+done
+
 "$bin/pcl_sq_fit" scan.pcd fit.pcd -label 200001 > fit.log 2>&1 || { cat fit.log; exit 1; }
 # a = (.., .., ..) in any order: the box's half extents 0.08, 0.06, 0.05.
 sizes=$(sed -n 's/.*a=(\([^)]*\)).*/\1/p' fit.log | tr -d ' ' | tr ',' '\n' | sort -g | tr '\n' ' ')

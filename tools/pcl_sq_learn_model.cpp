@@ -87,6 +87,8 @@ printHelp (const char *name)
               o.verification.anchor_depth ? 1 : 0);
   print_info ("  -all_constraints     also learn S and H for every part and D to each joint parent\n");
   print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");
+  print_info ("  -smooth R            segmentation: smooth quantised depth first over radius R pixels, 0 = off\n"
+              "                       (as pcl_sq_segment -smooth; people at Kinect range: 3)  (default: 0)\n");
   print_info ("  -threads N           segmentation threads, 0 = all cores (no effect on results) (default: 0)\n");
   print_info ("  -h                   this help\n");
 }
@@ -194,6 +196,7 @@ main (int argc, char **argv)
   int object = -1, verification = 1, connected = 1, threads = 0;
   int anchor_depth = options.verification.anchor_depth ? 1 : 0;
   double threshold = 0.0;
+  int smooth = 0;
   if (!pcl_sq_tools::parseOption (argc, argv, "-object", object) ||
       !pcl_sq_tools::parseOption (argc, argv, "-margin", options.margin) ||
       !pcl_sq_tools::parseOption (argc, argv, "-trim", options.trim) ||
@@ -209,6 +212,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threads", threads))
     return 1;
   options.learn_verification = verification == 1;
@@ -243,6 +247,8 @@ main (int argc, char **argv)
   options.verification.anchor_depth = anchor_depth == 1;
   if (!inRange (threshold, 0.0, 1e15))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
+  if (smooth < 0 || smooth > 50)
+    return pcl_sq_tools::fail (kTool, "-smooth must be a radius in [0, 50] pixels (0 = off)");
   if (threads < 0 || threads > 1024)
     return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
   if (gt_parts && !segmented_dir.empty ())
@@ -254,7 +260,7 @@ main (int argc, char **argv)
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
                                       "-min_observations", "-p_quantile", "-min_P", "-verification", "-connected", "-anchor_depth", "-threshold",
-                                      "-threads"};
+                                      "-smooth", "-threads"};
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, valued, {"-gt_parts", "-all_constraints"}, scans, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
@@ -325,6 +331,7 @@ main (int argc, char **argv)
       segmentation.setInputCloud (xyz);
       sq::RecoverAndSelectParameters parameters;
       parameters.distance_threshold = threshold;
+      parameters.smooth_radius = smooth;
       segmentation.setParameters (parameters);
       std::vector<pcl::PointIndices> clusters;
       if (!segmentation.segment (clusters, example.parts))

@@ -60,6 +60,13 @@ printHelp (const char *name)
   print_info ("  -reseed N        re-seeding passes on what is left unexplained, 0 = off      (default: %d)\n",
               d.reseed_passes);
   print_info ("  -families F      plane,superquadric or superquadric (the seeds' family first) (default: plane,superquadric)\n");
+  print_info ("  -smooth R        when the depth is quantised: smooth it first (edge-preserving, along the\n"
+              "                   sensor rays) over windows of radius R pixels, 0 = off; for Kinect clouds\n"
+              "                   whose depth step at the subjects' range exceeds the threshold (people at\n"
+              "                   2.5-4 m with -threshold 0.01: -smooth 3)                   (default: %d)\n",
+              d.smooth_radius);
+  print_info ("  -smooth_sigma S  the smoothing's range sigma, in depth steps                 (default: %g)\n",
+              d.smooth_range_sigma);
   print_info ("  -threads N       OpenMP threads, 0 = all cores (the result does not depend on it) (default: 0)\n");
   print_info ("  -render F.png    also write a snapshot with pcl_sq_render (needs an X display or Xvfb)\n");
   print_info ("  -label_image F.png  also write the label image (a colour per part, grey = unassigned,\n"
@@ -169,8 +176,13 @@ main (int argc, char **argv)
       !parsePositive (argc, argv, "-min_size", parameters.min_region_size, 1, 100000000) ||
       !parsePositive (argc, argv, "-stages", parameters.max_stages, 1, 10000) ||
       !parsePositive (argc, argv, "-reseed", parameters.reseed_passes, 0, 100) ||
-      !parsePositive (argc, argv, "-threads", threads, 0, 1024))
+      !parsePositive (argc, argv, "-threads", threads, 0, 1024) ||
+      !parsePositive (argc, argv, "-smooth", parameters.smooth_radius, 0, 50))
     return 1;
+  if (!pcl_sq_tools::parseOption (argc, argv, "-smooth_sigma", parameters.smooth_range_sigma))
+    return 1;
+  if (!(parameters.smooth_range_sigma > 0.0) || !std::isfinite (parameters.smooth_range_sigma))
+    return pcl_sq_tools::fail (kTool, "-smooth_sigma must be a positive number of depth steps");
   std::string families_arg = "plane,superquadric";
   parse_argument (argc, argv, "-families", families_arg);
   sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
@@ -220,7 +232,14 @@ main (int argc, char **argv)
                    std::to_string (segmentation.getNoiseEstimate ()) +
                    (segmentation.getDepthStep () > 0.0
                         ? ", quantised depth: step " + std::to_string (segmentation.getDepthStep ()) + " at the median depth"
+                        : std::string ()) +
+                   (segmentation.getSmoothedPointCount () > 0
+                        ? ", smoothed " + std::to_string (segmentation.getSmoothedPointCount ()) + " points"
                         : std::string ()));
+  if (parameters.smooth_radius == 0 && segmentation.getDepthStep () > segmentation.getUsedDistanceThreshold ())
+    print_warn ("Note: the depth step at the median depth (%g) exceeds the distance threshold (%g): smooth surfaces "
+                "come out as terraces and split into many parts; -smooth 3 smooths the steps first.\n",
+                segmentation.getDepthStep (), segmentation.getUsedDistanceThreshold ());
 
   pcl_sq_tools::Stage saving ("Saving", labels_path + " " + parts_path);
   // labels.pcd: every input field, an existing 'label' renamed, plus the new 'label'.

@@ -122,5 +122,65 @@ estimateDepthQuantisation (const OrganizedPoints &grid, double max_step)
   return out;
 }
 
+std::size_t
+smoothQuantisedDepth (OrganizedPoints &grid, double coefficient, int radius, double range_sigma)
+{
+  const std::size_t n = static_cast<std::size_t> (std::max (grid.width, 0)) * static_cast<std::size_t> (std::max (grid.height, 0));
+  if (!(coefficient > 0.0) || !std::isfinite (coefficient) || radius < 1 || !(range_sigma > 0.0) ||
+      !std::isfinite (range_sigma) || n == 0 || grid.points.size () != n || grid.valid.size () != n)
+    return 0;
+  const double axis_norm = grid.sensor_axis.norm ();
+  if (!(axis_norm > 0.0) || !std::isfinite (axis_norm))
+    return 0;
+  const Eigen::Vector3d axis = grid.sensor_axis / axis_norm;
+  std::vector<double> depth (n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (grid.valid[i])
+      depth[i] = (grid.points[i] - grid.sensor_origin).dot (axis);
+  const double spatial_sigma = 0.5 * radius;
+  std::vector<double> spatial;
+  for (int dv = -radius; dv <= radius; ++dv)
+    for (int du = -radius; du <= radius; ++du)
+      spatial.push_back (std::exp (-(du * du + dv * dv) / (2.0 * spatial_sigma * spatial_sigma)));
+  std::vector<Eigen::Vector3d> out = grid.points;
+  std::size_t moved = 0;
+#pragma omp parallel for schedule(static) reduction(+ : moved)
+  for (int v = 0; v < grid.height; ++v)
+    for (int u = 0; u < grid.width; ++u)
+    {
+      const std::size_t i = static_cast<std::size_t> (v) * grid.width + u;
+      const double di = depth[i];
+      if (!grid.valid[i] || !(di > 0.0))
+        continue;
+      const double s = range_sigma * coefficient * di * di;
+      double sum_w = 0.0, sum_wd = 0.0;
+      int k = 0;
+      for (int dv = -radius; dv <= radius; ++dv)
+        for (int du = -radius; du <= radius; ++du, ++k)
+        {
+          const int uu = u + du, vv = v + dv;
+          if (uu < 0 || vv < 0 || uu >= grid.width || vv >= grid.height)
+            continue;
+          const std::size_t j = static_cast<std::size_t> (vv) * grid.width + uu;
+          if (!grid.valid[j] || !(depth[j] > 0.0))
+            continue;
+          const double dd = (depth[j] - di) / s;
+          if (std::abs (dd) > 3.0)
+            continue;
+          const double w = spatial[k] * std::exp (-0.5 * dd * dd);
+          sum_w += w;
+          sum_wd += w * depth[j];
+        }
+      const double target = sum_wd / sum_w;
+      if (target != di)
+      {
+        out[i] = grid.sensor_origin + (grid.points[i] - grid.sensor_origin) * (target / di);
+        ++moved;
+      }
+    }
+  grid.points.swap (out);
+  return moved;
+}
+
 } // namespace superquadric
 } // namespace pcl

@@ -767,14 +767,10 @@ windowNoise (const OrganizedPoints &grid, int radius, int step, double max_step)
   return residual;
 }
 
-/** Median residual of plane fits to the seed windows, and the median spacing of neighbouring valid points. */
-void
-estimateScales (const OrganizedPoints &grid, const std::vector<Description> &seeds, double &residual,
-                double &spacing)
+/** Median spacing of horizontally neighbouring valid points (every 4th row and column). */
+double
+neighbourSpacing (const OrganizedPoints &grid)
 {
-  std::vector<double> residuals;
-  for (const Description &d : seeds)
-    residuals.push_back (d.rms);
   std::vector<double> gaps;
   for (int v = 0; v < grid.height; v += 4)
     for (int u = 0; u + 1 < grid.width; u += 4)
@@ -783,14 +779,23 @@ estimateScales (const OrganizedPoints &grid, const std::vector<Description> &see
       if (grid.valid[i] && grid.valid[i + 1])
         gaps.push_back ((grid.points[i] - grid.points[i + 1]).norm ());
     }
-  auto median = [] (std::vector<double> &v) {
-    if (v.empty ())
-      return 0.0;
-    std::nth_element (v.begin (), v.begin () + v.size () / 2, v.end ());
-    return v[v.size () / 2];
-  };
-  residual = median (residuals);
-  spacing = median (gaps);
+  if (gaps.empty ())
+    return 0.0;
+  std::nth_element (gaps.begin (), gaps.begin () + gaps.size () / 2, gaps.end ());
+  return gaps[gaps.size () / 2];
+}
+
+/** Median residual of the plane fits to the seed windows. */
+double
+seedResidual (const std::vector<Description> &seeds)
+{
+  std::vector<double> residuals;
+  for (const Description &d : seeds)
+    residuals.push_back (d.rms);
+  if (residuals.empty ())
+    return 0.0;
+  std::nth_element (residuals.begin (), residuals.begin () + residuals.size () / 2, residuals.end ());
+  return residuals[residuals.size () / 2];
 }
 
 /** Seed windows of \a window x \a window pixels every \a spacing pixels (from \a offset), all of whose points are
@@ -864,13 +869,13 @@ refitWeakSeeds (std::vector<Description> &descs, const OrganizedPoints &grid,
 } // namespace
 
 bool
-recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr<const PartModelFamily>> &families,
+recoverAndSelect (const OrganizedPoints &input, const std::vector<std::shared_ptr<const PartModelFamily>> &families,
                   const RecoverAndSelectParameters &p, RecoverAndSelectResult &result, std::string &error,
                   const std::function<void (const RecoverAndSelectProgress &)> &progress)
 {
   result = RecoverAndSelectResult ();
-  const std::size_t n = static_cast<std::size_t> (grid.width) * static_cast<std::size_t> (grid.height);
-  if (grid.width <= 0 || grid.height <= 0 || grid.points.size () != n || grid.valid.size () != n)
+  const std::size_t n = static_cast<std::size_t> (input.width) * static_cast<std::size_t> (input.height);
+  if (input.width <= 0 || input.height <= 0 || input.points.size () != n || input.valid.size () != n)
   {
     error = "the range image is empty or its size does not match width x height";
     return false;
@@ -895,9 +900,15 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     error = "invalid segmentation parameters (depth_step_noise_factor must be a non-negative number)";
     return false;
   }
+  if (p.smooth_radius < 0 || p.smooth_radius > 50 || !(p.smooth_range_sigma > 0.0) || !std::isfinite (p.smooth_range_sigma))
+  {
+    error = "invalid segmentation parameters (smooth_radius must be in [0, 50] pixels, smooth_range_sigma a positive "
+            "number of depth steps)";
+    return false;
+  }
   std::size_t valid_count = 0;
   for (std::size_t i = 0; i < n; ++i)
-    valid_count += grid.valid[i] != 0;
+    valid_count += input.valid[i] != 0;
   result.labels.assign (n, 0);
   if (valid_count == 0)
   {
@@ -905,6 +916,17 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
     return false;
   }
 
+  // Quantised depth (a Kinect's disparity steps) is detected on the input; the optional smoothing removes the steps.
+  const double max_step = 4.0 * std::max (neighbourSpacing (input), 1e-12); // larger 3-D steps between neighbours are depth jumps
+  const DepthQuantisation quantisation = estimateDepthQuantisation (input, max_step);
+  result.depth_step = quantisation.step;
+  OrganizedPoints smoothed;
+  if (p.smooth_radius > 0 && quantisation.quantised)
+  {
+    smoothed = input;
+    result.smoothed_points = smoothQuantisedDepth (smoothed, quantisation.coefficient, p.smooth_radius, p.smooth_range_sigma);
+  }
+  const OrganizedPoints &grid = result.smoothed_points > 0 ? smoothed : input;
   std::vector<Description> descs = placeSeeds (grid, *families[0], p.seed_window, p.seed_spacing, 0, nullptr);
   if (descs.empty ())
   {
@@ -912,20 +934,14 @@ recoverAndSelect (const OrganizedPoints &grid, const std::vector<std::shared_ptr
             " valid points could be fitted";
     return false;
   }
-  double residual = 0.0, spacing = 0.0;
-  estimateScales (grid, descs, residual, spacing);
-  const double max_step = 4.0 * std::max (spacing, 1e-12); // larger 3-D steps between neighbours are depth jumps
   const std::vector<double> window_noise = windowNoise (grid, 4, 8, max_step);
-  const double sigma = window_noise.empty () ? residual : window_noise[window_noise.size () / 2];
+  const double sigma = window_noise.empty () ? seedResidual (descs) : window_noise[window_noise.size () / 2];
   result.noise = sigma;
-  // Quantised depth (a Kinect's disparity steps): the local noise is then below the step, the noise is at least a
-  // fraction of the step.
+  // With quantised depth the local noise is below the step (and the smoothing lowers it further): the noise is at
+  // least a fraction of the step.
   double effective_sigma = sigma;
   if (p.distance_threshold <= 0.0 && p.depth_step_noise_factor > 0.0)
-  {
-    result.depth_step = estimateDepthQuantisation (grid, max_step).step;
     effective_sigma = std::max (sigma, p.depth_step_noise_factor * result.depth_step);
-  }
   result.effective_noise = effective_sigma;
   double tau = p.distance_threshold, max_rms = p.max_rms_error;
   if (tau <= 0.0)

@@ -49,5 +49,22 @@ struct DepthQuantisation
 DepthQuantisation
 estimateDepthQuantisation (const OrganizedPoints &grid, double max_step);
 
+/** \brief Edge-preserving smoothing of quantised depth: every valid point moves along its ray from the sensor to a
+  * bilateral average of the depths around it, with the range weight in units of the local depth step.
+  *
+  * A Kinect's depth comes in steps that grow with the square of the depth (about 2 cm at 3.5 m), so a smooth
+  * surface comes out as terraces: its points lie up to half a step off the surface, more than any distance
+  * threshold that keeps parts apart there. The average of the depths d_j of the valid pixels j within \a radius
+  * pixels, weighted exp(-r^2 / (2 (radius/2)^2)) exp(-(d_j - d_i)^2 / (2 (range_sigma s_i)^2)) with s_i =
+  * coefficient x d_i^2 the step at the point's own depth and pixels beyond 3 range_sigma steps left out, restores
+  * the surface between the terraces and keeps depth jumps of a few steps. Deterministic.
+  * \param[in,out] grid the range image; its points are replaced (valid flags unchanged)
+  * \param[in] coefficient the step model (DepthQuantisation::coefficient); nothing is done when it is not positive
+  * \param[in] radius window radius, pixels (>= 1)
+  * \param[in] range_sigma range weight's sigma, in depth steps (> 0)
+  * \return the number of points moved */
+std::size_t
+smoothQuantisedDepth (OrganizedPoints &grid, double coefficient, int radius = 3, double range_sigma = 1.0);
+
 } // namespace superquadric
 } // namespace pcl

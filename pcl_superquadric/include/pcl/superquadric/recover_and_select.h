@@ -55,6 +55,14 @@ struct RecoverAndSelectParameters
     * a sample rounded to its step is up to half a step off, so the noise is at least half a step (tau = 2.5
     * steps, RMS bar 1 step with the default factors). 0: off (the local noise alone). */
   double depth_step_noise_factor {0.5};
+  /** Edge-preserving smoothing of quantised depth before segmenting (smoothQuantisedDepth in depth_quantisation.h):
+    * its window radius in pixels, 0 = off. Applied only where the depth is detected as quantised; the parts are
+    * then grown and fitted on the smoothed points (the labels index the same pixels). For Kinect-class clouds whose
+    * depth steps at the subjects' range exceed the distance threshold (about 2 cm at 3.5 m against 1 cm): there
+    * a smooth surface comes out as terraces that no threshold keeping parts apart can grow over. */
+  int smooth_radius {0};
+  /** The smoothing's range sigma, in depth steps at each point's own depth (> 0). */
+  double smooth_range_sigma {1.0};
   /** Seeds on curved surfaces: a seed whose first-family RMS exceeds this fraction of the RMS bar is refitted with
     * every family on its window widened by seed_refit_margin pixels a side, and the most compact description
     * kept (a plane seed on a thin cylinder becomes a superquadric seed). 0: off. */
@@ -127,6 +135,8 @@ struct RecoverAndSelectResult
   double noise {0.0};
   /** The depth step at the median depth when the depth is quantised, else 0 (cloud units). */
   double depth_step {0.0};
+  /** Points moved by the smoothing of quantised depth (0 when it is off or the depth is not quantised). */
+  std::size_t smoothed_points {0};
   /** The noise the estimated thresholds used: max(noise, depth_step_noise_factor x depth_step). */
   double effective_noise {0.0};
   int stages {0};

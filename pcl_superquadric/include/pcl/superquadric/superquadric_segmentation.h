@@ -60,6 +60,13 @@ public:
   /** \brief Get the distance threshold as set (0 = estimate); see getUsedDistanceThreshold (). */
   double getDistanceThreshold () const { return parameters_.distance_threshold; }
 
+  /** \brief Set the radius (pixels) of the edge-preserving smoothing of quantised depth done before segmenting
+    * (RecoverAndSelectParameters::smooth_radius; 0 = off, the default). It acts only on clouds whose depth is
+    * detected as quantised (Kinect-class sensors) and helps where their depth steps exceed the distance threshold. */
+  void setSmoothingRadius (int pixels) { parameters_.smooth_radius = pixels; }
+  /** \brief Get the radius of the smoothing of quantised depth (0 = off). */
+  int getSmoothingRadius () const { return parameters_.smooth_radius; }
+
   /** \brief Set the smallest part kept, points. */
   void setMinRegionSize (int points) { parameters_.min_region_size = points; }
   /** \brief Get the smallest part kept, points. */
@@ -96,6 +103,10 @@ public:
     * depth_quantisation.h), else 0. The estimated threshold is then at least 5 x half this step. */
   double getDepthStep () const { return depth_step_; }
 
+  /** \brief After segment (): the number of points the smoothing of quantised depth moved (0 when off or when the
+    * depth is not quantised). */
+  std::size_t getSmoothedPointCount () const { return smoothed_points_; }
+
 protected:
   using pcl::PCLBase<PointT>::input_;
   using pcl::PCLBase<PointT>::indices_;
@@ -111,6 +122,7 @@ private:
   double used_threshold_ {0.0};
   double noise_ {0.0};
   double depth_step_ {0.0};
+  std::size_t smoothed_points_ {0};
 };
 
 } // namespace superquadric

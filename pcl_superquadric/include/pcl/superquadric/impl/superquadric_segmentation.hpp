@@ -74,6 +74,7 @@ SuperquadricSegmentation<PointT>::segment (std::vector<pcl::PointIndices> &clust
   used_threshold_ = result.distance_threshold;
   noise_ = result.noise;
   depth_step_ = result.depth_step;
+  smoothed_points_ = result.smoothed_points;
   labels_ = std::move (result.labels);
   for (std::size_t k = 0; k < result.parts.size (); ++k)
   {
