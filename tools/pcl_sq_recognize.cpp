@@ -42,7 +42,7 @@ printHelp (const char *name)
               "Usage: %s scene.pcd model.json [more_models.json ...] -o detections.json [options]\n\n", name);
   print_info ("  scene.pcd: a superquadric set (PointSuperquadric fields: x y z a1 a2 a3 e1 e2 phi theta psi label\n"
               "             ...), or a raw organized range image, which is segmented first (recover-and-select,\n"
-              "             as pcl_sq_segment with its default parameters).\n"
+              "             as pcl_sq_segment; -threshold and -smooth as there).\n"
               "  model.json: object models (docs/object_model_format.md); scene and models in the same units.\n"
               "  detections.json: {\"detections\": [{\"model\", \"score\", \"real_matches\", \"matches\": [{\"model_part\",\n"
               "             \"scene_part\": label or null}], \"pose\": 4x4 row-major, \"parts\": [{\"model_part\", \"a\", \"e\",\n"
@@ -68,6 +68,10 @@ printHelp (const char *name)
               "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
               "                     0 = the scene superquadrics' centres (the paper's Eq. 3)  (default: %d)\n",
               v.anchor_depth ? 1 : 0);
+  print_info ("  -threshold D       raw range image: the segmentation's distance threshold, 0 = estimate\n"
+              "                     (pcl_sq_segment -threshold)                                (default: 0)\n");
+  print_info ("  -smooth R          raw range image: smooth quantised depth first, radius R pixels, 0 = off\n"
+              "                     (pcl_sq_segment -smooth; people at Kinect range: 3)        (default: 0)\n");
   print_info ("  -trace             print every verified or rejected interpretation to stderr\n");
   print_info ("  -trace_all         as -trace, and also every inconsistent match with the constraint it\n"
               "                     fails and every structural prune (long: for diagnosing a miss)\n");
@@ -119,11 +123,14 @@ main (int argc, char **argv)
   double max_detections = 16, paper_order = 0;
   sq::VerificationOptions verification;
   double anchor_depth = verification.anchor_depth ? 1 : 0;
+  double segment_threshold = 0, smooth = 0;
   if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
       !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
       !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
       !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth))
+      !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-threshold", segment_threshold) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth))
     return 1;
   const bool trace_all = find_switch (argc, argv, "-trace_all");
   const bool trace = trace_all || find_switch (argc, argv, "-trace");
@@ -140,12 +147,16 @@ main (int argc, char **argv)
   if (anchor_depth != 0 && anchor_depth != 1)
     return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
   verification.anchor_depth = anchor_depth == 1;
+  if (!(segment_threshold >= 0) || !std::isfinite (segment_threshold))
+    return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
+  if (!(smooth >= 0 && smooth <= 50) || std::floor (smooth) != smooth)
+    return pcl_sq_tools::fail (kTool, "-smooth must be a radius in [0, 50] pixels (0 = off)");
 
   // Positional arguments: the scene (.pcd, not an option's value) and the models (.json).
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
-                                                   "-free_space", "-anchor_depth"},
+                                                   "-free_space", "-anchor_depth", "-threshold", "-smooth"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
   if (pcds.size () != 1)
@@ -186,6 +197,8 @@ main (int argc, char **argv)
     if (!sq::loadSuperquadricPCD (scene_path, parts, error))
       return pcl_sq_tools::fail (kTool, error);
     loading.done (std::to_string (parts.size ()) + " scene parts");
+    if (segment_threshold > 0 || smooth > 0)
+      print_warn ("Note: -threshold and -smooth apply to a raw range image only; the scene is a superquadric set.\n");
   }
   else
   {
@@ -204,6 +217,8 @@ main (int argc, char **argv)
     cloud->sensor_orientation_ = loaded.orientation;
     sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
     segmentation.setInputCloud (cloud);
+    segmentation.setDistanceThreshold (segment_threshold);
+    segmentation.setSmoothingRadius (static_cast<int> (smooth));
     std::vector<pcl::PointIndices> clusters;
     if (!segmentation.segment (clusters, parts))
       return pcl_sq_tools::fail (kTool, "segmentation failed (see the message above)");
@@ -221,7 +236,10 @@ main (int argc, char **argv)
       (*labelled)[i].z = (*cloud)[i].z;
       (*labelled)[i].label = i < labels.size () ? labels[i] : 0;
     }
-    segmenting.done (std::to_string (parts.size ()) + " parts");
+    segmenting.done (std::to_string (parts.size ()) + " parts" +
+                     (segmentation.getSmoothedPointCount () > 0
+                          ? ", smoothed " + std::to_string (segmentation.getSmoothedPointCount ()) + " points"
+                          : std::string ()));
   }
   if (!cloud_path.empty ())
   {
