@@ -283,8 +283,15 @@ main (int argc, char **argv)
       std::string labels;
       for (const auto l : e.labels)
         labels += (labels.empty () ? "" : ",") + (l < 0 ? std::string ("#") : std::to_string (l));
+      std::string reason = e.reason;
+      if (e.event == sq::SearchEvent::VERIFIED)
+      {
+        char score[48];
+        std::snprintf (score, sizeof (score), "score %.4f", e.score);
+        reason = score + (reason.empty () ? std::string () : " " + reason);
+      }
       std::fprintf (stderr, "  %s (%s) %s [%s] %s\n", e.model.c_str (), labels.c_str (), sq::toString (e.event),
-                    sq::toString (e.stage), e.reason.c_str ());
+                    sq::toString (e.stage), reason.c_str ());
     });
   std::vector<sq::RecognitionHypothesis> detections;
   if (!recognition.recognize (detections))
