@@ -45,5 +45,5 @@ if(PCL_SQ_BUILD_TESTS)
   add_test(NAME example_smooth_quantised_depth
            COMMAND example_smooth_quantised_depth ${PROJECT_SOURCE_DIR}/data/scenes/person_kinect.json)
   set_tests_properties(example_smooth_quantised_depth PROPERTIES PASS_REGULAR_EXPRESSION
-                       "smoothed: [0-9]+ parts[^\n]*, [1-9][0-9]* points smoothed\n.*one segment: [0-9]+ as scanned, [0-9]+ smoothed")
+                       "smoothed: [0-9]+ parts[^\n]*, [1-9][0-9]* points smoothed\n.*one segment: [0-9]+ as scanned, [0-9]+ smoothed \\(more whole")
 endif()

@@ -90,6 +90,7 @@ main (int argc, char **argv)
     for (int s = 0; s < 2; ++s)
       whole[s] += shares[s][label] >= 0.8;
   }
-  std::printf ("parts with >= 80%% of their points in one segment: %zu as scanned, %zu smoothed\n", whole[0], whole[1]);
+  std::printf ("parts with >= 80%% of their points in one segment: %zu as scanned, %zu smoothed (%s)\n", whole[0],
+               whole[1], whole[1] > whole[0] ? "more whole parts smoothed" : "no more whole parts smoothed");
   return 0;
 }

@@ -21,7 +21,7 @@ model="$root/data/models/human.json"
 mkdir -p "$out"
 sets="$out/sets"
 start=$(date +%s)
-[ "${REUSE_SETS:-0}" = 1 ] && [ -s "$sets/people/scene20.people.json" ] ||
+[ "${REUSE_SETS:-0}" = 1 ] && [ -s "$sets/people/scene20.people.json" ] && [ -s "$sets/people_learn/scene40.gt.json" ] ||
   "$bin/pcl_sq_make_sets" "$sets" -sensor kinect -sets people_learn,people -threads "${THREADS:-2}" > "$out/make_sets.log"
 learn=("$sets"/people_learn/scene??.pcd)
 # The committed model's options, and the tool's defaults (p_quantile 0.1) for comparison.

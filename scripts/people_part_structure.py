@@ -100,7 +100,8 @@ def main():
     if not visibility:
         files = sorted(glob.glob(os.path.join(set_dir, "*.gt.json")))
     for people_file in files:
-        name = os.path.basename(people_file).split(".")[0]
+        base = os.path.basename(people_file)
+        name = base[: -len(".people.json")] if visibility else base[: -len(".gt.json")]
         fields = read_fields(os.path.join(seg_dir, name + ".labels.pcd"), ["label", "input_label"])
         by_truth = {}
         for seg, truth in zip(fields["label"], fields["input_label"]):

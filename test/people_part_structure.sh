@@ -22,6 +22,7 @@ add(4, 4, 40); add(9, 5, 40)            # thigh_1, shank_1: separate
 add(5, 6, 15); add(5, 7, 15); add(5, 12, 10); add(8, 8, 40)  # upper_arm_2 in three: fragmented
 add(6, 9, 10); add(10, 10, 10)          # thigh_2 / shank_2 under 30 points: not counted
 add(102, 11, 40); add(103, 11, 40)      # a second person, not fully visible: ignored
+add(201, 13, 40)                        # another model's part (a figurine in the gt.json): never a person's
 add(0, 0, 25)                           # background
 people = {"format": "pcl_superquadric.people_ground_truth", "version": 1, "people": [
     {"object": 0, "fully_visible": True, "parts": [{"name": n, "label": i + 1} for i, n in enumerate(names)]},

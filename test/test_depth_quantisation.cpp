@@ -246,14 +246,21 @@ TEST (DepthQuantisation, SmoothingKeepsDepthJumps)
   ASSERT_TRUE (q.quantised);
   OrganizedPoints smoothed = raw;
   smoothQuantisedDepth (smoothed, q.coefficient, 3, 1.0);
-  double largest = 0.0;
+  double largest = 0.0, slanted = 0.0;
   for (int v = 0; v < raw.height; ++v)
-    for (int u = 107; u < raw.width; ++u)
+    for (int u = 100; u < raw.width; ++u)
     {
       const std::size_t i = static_cast<std::size_t> (v) * raw.width + u;
-      largest = std::max (largest, std::abs (smoothed.points[i].z () - raw.points[i].z ()));
+      const double moved = std::abs (smoothed.points[i].z () - raw.points[i].z ());
+      if (u >= 107)
+        largest = std::max (largest, moved);
+      else
+        slanted = std::max (slanted, moved);
     }
   EXPECT_LT (largest, 1e-9);
+  // The slanted plane's pixels next to the edge are smoothed among themselves, not pulled towards the wall.
+  EXPECT_GT (slanted, 0.0);
+  EXPECT_LT (slanted, q.step);
 }
 
 TEST (DepthQuantisation, SmoothedFarSlantedPlaneIsOnePart)

@@ -75,6 +75,7 @@ sys.exit(0 if ok else 1)" || { cat recognize.log; echo "H-object not recognised"
 "$bin/pcl_sq_recognize" scan.pcd h_m.json -o det_raw.json -threshold 0.01 -smooth 3 > recognize_raw.log 2>&1 ||
   { cat recognize_raw.log; exit 1; }
 grep -q "smoothed [1-9][0-9]* points" recognize_raw.log || { cat recognize_raw.log; echo "raw scan not smoothed"; exit 1; }
+grep -q "threshold 0.010000" recognize_raw.log || { cat recognize_raw.log; echo "-threshold did not reach the segmentation"; exit 1; }
 python3 -c "import json; json.load(open('det_raw.json'))['detections']"
 
 if command -v xvfb-run > /dev/null 2>&1 && [ -x "$bin/pcl_sq_render" ]; then

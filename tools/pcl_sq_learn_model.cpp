@@ -249,6 +249,9 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (smooth < 0 || smooth > 50)
     return pcl_sq_tools::fail (kTool, "-smooth must be a radius in [0, 50] pixels (0 = off)");
+  if ((gt_parts || !segmented_dir.empty ()) && (smooth > 0 || threshold > 0))
+    print_warn ("Note: -threshold and -smooth apply to the tool's own segmentation only (not with -gt_parts or "
+                "-segmented).\n");
   if (threads < 0 || threads > 1024)
     return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
   if (gt_parts && !segmented_dir.empty ())

@@ -236,7 +236,8 @@ main (int argc, char **argv)
       (*labelled)[i].z = (*cloud)[i].z;
       (*labelled)[i].label = i < labels.size () ? labels[i] : 0;
     }
-    segmenting.done (std::to_string (parts.size ()) + " parts" +
+    segmenting.done (std::to_string (parts.size ()) + " parts, threshold " +
+                     std::to_string (segmentation.getUsedDistanceThreshold ()) +
                      (segmentation.getSmoothedPointCount () > 0
                           ? ", smoothed " + std::to_string (segmentation.getSmoothedPointCount ()) + " points"
                           : std::string ()));

@@ -63,7 +63,7 @@ printHelp (const char *name)
   print_info ("  -smooth R        when the depth is quantised: smooth it first (edge-preserving, along the\n"
               "                   sensor rays) over windows of radius R pixels, 0 = off; for Kinect clouds\n"
               "                   whose depth step at the subjects' range exceeds the threshold (people at\n"
-              "                   2.5-4 m with -threshold 0.01: -smooth 3)                   (default: %d)\n",
+              "                   2.4-3.8 m with -threshold 0.01: -smooth 3)                   (default: %d)\n",
               d.smooth_radius);
   print_info ("  -smooth_sigma S  the smoothing's range sigma, in depth steps                 (default: %g)\n",
               d.smooth_range_sigma);
@@ -183,6 +183,8 @@ main (int argc, char **argv)
     return 1;
   if (!(parameters.smooth_range_sigma > 0.0) || !std::isfinite (parameters.smooth_range_sigma))
     return pcl_sq_tools::fail (kTool, "-smooth_sigma must be a positive number of depth steps");
+  if (find_argument (argc, argv, "-smooth_sigma") >= 0 && parameters.smooth_radius == 0)
+    print_warn ("Note: -smooth_sigma has no effect without -smooth R (R > 0).\n");
   std::string families_arg = "plane,superquadric";
   parse_argument (argc, argv, "-families", families_arg);
   sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;

@@ -153,7 +153,7 @@ smoothQuantisedDepth (OrganizedPoints &grid, double coefficient, int radius, dou
       if (!grid.valid[i] || !(di > 0.0))
         continue;
       const double s = range_sigma * coefficient * di * di;
-      double sum_w = 0.0, sum_wd = 0.0;
+      double sum_w = 0.0, sum_wdd = 0.0; // weighted depth differences: exactly 0 on a terrace of equal depths
       int k = 0;
       for (int dv = -radius; dv <= radius; ++dv)
         for (int du = -radius; du <= radius; ++du, ++k)
@@ -169,10 +169,10 @@ smoothQuantisedDepth (OrganizedPoints &grid, double coefficient, int radius, dou
             continue;
           const double w = spatial[k] * std::exp (-0.5 * dd * dd);
           sum_w += w;
-          sum_wd += w * depth[j];
+          sum_wdd += w * (depth[j] - di);
         }
-      const double target = sum_wd / sum_w;
-      if (target != di)
+      const double target = di + sum_wdd / sum_w;
+      if (sum_wdd != 0.0 && target != di)
       {
         out[i] = grid.sensor_origin + (grid.points[i] - grid.sensor_origin) * (target / di);
         ++moved;

@@ -52,7 +52,7 @@ estimateDepthQuantisation (const OrganizedPoints &grid, double max_step);
 /** \brief Edge-preserving smoothing of quantised depth: every valid point moves along its ray from the sensor to a
   * bilateral average of the depths around it, with the range weight in units of the local depth step.
   *
-  * A Kinect's depth comes in steps that grow with the square of the depth (about 2 cm at 3.5 m), so a smooth
+  * A Kinect's depth comes in steps that grow with the square of the depth (about 3.5 cm at 3.5 m), so a smooth
   * surface comes out as terraces: its points lie up to half a step off the surface, more than any distance
   * threshold that keeps parts apart there. The average of the depths d_j of the valid pixels j within \a radius
   * pixels, weighted exp(-r^2 / (2 (radius/2)^2)) exp(-(d_j - d_i)^2 / (2 (range_sigma s_i)^2)) with s_i =

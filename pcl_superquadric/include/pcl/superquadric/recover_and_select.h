@@ -25,7 +25,7 @@ struct OrganizedPoints
   std::vector<Eigen::Vector3d> points;
   std::vector<std::uint8_t> valid;
   /** Sensor position and viewing direction (optical axis) in the points' frame: a point's depth is
-    * (p - sensor_origin) . sensor_axis. Only the detection of quantised depth uses them (see
+    * (p - sensor_origin) . sensor_axis. Only the detection and the smoothing of quantised depth use them (see
     * depth_quantisation.h); the defaults are a cloud in the sensor's frame (origin 0, looking along +z). */
   Eigen::Vector3d sensor_origin {Eigen::Vector3d::Zero ()};
   Eigen::Vector3d sensor_axis {Eigen::Vector3d::UnitZ ()};
@@ -58,7 +58,7 @@ struct RecoverAndSelectParameters
   /** Edge-preserving smoothing of quantised depth before segmenting (smoothQuantisedDepth in depth_quantisation.h):
     * its window radius in pixels, 0 = off. Applied only where the depth is detected as quantised; the parts are
     * then grown and fitted on the smoothed points (the labels index the same pixels). For Kinect-class clouds whose
-    * depth steps at the subjects' range exceed the distance threshold (about 2 cm at 3.5 m against 1 cm): there
+    * depth steps at the subjects' range exceed the distance threshold (about 3.5 cm at 3.5 m against 1 cm): there
     * a smooth surface comes out as terraces that no threshold keeping parts apart can grow over. */
   int smooth_radius {0};
   /** The smoothing's range sigma, in depth steps at each point's own depth (> 0). */
