@@ -82,7 +82,7 @@ fi
   echo
   echo "Model: data/models/human.json; learning set: $sets/people_learn (${#learn[@]} scans); test: $sets/people (20 scenes)."
   echo "Relearning with -gt_parts -p_quantile 0.02 reproduces the committed model: $same"
-  echo "P and P_c learned: committed $(grep -o '"min_real_matches": [0-9]*\|"min_connected_matches": [0-9]*' "$model" | tr '\n' ' '), default options $(grep -o '"min_real_matches": [0-9]*\|"min_connected_matches": [0-9]*' "$out/learned_gt_default.json" | tr '\n' ' ')"
+  echo "P and P_c learned: committed $(grep -o '"min_real_matches": [0-9]*\|"min_connected_matches": [0-9]*' "$model" | tr '\n' ' '), default options $(grep -o '"min_real_matches": [0-9]*\|"min_connected_matches": [0-9]*' "$out/learned_gt_default.json" | tr '\n' ' ')$([ -s "$out/learned_seg.json" ] && echo ", learned from the segmentation $(grep -o '"min_real_matches": [0-9]*\|"min_connected_matches": [0-9]*' "$out/learned_seg.json" | tr '\n' ' ')")"
   echo
   echo "| model | parts | result |"
   echo "|---|---|---|"
