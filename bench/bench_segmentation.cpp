@@ -2,6 +2,8 @@
  * Benchmarks of recover-and-select segmentation (SuperquadricSegmentation, both cores):
  *  - the bundled complex scan data/scans/complex_scene02.pcd (450 x 450, two figurines among clutter, 39 regions);
  *  - a 640 x 480 mOSD Kinect frame (../shared/data/real/mOSD/learn/learn0.pcd, 1 cm threshold; skipped if absent);
+ *  - a simulated 640 x 480 Kinect scan of a person 3.3 m away (data/scenes/person_kinect.json, 1 cm threshold), as
+ *    scanned and with the smoothing of quantised depth (radius 3);
  *  - simulated scans of N objects (superquadrics and boxes, 12-25 mm) on a table at W x W pixels: how the time grows
  *    with the image size (N = 30, W = 150, 225, 300, 450, 600) and with the number of parts (W = 450, N = 10, 30,
  *    60).
@@ -86,7 +88,8 @@ peakMemoryMB ()
 }
 
 void
-segment (benchmark::State &state, const pcl::PointCloud<pcl::PointXYZ>::Ptr &cloud, double threshold)
+segment (benchmark::State &state, const pcl::PointCloud<pcl::PointXYZ>::Ptr &cloud, double threshold,
+         int smoothing_radius = 0)
 {
   if (cloud->empty ())
   {
@@ -100,6 +103,7 @@ segment (benchmark::State &state, const pcl::PointCloud<pcl::PointXYZ>::Ptr &clo
     sq::SuperquadricSegmentation<pcl::PointXYZ> seg;
     seg.setInputCloud (cloud);
     seg.setDistanceThreshold (threshold);
+    seg.setSmoothingRadius (smoothing_radius);
     std::vector<pcl::PointIndices> clusters;
     std::vector<sq::SuperquadricPart> parts;
     if (!seg.segment (clusters, parts))
@@ -131,6 +135,26 @@ BM_MOSDFrame (benchmark::State &state)
   segment (state, cloud, 0.01);
 }
 
+/** The scan of a scene file (empty when it cannot be loaded or scanned). */
+pcl::PointCloud<pcl::PointXYZ>::Ptr
+scanned (const std::string &path)
+{
+  sq::SceneDescription scene;
+  sq::ScanResult scan;
+  std::string error;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZ>);
+  if (sq::loadSceneDescription (path, scene, error) && sq::renderScene (scene, scan, error))
+    pcl::copyPointCloud (scan.cloud, *cloud); // with the sensor pose
+  return cloud;
+}
+
+void
+BM_KinectPerson (benchmark::State &state)
+{
+  static const auto cloud = scanned (std::string (PCL_SQ_SOURCE_DIR) + "/data/scenes/person_kinect.json");
+  segment (state, cloud, 0.01, static_cast<int> (state.range (0)));
+}
+
 void
 BM_Simulated (benchmark::State &state)
 {
@@ -141,6 +165,7 @@ BM_Simulated (benchmark::State &state)
 
 BENCHMARK (BM_BundledComplexScan)->Unit (benchmark::kMillisecond)->UseRealTime ()->Iterations (1);
 BENCHMARK (BM_MOSDFrame)->Unit (benchmark::kMillisecond)->UseRealTime ()->Iterations (1);
+BENCHMARK (BM_KinectPerson)->Unit (benchmark::kMillisecond)->UseRealTime ()->Iterations (1)->Arg (0)->Arg (3);
 BENCHMARK (BM_Simulated)
     ->Unit (benchmark::kMillisecond)
     ->UseRealTime ()
