@@ -23,29 +23,40 @@ quantile (std::vector<double> &v, double q)
   std::nth_element (v.begin (), v.begin () + static_cast<std::ptrdiff_t> (k), v.end ());
   return v[k];
 }
+
+/** Depth of every valid point along the sensor's axis, (p - origin) . axis, 0 for invalid ones; false (and nothing
+  * written) when the image's size does not match or the axis is not a direction. */
+bool
+sensorDepths (const OrganizedPoints &grid, std::vector<double> &depth)
+{
+  const std::size_t n = static_cast<std::size_t> (std::max (grid.width, 0)) * static_cast<std::size_t> (std::max (grid.height, 0));
+  if (n == 0 || grid.points.size () != n || grid.valid.size () != n)
+    return false;
+  const double axis_norm = grid.sensor_axis.norm ();
+  if (!(axis_norm > 0.0) || !std::isfinite (axis_norm))
+    return false;
+  const Eigen::Vector3d axis = grid.sensor_axis / axis_norm;
+  depth.assign (n, 0.0);
+  for (std::size_t i = 0; i < n; ++i)
+    if (grid.valid[i])
+      depth[i] = (grid.points[i] - grid.sensor_origin).dot (axis);
+  return true;
+}
 } // namespace
 
 DepthQuantisation
 estimateDepthQuantisation (const OrganizedPoints &grid, double max_step)
 {
   DepthQuantisation out;
-  const std::size_t n = static_cast<std::size_t> (std::max (grid.width, 0)) * static_cast<std::size_t> (std::max (grid.height, 0));
-  if (n == 0 || grid.points.size () != n || grid.valid.size () != n)
+  std::vector<double> depth;
+  if (!sensorDepths (grid, depth))
     return out;
-  const double axis_norm = grid.sensor_axis.norm ();
-  if (!(axis_norm > 0.0) || !std::isfinite (axis_norm))
-    return out;
-  const Eigen::Vector3d axis = grid.sensor_axis / axis_norm;
+  const std::size_t n = depth.size ();
   const double origin_scale = grid.sensor_origin.cwiseAbs ().maxCoeff ();
-  std::vector<double> depth (n, 0.0);
   std::vector<double> depths;
   for (std::size_t i = 0; i < n; ++i)
-    if (grid.valid[i])
-    {
-      depth[i] = (grid.points[i] - grid.sensor_origin).dot (axis);
-      if (depth[i] > 0.0)
-        depths.push_back (depth[i]);
-    }
+    if (grid.valid[i] && depth[i] > 0.0)
+      depths.push_back (depth[i]);
   if (depths.empty ())
     return out;
   out.median_depth = quantile (depths, 0.5);
@@ -125,18 +136,10 @@ estimateDepthQuantisation (const OrganizedPoints &grid, double max_step)
 std::size_t
 smoothQuantisedDepth (OrganizedPoints &grid, double coefficient, int radius, double range_sigma)
 {
-  const std::size_t n = static_cast<std::size_t> (std::max (grid.width, 0)) * static_cast<std::size_t> (std::max (grid.height, 0));
+  std::vector<double> depth;
   if (!(coefficient > 0.0) || !std::isfinite (coefficient) || radius < 1 || !(range_sigma > 0.0) ||
-      !std::isfinite (range_sigma) || n == 0 || grid.points.size () != n || grid.valid.size () != n)
+      !std::isfinite (range_sigma) || !sensorDepths (grid, depth))
     return 0;
-  const double axis_norm = grid.sensor_axis.norm ();
-  if (!(axis_norm > 0.0) || !std::isfinite (axis_norm))
-    return 0;
-  const Eigen::Vector3d axis = grid.sensor_axis / axis_norm;
-  std::vector<double> depth (n, 0.0);
-  for (std::size_t i = 0; i < n; ++i)
-    if (grid.valid[i])
-      depth[i] = (grid.points[i] - grid.sensor_origin).dot (axis);
   const double spatial_sigma = 0.5 * radius;
   std::vector<double> spatial;
   for (int dv = -radius; dv <= radius; ++dv)
@@ -172,7 +175,7 @@ smoothQuantisedDepth (OrganizedPoints &grid, double coefficient, int radius, dou
           sum_wdd += w * (depth[j] - di);
         }
       const double target = di + sum_wdd / sum_w;
-      if (sum_wdd != 0.0 && target != di)
+      if (target != di)
       {
         out[i] = grid.sensor_origin + (grid.points[i] - grid.sensor_origin) * (target / di);
         ++moved;

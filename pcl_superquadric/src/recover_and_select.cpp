@@ -767,6 +767,16 @@ windowNoise (const OrganizedPoints &grid, int radius, int step, double max_step)
   return residual;
 }
 
+/** The median of \a v (reordered), 0 when it is empty. */
+double
+median (std::vector<double> &v)
+{
+  if (v.empty ())
+    return 0.0;
+  std::nth_element (v.begin (), v.begin () + v.size () / 2, v.end ());
+  return v[v.size () / 2];
+}
+
 /** Median spacing of horizontally neighbouring valid points (every 4th row and column). */
 double
 neighbourSpacing (const OrganizedPoints &grid)
@@ -779,10 +789,7 @@ neighbourSpacing (const OrganizedPoints &grid)
       if (grid.valid[i] && grid.valid[i + 1])
         gaps.push_back ((grid.points[i] - grid.points[i + 1]).norm ());
     }
-  if (gaps.empty ())
-    return 0.0;
-  std::nth_element (gaps.begin (), gaps.begin () + gaps.size () / 2, gaps.end ());
-  return gaps[gaps.size () / 2];
+  return median (gaps);
 }
 
 /** Median residual of the plane fits to the seed windows. */
@@ -792,10 +799,7 @@ seedResidual (const std::vector<Description> &seeds)
   std::vector<double> residuals;
   for (const Description &d : seeds)
     residuals.push_back (d.rms);
-  if (residuals.empty ())
-    return 0.0;
-  std::nth_element (residuals.begin (), residuals.begin () + residuals.size () / 2, residuals.end ());
-  return residuals[residuals.size () / 2];
+  return median (residuals);
 }
 
 /** Seed windows of \a window x \a window pixels every \a spacing pixels (from \a offset), all of whose points are
