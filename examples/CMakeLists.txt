@@ -1,7 +1,7 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
              make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring
-             smooth_quantised_depth)
+             smooth_quantised_depth depth_prior)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -46,4 +46,8 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_smooth_quantised_depth ${PROJECT_SOURCE_DIR}/data/scenes/person_kinect.json)
   set_tests_properties(example_smooth_quantised_depth PROPERTIES PASS_REGULAR_EXPRESSION
                        "smoothed: [0-9]+ parts[^\n]*, [1-9][0-9]* points smoothed\n.*one segment: [0-9]+ as scanned, [0-9]+ smoothed \\(more whole")
+  add_test(NAME example_depth_prior
+           COMMAND example_depth_prior ${PROJECT_SOURCE_DIR}/data/scenes/person_kinect.json)
+  set_tests_properties(example_depth_prior PROPERTIES PASS_REGULAR_EXPRESSION
+                       "torso +half depth [0-9.]+ m: [0-9.]+ without the prior, [0-9.]+ with it\n.*of [1-9][0-9]* body parts, more than 1\\.5 times too deep: [0-9]+ without the depth prior, [0-9]+ with it")
 endif()

@@ -11,6 +11,7 @@ add_library(pcl_superquadric
   # part model families (the segmenter's interface)
   src/part_model_families.cpp
   src/recover_and_select.cpp
+  src/depth_prior.cpp
   src/depth_quantisation.cpp
   src/superquadric_segmentation.cpp
   # part-level object models (JSON) and forward kinematics

@@ -4,15 +4,16 @@
 # superquadrics of people_learn (pcl_sq_learn_model -gt_parts), checks that this reproduces the committed model,
 # recognises people (pcl_sq_recognize) in the 20 test scenes on their ground-truth parts with the committed model
 # and with the default learning options, and, unless SEGMENTED=0, end to end: each test scan segmented with
-# pcl_sq_segment -threshold 0.01 -smooth 3 -threads 1 (a few seconds a scan), then recognised
+# pcl_sq_segment -sensor kinect (-threshold 0.01 -smooth 3) -threads 1 (a few seconds a scan), then recognised
 # on the segmented parts, and the constraints learned from the segmentation of the 40 learning scans
 # (pcl_sq_learn_model -segmented) on both. Scores with scripts/evaluate_people.py; writes OUT/report.md.
 # Segmentations already in OUT/seg and OUT/seg_learn are reused.
 #
 # Usage: scripts/evaluate_people.sh OUT        env: BUILD (default build), SEGMENTED (1), THREADS (scanner, 2),
 #        RECOGNIZE_OPTIONS and LEARN_OPTIONS (extra options of every pcl_sq_recognize / pcl_sq_learn_model run),
-#        SEGMENT_THRESHOLD (pcl_sq_segment -threshold, default 0.01), SEGMENT_SMOOTH (pcl_sq_segment -smooth, default
-#        3; 0 = off) -- segmentations in OUT are reused whatever they are; REUSE_SETS=1 keeps existing sets in OUT/sets
+#        the segmentation is pcl_sq_segment -sensor kinect (-threshold 0.01 -smooth 3); SEGMENT_THRESHOLD and
+#        SEGMENT_SMOOTH override its -threshold and -smooth (0 = estimate / off), SEGMENT_OPTIONS adds options (e.g.
+#        "-depth_prior 0") -- segmentations in OUT are reused whatever they are; REUSE_SETS=1 keeps existing sets in OUT/sets
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 bin="${BUILD:-$root/build}/tools"
@@ -50,18 +51,23 @@ run_gt () { # name model
 run_gt committed "$model"
 run_gt learned_default "$out/learned_gt_default.json"
 if [ "${SEGMENTED:-1}" != 0 ]; then
+  segment_options=(-sensor kinect)
+  [ -z "${SEGMENT_THRESHOLD:-}" ] || segment_options+=(-threshold "$SEGMENT_THRESHOLD")
+  [ -z "${SEGMENT_SMOOTH:-}" ] || segment_options+=(-smooth "$SEGMENT_SMOOTH")
+  # shellcheck disable=SC2206 # SEGMENT_OPTIONS: extra options, word-split on purpose
+  segment_options+=(${SEGMENT_OPTIONS:-})
   seg="$out/seg"; mkdir -p "$seg"
   for scan in "$sets"/people/scene??.pcd; do
     n="$(basename "$scan" .pcd)"
     [ -s "$seg/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$seg/$n.labels.pcd" "$seg/$n.parts.pcd" \
-        -threshold "${SEGMENT_THRESHOLD:-0.01}" -smooth "${SEGMENT_SMOOTH:-3}" -threads 1 > "$seg/$n.log" 2>&1
+        "${segment_options[@]}" -threads 1 > "$seg/$n.log" 2>&1
   done
   # Constraints learned from the segmentation of the learning scans (-segmented; default options).
   segl="$out/seg_learn"; mkdir -p "$segl"
   for scan in "${learn[@]}"; do
     n="$(basename "$scan" .pcd)"
     [ -s "$segl/$n.parts.pcd" ] || "$bin/pcl_sq_segment" "$scan" "$segl/$n.labels.pcd" "$segl/$n.parts.pcd" \
-        -threshold "${SEGMENT_THRESHOLD:-0.01}" -smooth "${SEGMENT_SMOOTH:-3}" -threads 1 > "$segl/$n.log" 2>&1
+        "${segment_options[@]}" -threads 1 > "$segl/$n.log" 2>&1
   done
   # shellcheck disable=SC2086 # LEARN_OPTIONS / RECOGNIZE_OPTIONS: extra options, word-split on purpose
   "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -segmented "$segl" ${LEARN_OPTIONS:-} -o "$out/learned_seg.json" > "$out/learned_seg.log" 2>&1

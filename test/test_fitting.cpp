@@ -2,6 +2,7 @@
  * Superquadric recovery: analytic derivatives, accuracy on synthetic clouds (noise, outliers, one-sided views),
  * warm start, pose-only refit, and degenerate input.
  */
+#include <pcl/superquadric/depth_prior.h>
 #include <pcl/superquadric/superquadric_fitting.h>
 #include <pcl/superquadric/part_model_families.h>
 #include <pcl/superquadric/surface_sampling.h>
@@ -375,9 +376,12 @@ TEST (FittingAccuracy, ScannedLimbsKeepTheirVolume)
   // superquadrics two to three times its volume (deeper along the line of sight); started only from the points'
   // own box, the fit lands there for most limbs, and the recognition's volume constraints then reject the part.
   // The one-sided restarts (a round solid behind the surface) and the smallest of the equally good restarts keep
-  // the volume near the truth's.
+  // the volume near the truth's; the depth prior (seen from the sensor) keeps the depth along the line of sight
+  // near the truth's where the restarts leave it deeper.
   const double az[] = {45.0, 135.0, 225.0, 315.0};
-  std::vector<double> ratio, ratio_box_only;
+  std::vector<double> ratio, ratio_box_only, depth, depth_no_prior;
+  SuperquadricFamily no_prior;
+  no_prior.setDepthPriorWeight (0.0);
   FitOptions box_only = SuperquadricFamily::defaultFitOptions ();
   box_only.one_sided_restarts = false;
   box_only.restart_volume_tolerance = 0.0;
@@ -392,6 +396,7 @@ TEST (FittingAccuracy, ScannedLimbsKeepTheirVolume)
                               std::to_string (r * std::cos (rad)) + ", " + std::to_string (r * std::sin (rad)) +
                               R"(, 425.673], "up": [0, 0, 1]}})";
     const ScanResult scan = renderSceneText (scene, sourceDir () + "/data/models");
+    const Eigen::Vector3d sensor (r * std::cos (rad), r * std::sin (rad), 425.673);
     for (const SuperquadricPart &part : scan.parts)
     {
       if (part.label <= 2) // head and torso: seen large enough to be well determined
@@ -402,11 +407,15 @@ TEST (FittingAccuracy, ScannedLimbsKeepTheirVolume)
       const SuperquadricFamily family;
       const auto first = family.fit (points, nullptr);
       ASSERT_TRUE (first);
-      const auto final_fit = family.refine (points, *first);
+      const auto final_fit = family.refine (points, *first, sensor);
+      const auto final_no_prior = no_prior.refine (points, *first, sensor);
       const FitResult old = SuperquadricFitter (box_only).fit (points);
-      ASSERT_TRUE (final_fit && old.success);
+      ASSERT_TRUE (final_fit && final_no_prior && old.success);
       ratio.push_back (final_fit->toPart ().model.volume () / part.model.volume ());
       ratio_box_only.push_back (old.model.volume () / part.model.volume ());
+      const DepthPrior sight (points, sensor, 1.0, 1.0); // only its line of sight
+      depth.push_back (sight.halfDepth (final_fit->toPart ().model) / sight.halfDepth (part.model));
+      depth_no_prior.push_back (sight.halfDepth (final_no_prior->toPart ().model) / sight.halfDepth (part.model));
     }
   }
   ASSERT_GE (ratio.size (), 16u);
@@ -417,10 +426,16 @@ TEST (FittingAccuracy, ScannedLimbsKeepTheirVolume)
   std::cout << "  " << ratio.size () << " limbs, volume / true volume: median " << quantile (ratio, 0.5) << ", 90% "
             << quantile (ratio, 0.9) << " (from the box only: " << quantile (ratio_box_only, 0.5) << ", "
             << quantile (ratio_box_only, 0.9) << ")\n";
+  std::cout << "  half depth along the line of sight / true: median " << quantile (depth, 0.5) << ", 90% "
+            << quantile (depth, 0.9) << " (without the depth prior: " << quantile (depth_no_prior, 0.5) << ", "
+            << quantile (depth_no_prior, 0.9) << ")\n";
   EXPECT_LE (quantile (ratio, 0.5), 1.5);
   EXPECT_GE (quantile (ratio, 0.5), 0.75);
   EXPECT_LE (quantile (ratio, 0.9), 3.0);
   EXPECT_GT (quantile (ratio_box_only, 0.5), 1.5 * quantile (ratio, 0.5)); // what the restarts are for
+  // Measured: 1.02 and 1.12 with and without the prior (these limbs are seen well enough; the prior does not bind).
+  EXPECT_LE (quantile (depth, 0.5), 1.2);
+  EXPECT_LE (quantile (depth, 0.9), quantile (depth_no_prior, 0.9) + 1e-6);
 }
 
 TEST (FittingAccuracy, AStraightArmIsOneCylinderToTheSensor)

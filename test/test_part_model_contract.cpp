@@ -221,6 +221,23 @@ TYPED_TEST (PartModelContract, RefineFitsItsOwnKindAndIsNoWorseThanAPoorStart)
   EXPECT_FALSE (this->family.refine (points.leftCols (this->family.minimumPoints () - 1), *first));
 }
 
+TYPED_TEST (PartModelContract, RefineSeenFromAViewPointStillFitsExactPoints)
+{
+  // The view point (the sensor's position) lets a family use the line of sight (the superquadric family's depth
+  // prior); points exactly on a model of the family are still fitted exactly, from whichever side they are seen.
+  const Eigen::Matrix3Xd points = FamilyTraits<typename TypeParam::Family>::exactSample (this->rng);
+  const auto first = this->family.fit (points, nullptr);
+  ASSERT_TRUE (first);
+  const Eigen::Vector3d centre = points.rowwise ().mean ();
+  for (const Eigen::Vector3d &direction : {Eigen::Vector3d (0.0, 0.0, -1.0), Eigen::Vector3d (1.0, 1.0, 0.5)})
+  {
+    const auto seen = this->family.refine (points, *first, centre + 10.0 * direction.normalized ());
+    ASSERT_TRUE (seen);
+    EXPECT_EQ (seen->type (), this->family.type ());
+    EXPECT_LT (maxDistance (*seen, points), 1e-4);
+  }
+}
+
 TYPED_TEST (PartModelContract, DeterministicAndThreadSafe)
 {
   const Eigen::Matrix3Xd points = FamilyTraits<typename TypeParam::Family>::exactSample (this->rng);

@@ -51,6 +51,8 @@ expect_fail "fit: collinear points" "$fit" "$work/collinear.pcd" "$work/existing
 expect_fail "fit: output is the input" "$fit" "$work/five.pcd" "$work/five.pcd"
 expect_fail "fit: negative -emin" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -emin -1
 expect_fail "fit: zero iterations" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -iterations 0
+expect_fail "fit: -depth_prior with the Solina-Bajcsy cost" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -depth_prior 1
+expect_fail "fit: negative -depth_prior" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -cost approx -depth_prior -2
 expect_fail "fit: huge iterations" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -iterations 1000000000
 expect_fail "fit: -label without label field" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -label 3
 expect_fail "fit: bad -cost" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -cost foo

@@ -54,6 +54,15 @@ for label in 100001 200001; do
   grep -E "^ +$label +[0-9]+ +correct" eval_s.txt > /dev/null || { cat eval_s.txt; echo "smoothed: $label not correct"; exit 1; }
 done
 
+# -sensor kinect is -threshold 0.01 -smooth 3; explicit options override it.
+"$bin/pcl_sq_segment" scan.pcd labels_k.pcd parts_k.pcd -sensor kinect > segment_k.log 2>&1 || { cat segment_k.log; exit 1; }
+"$bin/pcl_sq_segment" scan.pcd labels_k2.pcd parts_k2.pcd -threshold 0.01 -smooth 3 > /dev/null 2>&1
+cmp labels_k.pcd labels_k2.pcd && cmp parts_k.pcd parts_k2.pcd
+"$bin/pcl_sq_segment" scan.pcd labels_k3.pcd parts_k3.pcd -sensor kinect -smooth 0 > /dev/null 2>&1
+"$bin/pcl_sq_segment" scan.pcd labels_k4.pcd parts_k4.pcd -threshold 0.01 > /dev/null 2>&1
+cmp labels_k3.pcd labels_k4.pcd && cmp parts_k3.pcd parts_k4.pcd
+if "$bin/pcl_sq_segment" scan.pcd labels_k5.pcd parts_k5.pcd -sensor lidar > /dev/null 2>&1; then echo "-sensor lidar accepted"; exit 1; fi
+
 "$bin/pcl_sq_fit" scan.pcd fit.pcd -label 200001 > fit.log 2>&1 || { cat fit.log; exit 1; }
 # a = (.., .., ..) in any order: the box's half extents 0.08, 0.06, 0.05.
 sizes=$(sed -n 's/.*a=(\([^)]*\)).*/\1/p' fit.log | tr -d ' ' | tr ',' '\n' | sort -g | tr '\n' ' ')

@@ -24,6 +24,10 @@ cmp "$work/labels.pcd" "$work/labels_i.pcd"
 "$bin/pcl_sq_segment" "$scan" "$work/labels1.pcd" "$work/parts1.pcd" -threads 1 > /dev/null 2>&1
 cmp "$work/labels.pcd" "$work/labels1.pcd"
 cmp "$work/parts.pcd" "$work/parts1.pcd"
+# The depth prior of the final fits (-depth_prior, on by default) changes the parts' superquadrics, not the labels.
+"$bin/pcl_sq_segment" "$scan" "$work/labels_p0.pcd" "$work/parts_p0.pcd" -depth_prior 0 > /dev/null 2>&1
+cmp "$work/labels.pcd" "$work/labels_p0.pcd"
+if cmp -s "$work/parts.pcd" "$work/parts_p0.pcd"; then echo "-depth_prior 0 changed no part"; exit 1; fi
 # The evaluation tool reads the result.
 "$bin/pcl_sq_evaluate_segmentation" "$scan" "$work/labels.pcd" | tail -1 | grep -q "^hoover T=0.80"
 echo precious > "$work/keep.pcd"
@@ -42,6 +46,9 @@ expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/keep.pcd"
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -threshold -1
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -seed_window 0
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -families boxes
+expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -depth_prior -1
+expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -depth_prior abc
+expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -depth_ratio 0
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd"
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -label_image "$scan"
 echo "tools_segment: 1 passed, 0 failed"

@@ -1,5 +1,5 @@
 # pcl_sq_* command-line tools.
-add_library(pcl_sq_tool_common STATIC tool_common.cpp label_options.cpp)
+add_library(pcl_sq_tool_common STATIC tool_common.cpp label_options.cpp depth_prior_options.cpp sensor_preset.cpp)
 target_link_libraries(pcl_sq_tool_common PUBLIC pcl_superquadric)
 target_include_directories(pcl_sq_tool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 

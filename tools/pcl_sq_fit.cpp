@@ -41,6 +41,12 @@ printHelp (const char *name)
               "                     approximate Euclidean distance (keeps one-sided views round), restarts also from\n"
               "                     the solid behind a one-sided surface, the smallest of equally good restarts, as in\n"
               "                     the final fit of a segmented part (default: sb)\n");
+  print_info ("  -depth_prior W     weight of the prior on the depth along the line of sight from the cloud's\n"
+              "                     sensor origin (the points are the side that faces it: the solid may not be\n"
+              "                     deeper than 1.25 x their smaller half extent across the view, or their own\n"
+              "                     depth, without paying W x points x excess^2); radial or approx cost only, 0 = off\n"
+              "                     (default: %g with -cost approx, as the segmenter's final fit; else 0)\n",
+              sq::SuperquadricFamily::kDefaultDepthPriorWeight);
   print_info ("  -emin E, -emax E   bounds of the shape exponents e1, e2              (default: %g, %g)\n",
               d.min_epsilon, d.max_epsilon);
   print_info ("  -max_size F        largest semi-axis, x the points' RMS radius about their centroid (default: %g)\n",
@@ -83,6 +89,16 @@ main (int argc, char **argv)
   }
   else if (cost != "sb")
     return pcl_sq_tools::fail (kTool, "-cost must be 'sb', 'radial' or 'approx'");
+  if (cost == "approx")
+    options.depth_prior_weight = sq::SuperquadricFamily::kDefaultDepthPriorWeight;
+  if (!pcl_sq_tools::parseOption (argc, argv, "-depth_prior", options.depth_prior_weight))
+    return 1;
+  if (!(options.depth_prior_weight >= 0.0 && options.depth_prior_weight <= 1e6))
+    return pcl_sq_tools::fail (kTool, "-depth_prior must be a weight in [0, 1e6] (0 = off)");
+  if (options.depth_prior_weight > 0.0 && cost == "sb")
+    return pcl_sq_tools::fail (kTool, "-depth_prior needs a distance cost (-cost radial or -cost approx)");
+  if (options.depth_prior_weight > 0.0 && options.robust && find_argument (argc, argv, "-depth_prior") >= 0)
+    print_warn ("Note: -depth_prior does not apply with -robust.\n");
   if (!pcl_sq_tools::parseOption (argc, argv, "-emin", options.min_epsilon) ||
       !pcl_sq_tools::parseOption (argc, argv, "-emax", options.max_epsilon) ||
       !pcl_sq_tools::parseOption (argc, argv, "-iterations", options.max_iterations) ||
@@ -136,6 +152,7 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "need at least 11 finite points to fit a superquadric, got " +
                                           std::to_string (points.cols ()));
 
+  options.view_point = loaded.origin.head<3> ().cast<double> ();
   pcl_sq_tools::Stage fitting ("Fitting");
   const sq::FitResult fit = sq::SuperquadricFitter (options).fit (points);
   fitting.done (std::to_string (fit.iterations) + " iterations, " + (fit.converged ? "converged" : "not converged"));

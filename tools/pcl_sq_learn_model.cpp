@@ -3,6 +3,8 @@
  * (P, E, D_i) from labelled example scans (Krivic & Solina 2004 set Table 3 "on the basis of thirty superquadric
  * reconstructions"; this makes that a tool).
  */
+#include "depth_prior_options.h"
+#include "sensor_preset.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/atomic_file.h>
@@ -89,6 +91,9 @@ printHelp (const char *name)
   print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");
   print_info ("  -smooth R            segmentation: smooth quantised depth first over radius R pixels, 0 = off\n"
               "                       (as pcl_sq_segment -smooth; people at Kinect range: 3)  (default: 0)\n");
+  print_info ("  the tool's own segmentation, as pcl_sq_segment:\n");
+  pcl_sq_tools::printSensorPresetHelp ();
+  pcl_sq_tools::printDepthPriorHelp ();
   print_info ("  -threads N           segmentation threads, 0 = all cores (no effect on results) (default: 0)\n");
   print_info ("  -h                   this help\n");
 }
@@ -195,8 +200,11 @@ main (int argc, char **argv)
   options.all_constraints = find_switch (argc, argv, "-all_constraints");
   int object = -1, verification = 1, connected = 1, threads = 0;
   int anchor_depth = options.verification.anchor_depth ? 1 : 0;
-  double threshold = 0.0;
-  int smooth = 0;
+  pcl_sq_tools::SensorPreset sensor;
+  if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
+    return 1;
+  double threshold = sensor.threshold;
+  int smooth = sensor.smooth;
   if (!pcl_sq_tools::parseOption (argc, argv, "-object", object) ||
       !pcl_sq_tools::parseOption (argc, argv, "-margin", options.margin) ||
       !pcl_sq_tools::parseOption (argc, argv, "-trim", options.trim) ||
@@ -249,9 +257,12 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (smooth < 0 || smooth > 50)
     return pcl_sq_tools::fail (kTool, "-smooth must be a radius in [0, 50] pixels (0 = off)");
-  if ((gt_parts || !segmented_dir.empty ()) && (smooth > 0 || threshold > 0))
-    print_warn ("Note: -threshold and -smooth apply to the tool's own segmentation only (not with -gt_parts or "
-                "-segmented).\n");
+  pcl_sq_tools::DepthPriorOptions depth_prior;
+  if (!pcl_sq_tools::parseDepthPriorOptions (argc, argv, kTool, depth_prior))
+    return 1;
+  if ((gt_parts || !segmented_dir.empty ()) && (smooth > 0 || threshold > 0 || depth_prior.given || sensor.given))
+    print_warn ("Note: -sensor, -threshold, -smooth, -depth_prior and -depth_ratio apply to the tool's own segmentation only "
+                "(not with -gt_parts or -segmented).\n");
   if (threads < 0 || threads > 1024)
     return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
   if (gt_parts && !segmented_dir.empty ())
@@ -263,7 +274,7 @@ main (int argc, char **argv)
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
                                       "-min_observations", "-p_quantile", "-min_P", "-verification", "-connected", "-anchor_depth", "-threshold",
-                                      "-smooth", "-threads"};
+                                      "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-sensor"};
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, valued, {"-gt_parts", "-all_constraints"}, scans, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
@@ -331,6 +342,7 @@ main (int argc, char **argv)
       pcl::PointCloud<pcl::PointXYZ>::Ptr xyz (new pcl::PointCloud<pcl::PointXYZ>);
       pcl::copyPointCloud (*truth_cloud, *xyz);
       sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
+      segmentation.setFamilies (pcl_sq_tools::segmentationFamilies (depth_prior));
       segmentation.setInputCloud (xyz);
       sq::RecoverAndSelectParameters parameters;
       parameters.distance_threshold = threshold;

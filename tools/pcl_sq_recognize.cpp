@@ -2,6 +2,8 @@
  * pcl_sq_recognize: part-level recognition of object models in a superquadric scene description (or a range image,
  * segmented first) with interpretation trees and verification (Krivic & Solina 2004).
  */
+#include "depth_prior_options.h"
+#include "sensor_preset.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/atomic_file.h>
@@ -72,6 +74,9 @@ printHelp (const char *name)
               "                     (pcl_sq_segment -threshold)                                (default: 0)\n");
   print_info ("  -smooth R          raw range image: smooth quantised depth first, radius R pixels, 0 = off\n"
               "                     (pcl_sq_segment -smooth; people at Kinect range: 3)        (default: 0)\n");
+  print_info ("  raw range image, as pcl_sq_segment:\n");
+  pcl_sq_tools::printSensorPresetHelp ();
+  pcl_sq_tools::printDepthPriorHelp ();
   print_info ("  -trace             print every verified or rejected interpretation to stderr\n");
   print_info ("  -trace_all         as -trace, and also every inconsistent match with the constraint it\n"
               "                     fails and every structural prune (long: for diagnosing a miss)\n");
@@ -123,7 +128,10 @@ main (int argc, char **argv)
   double max_detections = 16, paper_order = 0;
   sq::VerificationOptions verification;
   double anchor_depth = verification.anchor_depth ? 1 : 0;
-  double segment_threshold = 0, smooth = 0;
+  pcl_sq_tools::SensorPreset sensor;
+  if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
+    return 1;
+  double segment_threshold = sensor.threshold, smooth = sensor.smooth;
   if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
       !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
       !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
@@ -151,12 +159,16 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (!(smooth >= 0 && smooth <= 50) || std::floor (smooth) != smooth)
     return pcl_sq_tools::fail (kTool, "-smooth must be a radius in [0, 50] pixels (0 = off)");
+  pcl_sq_tools::DepthPriorOptions depth_prior;
+  if (!pcl_sq_tools::parseDepthPriorOptions (argc, argv, kTool, depth_prior))
+    return 1;
 
   // Positional arguments: the scene (.pcd, not an option's value) and the models (.json).
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
-                                                   "-free_space", "-anchor_depth", "-threshold", "-smooth"},
+                                                   "-free_space", "-anchor_depth", "-threshold", "-smooth",
+                                                   "-depth_prior", "-depth_ratio", "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
   if (pcds.size () != 1)
@@ -197,8 +209,9 @@ main (int argc, char **argv)
     if (!sq::loadSuperquadricPCD (scene_path, parts, error))
       return pcl_sq_tools::fail (kTool, error);
     loading.done (std::to_string (parts.size ()) + " scene parts");
-    if (segment_threshold > 0 || smooth > 0)
-      print_warn ("Note: -threshold and -smooth apply to a raw range image only; the scene is a superquadric set.\n");
+    if (segment_threshold > 0 || smooth > 0 || depth_prior.given || sensor.given)
+      print_warn ("Note: -sensor, -threshold, -smooth, -depth_prior and -depth_ratio apply to a raw range image only; the scene "
+                  "is a superquadric set.\n");
   }
   else
   {
@@ -216,6 +229,7 @@ main (int argc, char **argv)
     cloud->sensor_origin_ = loaded.origin; // the depth (quantisation detection) is along the sensor's z axis
     cloud->sensor_orientation_ = loaded.orientation;
     sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
+    segmentation.setFamilies (pcl_sq_tools::segmentationFamilies (depth_prior));
     segmentation.setInputCloud (cloud);
     segmentation.setDistanceThreshold (segment_threshold);
     segmentation.setSmoothingRadius (static_cast<int> (smooth));

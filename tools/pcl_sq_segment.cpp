@@ -1,6 +1,8 @@
 /*
  * pcl_sq_segment: recover-and-select segmentation of an organized range image into superquadric parts and planes.
  */
+#include "depth_prior_options.h"
+#include "sensor_preset.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/atomic_file.h>
@@ -50,6 +52,7 @@ printHelp (const char *name)
               "                   sensor's z axis) the noise is at least %g x the depth step at the median\n"
               "                   depth (mOSD: 3.9-4.6 mm, 10 of 14 objects; see the README)   (default: 0)\n",
               d.threshold_noise_factor, d.depth_step_noise_factor);
+  pcl_sq_tools::printSensorPresetHelp ();
   print_info ("  -seed_spacing P  distance between seed windows, pixels                      (default: %d)\n", d.seed_spacing);
   print_info ("  -seed_window P   side of a seed window, pixels                              (default: %d)\n", d.seed_window);
   print_info ("  -min_size N      smallest part kept, points                                 (default: %d)\n", d.min_region_size);
@@ -67,6 +70,7 @@ printHelp (const char *name)
               d.smooth_radius);
   print_info ("  -smooth_sigma S  the smoothing's range sigma, in depth steps                 (default: %g)\n",
               d.smooth_range_sigma);
+  pcl_sq_tools::printDepthPriorHelp ();
   print_info ("  -threads N       OpenMP threads, 0 = all cores (the result does not depend on it) (default: 0)\n");
   print_info ("  -render F.png    also write a snapshot with pcl_sq_render (needs an X display or Xvfb)\n");
   print_info ("  -label_image F.png  also write the label image (a colour per part, grey = unassigned,\n"
@@ -160,7 +164,11 @@ main (int argc, char **argv)
     return 1;
 
   sq::RecoverAndSelectParameters parameters;
-  double threshold = 0.0;
+  pcl_sq_tools::SensorPreset sensor;
+  if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
+    return 1;
+  parameters.smooth_radius = sensor.smooth;
+  double threshold = sensor.threshold;
   if (!pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold))
     return 1;
   if (!(threshold >= 0.0) || !std::isfinite (threshold))
@@ -185,13 +193,15 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-smooth_sigma must be a positive number of depth steps");
   if (find_argument (argc, argv, "-smooth_sigma") >= 0 && parameters.smooth_radius == 0)
     print_warn ("Note: -smooth_sigma has no effect without -smooth R (R > 0).\n");
+  pcl_sq_tools::DepthPriorOptions depth_prior;
+  if (!pcl_sq_tools::parseDepthPriorOptions (argc, argv, kTool, depth_prior))
+    return 1;
   std::string families_arg = "plane,superquadric";
   parse_argument (argc, argv, "-families", families_arg);
-  sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
-  if (families_arg == "superquadric")
-    segmentation.setFamilies ({std::make_shared<sq::SuperquadricFamily> ()});
-  else if (families_arg != "plane,superquadric")
+  if (families_arg != "superquadric" && families_arg != "plane,superquadric")
     return pcl_sq_tools::fail (kTool, "-families must be 'plane,superquadric' or 'superquadric'");
+  sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
+  segmentation.setFamilies (pcl_sq_tools::segmentationFamilies (depth_prior, families_arg == "superquadric"));
   if (threads > 0)
     omp_set_num_threads (threads);
 

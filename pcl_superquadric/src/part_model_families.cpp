@@ -33,13 +33,17 @@ SuperquadricFamily::fit (const Eigen::Matrix3Xd &points, const PartModel *previo
 }
 
 std::unique_ptr<PartModel>
-SuperquadricFamily::refine (const Eigen::Matrix3Xd &points, const PartModel &previous) const
+SuperquadricFamily::refine (const Eigen::Matrix3Xd &points, const PartModel &previous,
+                            const Eigen::Vector3d &view_point) const
 {
   const auto *warm = dynamic_cast<const SuperquadricPartModel *> (&previous);
   if (!warm)
     return fit (points, nullptr);
-  const FitResult result =
-      SuperquadricFitter (finalFitOptions (options_)).fitWithRestarts (points, warm->getSuperquadric ());
+  FitOptions options = finalFitOptions (options_);
+  options.view_point = view_point;
+  options.depth_prior_weight = depth_prior_weight_;
+  options.depth_prior_ratio = depth_prior_ratio_;
+  const FitResult result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
   if (!result.success)
     return nullptr;
   return std::make_unique<SuperquadricPartModel> (result.model);

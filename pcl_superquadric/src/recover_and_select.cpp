@@ -1077,7 +1077,8 @@ recoverAndSelect (const OrganizedPoints &input, const std::vector<std::shared_pt
     // overstates it near the ends of an elongated part), so it does not judge.
     double s = 0.0;
     if (std::shared_ptr<const PartModel> refitted =
-            families[descs[i].family]->refine (gather (grid, members[i], p.fit_subsample), *descs[i].model))
+            families[descs[i].family]->refine (gather (grid, members[i], p.fit_subsample), *descs[i].model,
+                                               grid.sensor_origin))
     {
       part.model = refitted;
       for (int idx : members[i])

@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/depth_prior.h>
 #include <pcl/superquadric/math_utils.h>
 
 #include <Eigen/Cholesky>
@@ -292,7 +293,7 @@ private:
 
 Evaluation
 evaluate (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, const Superquadric &model,
-          FitCost cost, bool with_jacobian)
+          FitCost cost, bool with_jacobian, const DepthPrior *prior)
 {
   Evaluation ev;
   Vec11 g;
@@ -307,6 +308,16 @@ evaluate (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, co
     ev.cost += w * r * r;
     if (with_jacobian)
       normal.add (g, r, w);
+  }
+  if (prior && prior->active ())
+  {
+    double count = static_cast<double> (points.cols ());
+    if (weights)
+      count = std::accumulate (weights->begin (), weights->end (), 0.0);
+    const double r = prior->residual (model, count, with_jacobian ? &g : nullptr);
+    ev.cost += r * r;
+    if (with_jacobian)
+      normal.add (g, r, 1.0);
   }
   if (with_jacobian)
     normal.finish (ev.jtj, ev.jtr);
@@ -348,12 +359,13 @@ struct LmOutcome
 
 LmOutcome
 levenbergMarquardt (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, Superquadric model,
-                    FitCost cost, FitMode mode, const Bounds &bounds, int max_iterations, double tolerance)
+                    FitCost cost, FitMode mode, const Bounds &bounds, int max_iterations, double tolerance,
+                    const DepthPrior *prior = nullptr)
 {
   const int first = mode == FitMode::POSE_ONLY ? kPoseFirst : 0;
   const int n = Superquadric::kParameterCount - first;
   LmOutcome out;
-  Evaluation current = evaluate (points, weights, model, cost, true);
+  Evaluation current = evaluate (points, weights, model, cost, true, prior);
   double lambda = 1e-3;
   for (int it = 0; it < max_iterations; ++it)
   {
@@ -385,7 +397,7 @@ levenbergMarquardt (const Eigen::Matrix3Xd &points, const std::vector<double> *w
       Vec11 step = Vec11::Zero ();
       step.tail (n) = delta;
       const Superquadric candidate = applyStep (model, step, bounds, first == 0);
-      Evaluation trial = evaluate (points, weights, candidate, cost, true);
+      Evaluation trial = evaluate (points, weights, candidate, cost, true, prior);
       if (std::isfinite (trial.cost) && trial.cost <= current.cost)
       {
         const double decrease = current.cost - trial.cost;
@@ -465,14 +477,37 @@ weightedRmsDistance (const Eigen::Matrix3Xd &points, const std::vector<double> *
   * radial one overstates the distance near the ends of elongated parts, and so favours bloated superquadrics),
   * else the radial distance (the Solina-Bajcsy cost favours small superquadrics). */
 double
-restartScore (const Eigen::Matrix3Xd &points, const Superquadric &model, FitCost cost)
+restartScore (const Eigen::Matrix3Xd &points, const Superquadric &model, FitCost cost, const DepthPrior &prior)
 {
+  double rms = 0.0;
   if (cost != FitCost::APPROXIMATE_DISTANCE)
-    return weightedRmsDistance (points, nullptr, model);
-  std::vector<double> distance (points.cols ());
-  for (Eigen::Index i = 0; i < points.cols (); ++i)
-    distance[i] = model.approximateDistance (points.col (i));
-  return weightedRms (distance, nullptr);
+    rms = weightedRmsDistance (points, nullptr, model);
+  else
+  {
+    std::vector<double> distance (points.cols ());
+    for (Eigen::Index i = 0; i < points.cols (); ++i)
+      distance[i] = model.approximateDistance (points.col (i));
+    rms = weightedRms (distance, nullptr);
+  }
+  if (!prior.active ())
+    return rms;
+  // The prior's cost per point, in the same squared units: the score stays an RMS.
+  const double count = static_cast<double> (points.cols ());
+  const double r = prior.residual (model, count);
+  return std::sqrt (rms * rms + r * r / count);
+}
+
+/** The depth prior of a fit on normalised points (DepthPrior), inactive unless the options ask for it and allow
+  * it (a distance cost, the full mode, not robust). */
+DepthPrior
+depthPriorFor (const Eigen::Matrix3Xd &normalised, const Eigen::Vector3d &centre, double scale,
+               const FitOptions &options)
+{
+  if (!(options.depth_prior_weight > 0.0) || options.robust || options.mode != FitMode::FULL ||
+      options.cost == FitCost::SOLINA_BAJCSY)
+    return {};
+  return DepthPrior (normalised, (options.view_point - centre) / scale, options.depth_prior_ratio,
+                     options.depth_prior_weight);
 }
 
 Superquadric
@@ -943,6 +978,10 @@ invalidOptions (const FitOptions &options)
     return "invalid fit options: need 0 < min_size_fraction < max_size_factor";
   if (!(options.restart_volume_tolerance >= 0.0) || !std::isfinite (options.restart_volume_tolerance))
     return "invalid fit options: need restart_volume_tolerance >= 0";
+  if (!(options.depth_prior_weight >= 0.0) || !std::isfinite (options.depth_prior_weight) ||
+      !(options.depth_prior_ratio > 0.0) || !std::isfinite (options.depth_prior_ratio) ||
+      !options.view_point.allFinite ())
+    return "invalid fit options: need depth_prior_weight >= 0, depth_prior_ratio > 0 and a finite view_point";
   return {};
 }
 
@@ -1009,6 +1048,7 @@ SuperquadricFitter::fitRestarting (const Eigen::Matrix3Xd &points, const Superqu
   }
   // Robust restarts look at more points: with outliers left after the density filter, 256 can mislead.
   const Eigen::Matrix3Xd coarse = subsample (support, options_.robust ? 512 : 256);
+  const DepthPrior prior = depthPriorFor (normalised, centre, scale, options_);
   Superquadric best = initialEstimate (support, 2);
   if (options_.restarts)
   {
@@ -1042,9 +1082,10 @@ SuperquadricFitter::fitRestarting (const Eigen::Matrix3Xd &points, const Superqu
       else
       {
         const LmOutcome trial =
-            levenbergMarquardt (coarse, nullptr, start, options_.cost, FitMode::FULL, bounds, 15, options_.tolerance);
+            levenbergMarquardt (coarse, nullptr, start, options_.cost, FitMode::FULL, bounds, 15, options_.tolerance,
+                                &prior);
         result.iterations += trial.iterations;
-        outcomes.emplace_back (restartScore (coarse, trial.model, options_.cost), trial.model);
+        outcomes.emplace_back (restartScore (coarse, trial.model, options_.cost, prior), trial.model);
       }
     }
     double best_score = std::numeric_limits<double>::infinity ();
@@ -1119,8 +1160,11 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
     result.inlier_probability = weights;
   }
   else
+  {
+    const DepthPrior prior = depthPriorFor (normalised, centre, scale, options_);
     lm = levenbergMarquardt (normalised, nullptr, model, options_.cost, options_.mode, fit_bounds,
-                             options_.max_iterations, options_.tolerance);
+                             options_.max_iterations, options_.tolerance, &prior);
+  }
   result.iterations = lm.iterations;
 
   result.model = denormalise (lm.model, centre, scale);

@@ -89,11 +89,15 @@ public:
     * as it is: it must explain the points about as well as \a previous by the family's own measure.
     * \param[in] points 3xN finite points
     * \param[in] previous the part's model so far (of this family)
+    * \param[in] view_point the sensor's position in the points' frame: the points are the side of a part that
+    *            faces it (the superquadric family's depth prior uses it; by default it is not used)
     * \return the model, or nullptr when the points cannot be fitted
     */
   virtual std::unique_ptr<PartModel>
-  refine (const Eigen::Matrix3Xd &points, const PartModel &previous) const
+  refine (const Eigen::Matrix3Xd &points, const PartModel &previous,
+          const Eigen::Vector3d &view_point = Eigen::Vector3d::Zero ()) const
   {
+    (void) view_point;
     return fit (points, &previous);
   }
 };

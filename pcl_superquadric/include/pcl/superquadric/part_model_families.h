@@ -46,6 +46,25 @@ public:
   /** \brief Get the fit options. */
   const FitOptions &getFitOptions () const { return options_; }
 
+  /** \brief The weight of the depth prior in a part's final fit (refine(); FitOptions::depth_prior_weight,
+    * DepthPrior): a part is the side of a solid that faces the sensor, and its superquadric may not be deeper along
+    * the line of sight than the points' own extents suggest without paying for it. 0 = off.
+    * \param[in] weight >= 0 (kDefaultDepthPriorWeight by default) */
+  void setDepthPriorWeight (double weight) { depth_prior_weight_ = weight; }
+  /** \brief Get the weight of the final fit's depth prior. */
+  double getDepthPriorWeight () const { return depth_prior_weight_; }
+  /** \brief The depth prior's cap across the line of sight, times the points' smaller half extent there
+    * (FitOptions::depth_prior_ratio). \param[in] ratio > 0 (kDefaultDepthPriorRatio by default) */
+  void setDepthPriorRatio (double ratio) { depth_prior_ratio_ = ratio; }
+  /** \brief Get the depth prior's ratio. */
+  double getDepthPriorRatio () const { return depth_prior_ratio_; }
+
+  /** The final fit's depth prior weight by default: a solid 1 mm deeper than the cap costs as much as every point
+    * 1 mm off its surface. */
+  static constexpr double kDefaultDepthPriorWeight = 1.0;
+  /** The depth prior's ratio by default (a round cross-section, with a margin). */
+  static constexpr double kDefaultDepthPriorRatio = 1.25;
+
   /** \brief The family's default fit options: FitOptions with the APPROXIMATE_DISTANCE cost and the smallest of
     * equally good restarts (restart_volume_tolerance 0.03). The regions of a
     * range image are surfaces seen from one side; the Solina-Bajcsy cost (FitOptions' default) weights each
@@ -74,14 +93,18 @@ public:
   std::size_t minimumPoints () const override { return SuperquadricFitter::kMinimumPoints; }
   std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
   std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
-  /** \brief SuperquadricFitter::fitWithRestarts() with finalFitOptions(): the previous model competes
+  /** \brief SuperquadricFitter::fitWithRestarts() with finalFitOptions() and the depth prior seen from \a view_point
+    * (setDepthPriorWeight()): the previous model competes
     * with fresh starts, among them the solid behind a surface seen from one side, and of the equally good the
     * smallest wins (FitOptions::restart_volume_tolerance). Only here, not in every seed's and growing fit: there
     * the one-sided starts cost 55% more time on the PCL tutorial's scene (74 superquadrics instead of 46). */
-  std::unique_ptr<PartModel> refine (const Eigen::Matrix3Xd &points, const PartModel &previous) const override;
+  std::unique_ptr<PartModel> refine (const Eigen::Matrix3Xd &points, const PartModel &previous,
+                                     const Eigen::Vector3d &view_point = Eigen::Vector3d::Zero ()) const override;
 
 private:
   FitOptions options_;
+  double depth_prior_weight_ {kDefaultDepthPriorWeight};
+  double depth_prior_ratio_ {kDefaultDepthPriorRatio};
 };
 
 /** \brief A bounded plane patch: a point on the plane (the centroid), the unit normal, and the in-plane principal

@@ -76,6 +76,16 @@ struct FitOptions
     * smallest solid that explains it as well is the one the data support). 0 = the best RMS wins (the default;
     * the segmenter's superquadric family uses 0.03). */
   double restart_volume_tolerance {0.0};
+  /** Weight of the prior on the depth of a surface seen from one side (DepthPrior): with a distance cost in the
+    * full mode, a solid deeper along the line of sight from view_point than the points' extents suggest pays
+    * this times the number of points times the excess squared (the squared distances' units). 0 = off (the
+    * default); not in robust mode, nor with the Solina-Bajcsy cost (its residuals are not distances). */
+  double depth_prior_weight {0.0};
+  /** The depth prior's cap across the line of sight, as a multiple of the points' smaller half extent there
+    * (DepthPrior's ratio). */
+  double depth_prior_ratio {1.25};
+  /** The sensor's position in the points' frame, for the depth prior. */
+  Eigen::Vector3d view_point {Eigen::Vector3d::Zero ()};
   /** Outlier-robust mode: expectation-maximisation over a Gaussian-inlier / uniform-outlier mixture of the
     * radial distances, with annealed inlier scale, alternating with weighted Levenberg-Marquardt. */
   bool robust {false};

@@ -1,0 +1,203 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+
+#include <pcl/superquadric/depth_prior.h>
+#include <pcl/superquadric/depth_quantisation.h>
+#include <pcl/superquadric/euler_zyz.h>
+#include <pcl/superquadric/part_model_families.h>
+#include <pcl/superquadric/range_scanner.h>
+#include <pcl/superquadric/recover_and_select.h>
+#include <pcl/superquadric/scene_description.h>
+#include <pcl/superquadric/superquadric_fitting.h>
+
+#include "synthetic_clouds.h"
+#include "test_paths.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+
+using namespace pcl::superquadric;
+using namespace pcl::superquadric::test;
+
+namespace
+{
+/** A cylinder-like superquadric of radius 0.05 and half length 0.2 lying across the view (its axis along x; its
+  * local x axis along -z), 2 m in front of a sensor at the origin looking along +z. */
+Superquadric
+limb ()
+{
+  return Superquadric (Eigen::Vector3d (0.05, 0.05, 0.2), 0.3, 1.0, Eigen::Vector3d (0.0, 0.0, 2.0),
+                       rotationFromEulerZYZ (Eigen::Vector3d (0.0, M_PI / 2.0, 0.0)));
+}
+} // namespace
+
+TEST (DepthPrior, CapOfALimbSeenFromTheSideIsAboutItsRadius)
+{
+  const Superquadric truth = limb ();
+  const Eigen::Vector3d sensor = Eigen::Vector3d::Zero ();
+  const Eigen::Matrix3Xd points = oneSidedSurface (truth, 1500, 0.0, truth.getTranslation () - sensor, 3);
+  const DepthPrior prior (points, sensor, 1.25, 1.0);
+  ASSERT_TRUE (prior.active ());
+  EXPECT_NEAR (prior.direction ().dot (Eigen::Vector3d::UnitZ ()), 1.0, 0.01);
+  // Across the view the points span the radius (0.05) and the half length; the points' own depth is the radius.
+  EXPECT_NEAR (prior.cap (), 1.25 * 0.05, 0.006);
+  // The true solid's half depth is its radius: no cost.
+  EXPECT_NEAR (prior.halfDepth (truth), 0.05, 1e-4); // the centroid lies a little off the axis
+  EXPECT_EQ (prior.residual (truth, 1500.0), 0.0);
+  // Four times as deep: the excess costs sqrt (w N) x excess.
+  Superquadric deep = truth;
+  deep.setSize (Eigen::Vector3d (0.2, 0.05, 0.2));
+  const double half_depth = prior.halfDepth (deep);
+  EXPECT_NEAR (half_depth, 0.2, 1e-3);
+  EXPECT_NEAR (prior.residual (deep, 100.0), 10.0 * (half_depth - prior.cap ()), 1e-12);
+}
+
+TEST (DepthPrior, SurfaceThatRecedesAllowsItsOwnDepth)
+{
+  // A long box seen end-on along its length: the points (its near end and its flanks) recede 0.3 along the line of
+  // sight, far beyond 1.25 times the 0.05 half width; the cap is the points' own extent.
+  const Superquadric box (Eigen::Vector3d (0.05, 0.05, 0.3), 0.1, 0.1, Eigen::Vector3d (0.0, 0.0, 2.0),
+                          rotationFromEulerZYZ (Eigen::Vector3d (0.0, 0.3, 0.0)));
+  const Eigen::Matrix3Xd points = oneSidedSurface (box, 3000, 0.0, box.getTranslation (), 5);
+  const DepthPrior prior (points, Eigen::Vector3d::Zero (), 1.25, 1.0);
+  ASSERT_TRUE (prior.active ());
+  EXPECT_GT (prior.cap (), 0.3);
+  EXPECT_EQ (prior.residual (box, 3000.0), 0.0);
+}
+
+TEST (DepthPrior, GradientMatchesFiniteDifferences)
+{
+  const Superquadric truth = limb ();
+  const Eigen::Matrix3Xd points = oneSidedSurface (truth, 800, 0.0, truth.getTranslation (), 7);
+  const DepthPrior prior (points, Eigen::Vector3d::Zero (), 1.25, 0.7);
+  Superquadric model (Eigen::Vector3d (0.06, 0.17, 0.21), 0.4, 0.9, Eigen::Vector3d (0.1, 0.01, 2.05),
+                      rotationFromEulerZYZ (Eigen::Vector3d (0.2, 1.3, -0.4)));
+  Superquadric::ParameterVector gradient;
+  const double r = prior.residual (model, 800.0, &gradient);
+  ASSERT_GT (r, 0.0);
+  const double h = 1e-7;
+  for (int k = 0; k < 3; ++k)
+  {
+    Superquadric moved = model;
+    Eigen::Vector3d size = model.getSize ();
+    size[k] += h;
+    moved.setSize (size);
+    EXPECT_NEAR ((prior.residual (moved, 800.0) - r) / h, gradient[k], 1e-4 * std::max (1.0, std::abs (gradient[k])));
+  }
+  for (int k = 0; k < 3; ++k)
+  {
+    Eigen::Vector3d w = Eigen::Vector3d::Zero ();
+    w[k] = h;
+    Superquadric moved = model;
+    moved.setRotation (model.getRotation () * Eigen::AngleAxisd (h, Eigen::Vector3d::Unit (k)).toRotationMatrix ());
+    EXPECT_NEAR ((prior.residual (moved, 800.0) - r) / h, gradient[8 + k],
+                 1e-4 * std::max (1.0, std::abs (gradient[8 + k])));
+  }
+  // Shape and translation do not enter.
+  for (int k = 3; k < 8; ++k)
+    EXPECT_EQ (gradient[k], 0.0);
+}
+
+TEST (DepthPrior, InactiveWithoutAViewOrAWeight)
+{
+  const Superquadric truth = limb ();
+  const Eigen::Matrix3Xd points = oneSidedSurface (truth, 500, 0.0, truth.getTranslation (), 9);
+  EXPECT_FALSE (DepthPrior (points, points.rowwise ().mean (), 1.25, 1.0).active ()); // sensor at the centroid
+  EXPECT_FALSE (DepthPrior (points, Eigen::Vector3d::Zero (), 1.25, 0.0).active ());
+  EXPECT_FALSE (DepthPrior (points, Eigen::Vector3d::Zero (), 0.0, 1.0).active ());
+  EXPECT_FALSE (DepthPrior (points.leftCols (2), Eigen::Vector3d::Zero (), 1.25, 1.0).active ());
+  Eigen::Matrix3Xd bad = points;
+  bad (0, 3) = std::nan ("");
+  EXPECT_FALSE (DepthPrior (bad, Eigen::Vector3d::Zero (), 1.25, 1.0).active ());
+  EXPECT_FALSE (DepthPrior (points, Eigen::Vector3d (std::nan (""), 0.0, 0.0), 1.25, 1.0).active ());
+  EXPECT_EQ (DepthPrior ().residual (truth, 100.0), 0.0);
+}
+
+TEST (DepthPrior, FitOptionsAreValidated)
+{
+  const Superquadric truth = limb ();
+  const Eigen::Matrix3Xd points = oneSidedSurface (truth, 500, 0.0005, truth.getTranslation (), 11);
+  FitOptions options = SuperquadricFitter ().getOptions ();
+  options.cost = FitCost::APPROXIMATE_DISTANCE;
+  options.depth_prior_weight = -1.0;
+  FitResult result = SuperquadricFitter (options).fit (points);
+  EXPECT_FALSE (result.success);
+  EXPECT_NE (result.message.find ("depth_prior"), std::string::npos) << result.message;
+  options.depth_prior_weight = 1.0;
+  options.depth_prior_ratio = 0.0;
+  EXPECT_FALSE (SuperquadricFitter (options).fit (points).success);
+  options.depth_prior_ratio = 1.25;
+  options.view_point = Eigen::Vector3d (std::nan (""), 0.0, 0.0);
+  EXPECT_FALSE (SuperquadricFitter (options).fit (points).success);
+}
+
+TEST (DepthPrior, KeepsTheBodyPartsOfAKinectPersonAboutAsDeepAsTheyAre)
+{
+  // The bundled Kinect-range person (data/scenes/person_kinect.json: 3.3 m away, depth steps of about 2.5 cm there),
+  // its quantised depth smoothed as the segmenter does; each body part's own pixels fitted as the segmenter's
+  // final fit does (SuperquadricFamily::refine from a first fit), seen from the sensor, with and without the prior.
+  SceneDescription scene;
+  ScanResult scan;
+  std::string error;
+  ASSERT_TRUE (loadSceneDescription (sourceDir () + "/data/scenes/person_kinect.json", scene, error)) << error;
+  ASSERT_TRUE (renderScene (scene, scan, error)) << error;
+  OrganizedPoints grid;
+  grid.width = static_cast<int> (scan.cloud.width);
+  grid.height = static_cast<int> (scan.cloud.height);
+  grid.sensor_origin = scan.cloud.sensor_origin_.head<3> ().cast<double> ();
+  grid.sensor_axis = scan.cloud.sensor_orientation_.cast<double> () * Eigen::Vector3d::UnitZ ();
+  for (const auto &p : scan.cloud)
+  {
+    const bool finite = std::isfinite (p.x) && std::isfinite (p.y) && std::isfinite (p.z);
+    grid.points.push_back (finite ? Eigen::Vector3d (p.x, p.y, p.z) : Eigen::Vector3d::Zero ());
+    grid.valid.push_back (finite ? 1 : 0);
+  }
+  const DepthQuantisation quantisation = estimateDepthQuantisation (grid, 0.05);
+  ASSERT_TRUE (quantisation.quantised);
+  smoothQuantisedDepth (grid, quantisation.coefficient);
+
+  SuperquadricFamily with_prior, without_prior;
+  without_prior.setDepthPriorWeight (0.0);
+  std::vector<double> depth[2];
+  int too_deep[2] = {0, 0};
+  for (const SuperquadricPart &part : scan.parts)
+  {
+    std::vector<Eigen::Vector3d> own;
+    for (std::size_t i = 0; i < scan.cloud.size (); ++i)
+      if (grid.valid[i] && scan.cloud[i].label == part.label)
+        own.push_back (grid.points[i]);
+    if (own.size () < 100 || part.model.getSize ().minCoeff () <= 0.0)
+      continue; // hidden, or the floor
+    Eigen::Matrix3Xd points (3, own.size ());
+    for (std::size_t i = 0; i < own.size (); ++i)
+      points.col (i) = own[i];
+    const DepthPrior sight (points, grid.sensor_origin, 1.0, 1.0);
+    const auto first = with_prior.fit (points, nullptr);
+    ASSERT_TRUE (first);
+    for (int p = 0; p < 2; ++p)
+    {
+      const auto final_fit = (p ? with_prior : without_prior).refine (points, *first, grid.sensor_origin);
+      ASSERT_TRUE (final_fit);
+      const double ratio = sight.halfDepth (final_fit->toPart ().model) / sight.halfDepth (part.model);
+      depth[p].push_back (ratio);
+      too_deep[p] += ratio > 1.5;
+    }
+  }
+  ASSERT_GE (depth[0].size (), 6u);
+  auto median = [] (std::vector<double> v) {
+    std::sort (v.begin (), v.end ());
+    return v[v.size () / 2];
+  };
+  std::cout << "  " << depth[0].size () << " body parts, half depth / true: median " << median (depth[0])
+            << " without the prior, " << median (depth[1]) << " with it; more than 1.5 times: " << too_deep[0]
+            << " and " << too_deep[1] << "\n";
+  // Measured: median 1.79 without, 1.33 with (about the ratio 1.25 of a round cross-section's cap); 5 and 1.
+  EXPECT_LT (too_deep[1], too_deep[0]);
+  EXPECT_LE (median (depth[1]), 1.5);
+  EXPECT_LT (median (depth[1]), median (depth[0]) - 0.2);
+}

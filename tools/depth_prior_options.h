@@ -1,0 +1,36 @@
+/*
+ * The segmenting tools' depth prior options (-depth_prior W, -depth_ratio R): the superquadric family's prior on the
+ * depth of a part along the line of sight in its final fit (pcl::superquadric::DepthPrior). Shared by
+ * pcl_sq_segment, pcl_sq_recognize (raw range images) and pcl_sq_learn_model (its own segmentation).
+ */
+#pragma once
+
+#include <pcl/superquadric/part_model.h>
+
+#include <memory>
+#include <vector>
+
+namespace pcl_sq_tools
+{
+/** -depth_prior and -depth_ratio as given (the family's defaults when absent). */
+struct DepthPriorOptions
+{
+  double weight;
+  double ratio;
+  /** True when either option was given. */
+  bool given {false};
+};
+
+/** Prints the two options' help lines, with the defaults. */
+void
+printDepthPriorHelp ();
+
+/** Parses -depth_prior W (in [0, 1e6], 0 = off) and -depth_ratio R (in (0, 100]); prints a clear error naming
+  * \a tool and returns false on a bad value. */
+bool
+parseDepthPriorOptions (int argc, char **argv, const char *tool, DepthPriorOptions &options);
+
+/** The segmenter's families with those options: planes (unless \a superquadrics_only) and superquadrics. */
+std::vector<std::shared_ptr<const pcl::superquadric::PartModelFamily>>
+segmentationFamilies (const DepthPriorOptions &options, bool superquadrics_only = false);
+} // namespace pcl_sq_tools

@@ -1,0 +1,50 @@
+/*
+ * The segmenting tools' sensor preset (see sensor_preset.h).
+ */
+#include "sensor_preset.h"
+#include "tool_common.h"
+
+#include <pcl/superquadric/recover_and_select.h>
+
+#include <pcl/console/parse.h>
+#include <pcl/console/print.h>
+
+#include <string>
+
+namespace pcl_sq_tools
+{
+void
+printSensorPresetHelp ()
+{
+  const auto kinect = pcl::superquadric::RecoverAndSelectParameters::forKinect ();
+  pcl::console::print_info (
+      "  -sensor S        auto: the threshold estimated from the cloud, no smoothing; kinect: a Kinect-\n"
+      "                   class cloud in metres, -threshold %g -smooth %d (measured on the real mOSD\n"
+      "                   scans, simulated tables and people; see the README); -threshold and\n"
+      "                   -smooth override it                                           (default: auto)\n",
+      kinect.distance_threshold, kinect.smooth_radius);
+}
+
+bool
+parseSensorPreset (int argc, char **argv, const char *tool, SensorPreset &preset)
+{
+  preset = SensorPreset ();
+  if (pcl::console::find_argument (argc, argv, "-sensor") < 0)
+    return true;
+  std::string name;
+  pcl::console::parse_argument (argc, argv, "-sensor", name);
+  preset.given = true;
+  if (name == "auto")
+    return true;
+  if (name == "kinect")
+  {
+    const auto kinect = pcl::superquadric::RecoverAndSelectParameters::forKinect ();
+    preset.name = "kinect";
+    preset.threshold = kinect.distance_threshold;
+    preset.smooth = kinect.smooth_radius;
+    return true;
+  }
+  fail (tool, "-sensor must be 'auto' or 'kinect'");
+  return false;
+}
+} // namespace pcl_sq_tools

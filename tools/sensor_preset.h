@@ -1,0 +1,30 @@
+/*
+ * The segmenting tools' sensor preset (-sensor auto|kinect): the segmentation's distance threshold and smoothing of
+ * quantised depth for a kind of sensor, overridden by -threshold and -smooth where those are given. Shared by
+ * pcl_sq_segment, pcl_sq_recognize (raw range images) and pcl_sq_learn_model (its own segmentation).
+ */
+#pragma once
+
+namespace pcl_sq_tools
+{
+/** What -sensor sets. */
+struct SensorPreset
+{
+  /** "auto" or "kinect". */
+  const char *name {"auto"};
+  /** The distance threshold (0 = estimate from the cloud). */
+  double threshold {0.0};
+  /** The smoothing radius of quantised depth (0 = off). */
+  int smooth {0};
+  /** True when -sensor was given. */
+  bool given {false};
+};
+
+/** Prints the option's help line. */
+void
+printSensorPresetHelp ();
+
+/** Parses -sensor auto|kinect; prints a clear error naming \a tool and returns false on anything else. */
+bool
+parseSensorPreset (int argc, char **argv, const char *tool, SensorPreset &preset);
+} // namespace pcl_sq_tools
