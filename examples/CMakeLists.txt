@@ -49,5 +49,5 @@ if(PCL_SQ_BUILD_TESTS)
   add_test(NAME example_depth_prior
            COMMAND example_depth_prior ${PROJECT_SOURCE_DIR}/data/scenes/person_kinect.json)
   set_tests_properties(example_depth_prior PROPERTIES PASS_REGULAR_EXPRESSION
-                       "torso +half depth [0-9.]+ m: [0-9.]+ without the prior, [0-9.]+ with it\n.*of [1-9][0-9]* body parts, more than 1\\.5 times too deep: [0-9]+ without the depth prior, [0-9]+ with it")
+                       "torso +half depth [0-9.]+ m: [0-9.]+ without the prior, [0-9.]+ with it\n.*of [1-9][0-9]* body parts, more than 1\\.5 times too deep: [0-9]+ without the depth prior, [0-9]+ with it \\(fewer with the prior\\)")
 endif()

@@ -116,7 +116,7 @@ main (int argc, char **argv)
     deep[0] += d0 > 1.5 * true_depth;
     deep[1] += d1 > 1.5 * true_depth;
   }
-  std::printf ("of %zu body parts, more than 1.5 times too deep: %zu without the depth prior, %zu with it\n", seen,
-               deep[0], deep[1]);
+  std::printf ("of %zu body parts, more than 1.5 times too deep: %zu without the depth prior, %zu with it (%s)\n", seen,
+               deep[0], deep[1], deep[1] < deep[0] ? "fewer with the prior" : "not fewer with the prior");
   return 0;
 }

@@ -53,6 +53,11 @@ add_test(NAME tools_make_sets
 add_test(NAME tools_kinect
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_kinect.sh $<TARGET_FILE_DIR:pcl_sq_fit> ${PROJECT_SOURCE_DIR}/data/models)
 set_tests_properties(tools_kinect PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
+# The human model's bar end to end (scripts/evaluate_people.sh; about 10 minutes). Label "long": the sanitizer
+# stage leaves it out (scripts/sanitize.sh), the same code runs there in the shorter tests.
+add_test(NAME people_end_to_end
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/people_end_to_end.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE_DIR:pcl_sq_segment>/..)
+set_tests_properties(people_end_to_end PROPERTIES TIMEOUT 2400 SKIP_RETURN_CODE 77 LABELS long)
 # The human model (data/models/human.json) on Kinect-scale people scans, ground-truth parts (about 25 s).
 add_test(NAME tools_human_model
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_human_model.sh $<TARGET_FILE_DIR:pcl_sq_make_sets> ${PROJECT_SOURCE_DIR})

@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
+#include <random>
 
 using namespace pcl::superquadric;
 using namespace pcl::superquadric::test;
@@ -200,4 +201,65 @@ TEST (DepthPrior, KeepsTheBodyPartsOfAKinectPersonAboutAsDeepAsTheyAre)
   EXPECT_LT (too_deep[1], too_deep[0]);
   EXPECT_LE (median (depth[1]), 1.5);
   EXPECT_LT (median (depth[1]), median (depth[0]) - 0.2);
+}
+
+TEST (DepthPrior, FitterPaysForTheExcessAndReportsIt)
+{
+  // The front face of a box seen straight on (a 0.2 x 0.3 m rectangle 2 m away, 1 mm noise) says nothing about the
+  // box's depth. Fitted as the segmenter's final fit does (restarts, the smallest of equally good ones) from a start
+  // 0.4 m deep, it comes out 0.12 m deep. A prior with the ratio 0.5 caps it at half the face's smaller half extent
+  // (0.05 m), so it binds: the fit ends near the cap, about as close to the points, and the reported cost is the
+  // squared distances plus the prior's term as DepthPrior computes it.
+  std::mt19937 rng (17);
+  std::uniform_real_distribution<double> ux (-0.1, 0.1), uy (-0.15, 0.15);
+  std::normal_distribution<double> noise (0.0, 0.001);
+  Eigen::Matrix3Xd points (3, 1500);
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+    points.col (i) = Eigen::Vector3d (ux (rng), uy (rng), 2.0 + noise (rng));
+  const Superquadric deep (Eigen::Vector3d (0.1, 0.15, 0.4), 0.2, 0.2, Eigen::Vector3d (0.0, 0.0, 2.4),
+                           Eigen::Matrix3d::Identity ());
+  FitOptions options = SuperquadricFamily::finalFitOptions ();
+  options.view_point = Eigen::Vector3d::Zero ();
+  options.depth_prior_ratio = 0.5;
+  const DepthPrior prior (points, options.view_point, options.depth_prior_ratio, 1.0);
+  ASSERT_TRUE (prior.active ());
+  EXPECT_NEAR (prior.cap (), 0.5 * 0.1, 0.003);
+
+  const FitResult without = SuperquadricFitter (options).fitWithRestarts (points, deep);
+  options.depth_prior_weight = 1.0;
+  const FitResult with_prior = SuperquadricFitter (options).fitWithRestarts (points, deep);
+  ASSERT_TRUE (without.success && with_prior.success) << without.message << with_prior.message;
+  std::cout << "  half depth: " << prior.halfDepth (without.model) << " without the prior, "
+            << prior.halfDepth (with_prior.model) << " with it (cap " << prior.cap () << "); RMS "
+            << without.rms_distance << " and " << with_prior.rms_distance << "\n";
+  EXPECT_GT (prior.halfDepth (without.model), 1.5 * prior.cap ());
+  EXPECT_LE (prior.halfDepth (with_prior.model), prior.cap () * 1.1);
+  EXPECT_LT (with_prior.rms_distance, 2.0 * without.rms_distance); // the depth is not bought with a bad fit
+
+  double distances = 0.0;
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+    distances += std::pow (with_prior.model.approximateDistance (points.col (i)), 2);
+  const double term = std::pow (prior.residual (with_prior.model, static_cast<double> (points.cols ())), 2);
+  EXPECT_NEAR (with_prior.cost, distances + term, 1e-6 * (distances + term));
+}
+
+TEST (DepthPrior, WithinCapKeepsTheFacingSide)
+{
+  // A start too deep is shortened along the line of sight and moved towards the sensor by what it lost.
+  const Superquadric truth = limb ();
+  const Eigen::Matrix3Xd points = oneSidedSurface (truth, 1000, 0.0, truth.getTranslation (), 19);
+  const DepthPrior prior (points, Eigen::Vector3d::Zero (), 1.25, 1.0);
+  Superquadric deep = truth;
+  deep.setSize (Eigen::Vector3d (0.2, 0.05, 0.2)); // local x is along the line of sight
+  deep.setTranslation (truth.getTranslation () + Eigen::Vector3d (0.0, 0.0, 0.15));
+  const Superquadric start = prior.withinCap (deep, 1e-3);
+  EXPECT_NEAR (prior.halfDepth (start), prior.cap (), 1e-9);
+  const double front_before = deep.getTranslation ().dot (prior.direction ()) - prior.halfDepth (deep);
+  const double front_after = start.getTranslation ().dot (prior.direction ()) - prior.halfDepth (start);
+  EXPECT_NEAR (front_after, front_before, 1e-9);
+  EXPECT_EQ (start.getSize ()[1], 0.05); // the axes across the line of sight are kept
+  EXPECT_EQ (start.getSize ()[2], 0.2);
+  // Within the cap already, or an inactive prior: unchanged.
+  EXPECT_EQ (prior.withinCap (truth, 1e-3).getSize (), truth.getSize ());
+  EXPECT_EQ (DepthPrior ().withinCap (deep, 1e-3).getSize (), deep.getSize ());
 }

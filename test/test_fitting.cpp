@@ -433,7 +433,8 @@ TEST (FittingAccuracy, ScannedLimbsKeepTheirVolume)
   EXPECT_GE (quantile (ratio, 0.5), 0.75);
   EXPECT_LE (quantile (ratio, 0.9), 3.0);
   EXPECT_GT (quantile (ratio_box_only, 0.5), 1.5 * quantile (ratio, 0.5)); // what the restarts are for
-  // Measured: 1.02 and 1.12 with and without the prior (these limbs are seen well enough; the prior does not bind).
+  // Measured: median 1.02, 90th percentile 1.12, the same without the prior (these limbs are seen well enough for
+  // their depth; the prior does not bind).
   EXPECT_LE (quantile (depth, 0.5), 1.2);
   EXPECT_LE (quantile (depth, 0.9), quantile (depth_no_prior, 0.9) + 1e-6);
 }

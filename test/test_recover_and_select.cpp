@@ -18,6 +18,9 @@
 
 #include <omp.h>
 
+#include <cmath>
+#include <limits>
+
 using namespace pcl::superquadric;
 
 namespace
@@ -79,6 +82,15 @@ TEST (RecoverAndSelect, RefusesBadInput)
   OrganizedPoints wrong = nan_grid;
   wrong.points.pop_back ();
   EXPECT_FALSE (recoverAndSelect (wrong, kFamilies, {}, result, error));
+  // A sensor pose that is not finite (the final fits' depth prior looks from the origin).
+  OrganizedPoints no_pose = nan_grid;
+  no_pose.sensor_origin.x () = std::nan ("");
+  error.clear ();
+  EXPECT_FALSE (recoverAndSelect (no_pose, kFamilies, {}, result, error));
+  EXPECT_NE (error.find ("sensor pose"), std::string::npos) << error;
+  no_pose = nan_grid;
+  no_pose.sensor_axis.z () = std::numeric_limits<double>::infinity ();
+  EXPECT_FALSE (recoverAndSelect (no_pose, kFamilies, {}, result, error));
 }
 
 TEST (RecoverAndSelect, TableIsOnePlaneAndObjectsAreSuperquadrics)

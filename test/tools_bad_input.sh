@@ -16,6 +16,9 @@ header 0 > "$work/empty.pcd"
 { header 5; for i in $(seq 5); do echo "$i 0 1"; done; } > "$work/five.pcd"
 { header 100; for i in $(seq 100); do echo "$i 1 1"; done; } > "$work/collinear.pcd"
 { header 100; for i in $(seq 50); do echo "$i 1 1"; done; } > "$work/short.pcd"
+# 200 points on a sphere of radius 1 centred 5 in front of the sensor: fittable, so that only the option can fail.
+{ header 200; awk 'BEGIN { for (i = 0; i < 200; i++) { z = 1 - (2 * i + 1) / 200; r = sqrt (1 - z * z); a = i * 2.39996;
+  printf "%.6f %.6f %.6f\n", r * cos (a), r * sin (a), 5 + z } }'; } > "$work/sphere.pcd"
 printf 'garbage\x00\x01\x02 not a pcd\n' > "$work/garbage.pcd"
 printf 'VERSION .7\nFIELDS a b c\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n1 2 3\n' > "$work/noxyz.pcd"
 printf 'VERSION .7\nFIELDS x y z a1 a2 a3 e1 e2 phi theta psi\nSIZE 4 4 4 4 4 4 4 4 4 4 4\nTYPE F F F F F F F F F F F\nCOUNT 1 1 1 1 1 1 1 1 1 1 1\nWIDTH 1\nHEIGHT 1\nPOINTS 1\nDATA ascii\n0 0 0 1 nan 1 1 1 0 0 0\n' > "$work/nan_sq.pcd"
@@ -51,8 +54,11 @@ expect_fail "fit: collinear points" "$fit" "$work/collinear.pcd" "$work/existing
 expect_fail "fit: output is the input" "$fit" "$work/five.pcd" "$work/five.pcd"
 expect_fail "fit: negative -emin" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -emin -1
 expect_fail "fit: zero iterations" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -iterations 0
-expect_fail "fit: -depth_prior with the Solina-Bajcsy cost" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -depth_prior 1
-expect_fail "fit: negative -depth_prior" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -cost approx -depth_prior -2
+if ! "$fit" "$work/sphere.pcd" "$work/sphere_sq.pcd" -cost approx -depth_prior 1 > /dev/null 2>&1; then
+  echo "FAIL: fit: the sphere with -cost approx -depth_prior 1 was not fitted"; failures=$((failures+1))
+fi
+expect_fail "fit: -depth_prior with the Solina-Bajcsy cost" "$fit" "$work/sphere.pcd" "$work/existing_out.pcd" -depth_prior 1
+expect_fail "fit: negative -depth_prior" "$fit" "$work/sphere.pcd" "$work/existing_out.pcd" -cost approx -depth_prior -2
 expect_fail "fit: huge iterations" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -iterations 1000000000
 expect_fail "fit: -label without label field" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -label 3
 expect_fail "fit: bad -cost" "$fit" "$work/collinear.pcd" "$work/existing_out.pcd" -cost foo

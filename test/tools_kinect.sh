@@ -57,10 +57,16 @@ done
 # -sensor kinect is -threshold 0.01 -smooth 3; explicit options override it.
 "$bin/pcl_sq_segment" scan.pcd labels_k.pcd parts_k.pcd -sensor kinect > segment_k.log 2>&1 || { cat segment_k.log; exit 1; }
 "$bin/pcl_sq_segment" scan.pcd labels_k2.pcd parts_k2.pcd -threshold 0.01 -smooth 3 > /dev/null 2>&1
-cmp labels_k.pcd labels_k2.pcd && cmp parts_k.pcd parts_k2.pcd
+cmp labels_k.pcd labels_k2.pcd
+cmp parts_k.pcd parts_k2.pcd
 "$bin/pcl_sq_segment" scan.pcd labels_k3.pcd parts_k3.pcd -sensor kinect -smooth 0 > /dev/null 2>&1
 "$bin/pcl_sq_segment" scan.pcd labels_k4.pcd parts_k4.pcd -threshold 0.01 > /dev/null 2>&1
-cmp labels_k3.pcd labels_k4.pcd && cmp parts_k3.pcd parts_k4.pcd
+cmp labels_k3.pcd labels_k4.pcd
+cmp parts_k3.pcd parts_k4.pcd
+"$bin/pcl_sq_segment" scan.pcd labels_k6.pcd parts_k6.pcd -sensor kinect -threshold 0.02 > /dev/null 2>&1
+"$bin/pcl_sq_segment" scan.pcd labels_k7.pcd parts_k7.pcd -threshold 0.02 -smooth 3 > /dev/null 2>&1
+cmp labels_k6.pcd labels_k7.pcd
+cmp parts_k6.pcd parts_k7.pcd
 if "$bin/pcl_sq_segment" scan.pcd labels_k5.pcd parts_k5.pcd -sensor lidar > /dev/null 2>&1; then echo "-sensor lidar accepted"; exit 1; fi
 
 "$bin/pcl_sq_fit" scan.pcd fit.pcd -label 200001 > fit.log 2>&1 || { cat fit.log; exit 1; }
@@ -86,6 +92,11 @@ sys.exit(0 if ok else 1)" || { cat recognize.log; echo "H-object not recognised"
 grep -q "smoothed [1-9][0-9]* points" recognize_raw.log || { cat recognize_raw.log; echo "raw scan not smoothed"; exit 1; }
 grep -q "threshold 0.010000" recognize_raw.log || { cat recognize_raw.log; echo "-threshold did not reach the segmentation"; exit 1; }
 python3 -c "import json; json.load(open('det_raw.json'))['detections']"
+# -sensor kinect reaches pcl_sq_recognize's segmentation too (the same detections as the explicit options).
+"$bin/pcl_sq_recognize" scan.pcd h_m.json -o det_raw_k.json -sensor kinect > recognize_raw_k.log 2>&1 ||
+  { cat recognize_raw_k.log; exit 1; }
+grep -q "threshold 0.010000" recognize_raw_k.log || { cat recognize_raw_k.log; echo "-sensor kinect: no 1 cm threshold"; exit 1; }
+cmp det_raw.json det_raw_k.json
 
 if command -v xvfb-run > /dev/null 2>&1 && [ -x "$bin/pcl_sq_render" ]; then
   "$bin/pcl_sq_render" labels.pcd parts.pcd out.png > render.log 2>&1 || { cat render.log; exit 1; }

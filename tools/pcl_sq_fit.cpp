@@ -43,10 +43,13 @@ printHelp (const char *name)
               "                     the final fit of a segmented part (default: sb)\n");
   print_info ("  -depth_prior W     weight of the prior on the depth along the line of sight from the cloud's\n"
               "                     sensor origin (the points are the side that faces it: the solid may not be\n"
-              "                     deeper than 1.25 x their smaller half extent across the view, or their own\n"
-              "                     depth, without paying W x points x excess^2); radial or approx cost only, 0 = off\n"
-              "                     (default: %g with -cost approx, as the segmenter's final fit; else 0)\n",
+              "                     deeper than -depth_ratio x their smaller half extent across the view, or their\n"
+              "                     own depth, without paying W x points x excess^2); radial or approx cost only,\n"
+              "                     0 = off (default: %g with -cost approx, as the segmenter's final fit; else 0)\n",
               sq::SuperquadricFamily::kDefaultDepthPriorWeight);
+  print_info ("  -depth_ratio R     the depth prior's cap across the view, x the points' smaller half extent\n"
+              "                     there                                                      (default: %g)\n",
+              sq::SuperquadricFamily::kDefaultDepthPriorRatio);
   print_info ("  -emin E, -emax E   bounds of the shape exponents e1, e2              (default: %g, %g)\n",
               d.min_epsilon, d.max_epsilon);
   print_info ("  -max_size F        largest semi-axis, x the points' RMS radius about their centroid (default: %g)\n",
@@ -91,8 +94,12 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-cost must be 'sb', 'radial' or 'approx'");
   if (cost == "approx")
     options.depth_prior_weight = sq::SuperquadricFamily::kDefaultDepthPriorWeight;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-depth_prior", options.depth_prior_weight))
+  options.depth_prior_ratio = sq::SuperquadricFamily::kDefaultDepthPriorRatio;
+  if (!pcl_sq_tools::parseOption (argc, argv, "-depth_prior", options.depth_prior_weight) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-depth_ratio", options.depth_prior_ratio))
     return 1;
+  if (!(options.depth_prior_ratio > 0.0 && options.depth_prior_ratio <= 100.0))
+    return pcl_sq_tools::fail (kTool, "-depth_ratio must be in (0, 100]");
   if (!(options.depth_prior_weight >= 0.0 && options.depth_prior_weight <= 1e6))
     return pcl_sq_tools::fail (kTool, "-depth_prior must be a weight in [0, 1e6] (0 = off)");
   if (options.depth_prior_weight > 0.0 && cost == "sb")

@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -73,6 +74,39 @@ DepthPrior::halfDepth (const Superquadric &model) const
 {
   const Eigen::Vector3d u = model.getRotation ().transpose () * direction_;
   return u.cwiseProduct (model.getSize ()).norm ();
+}
+
+Superquadric
+DepthPrior::withinCap (const Superquadric &model, double min_size) const
+{
+  const double half_depth = halfDepth (model);
+  if (!active_ || !(half_depth > cap_))
+    return model;
+  const Eigen::Vector3d u = model.getRotation ().transpose () * direction_;
+  Eigen::Vector3d size = model.getSize ();
+  // Axes by decreasing contribution (a_k u_k)^2 to the squared half depth.
+  std::array<int, 3> order {0, 1, 2};
+  std::sort (order.begin (), order.end (), [&] (int i, int j) {
+    const double ci = size[i] * u[i], cj = size[j] * u[j];
+    return ci * ci > cj * cj || (ci * ci == cj * cj && i < j);
+  });
+  for (const int k : order)
+  {
+    double others = 0.0;
+    for (int j = 0; j < 3; ++j)
+      if (j != k)
+        others += std::pow (size[j] * u[j], 2);
+    const double room = cap_ * cap_ - others;
+    if (std::abs (u[k]) < 1e-12)
+      continue;
+    size[k] = std::max (min_size, std::min (size[k], room > 0.0 ? std::sqrt (room) / std::abs (u[k]) : 0.0));
+    if (room > 0.0)
+      break;
+  }
+  Superquadric out = model;
+  out.setSize (size);
+  out.setTranslation (model.getTranslation () - (half_depth - halfDepth (out)) * direction_);
+  return out;
 }
 
 double

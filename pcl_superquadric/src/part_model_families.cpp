@@ -4,6 +4,8 @@
  */
 #include <pcl/superquadric/part_model_families.h>
 
+#include <pcl/console/print.h>
+
 #include <Eigen/Eigenvalues>
 
 #include <cmath>
@@ -33,20 +35,44 @@ SuperquadricFamily::fit (const Eigen::Matrix3Xd &points, const PartModel *previo
 }
 
 std::unique_ptr<PartModel>
-SuperquadricFamily::refine (const Eigen::Matrix3Xd &points, const PartModel &previous,
-                            const Eigen::Vector3d &view_point) const
+SuperquadricFamily::refineModel (const Eigen::Matrix3Xd &points, const PartModel &previous,
+                                 const Eigen::Vector3d *view_point) const
 {
   const auto *warm = dynamic_cast<const SuperquadricPartModel *> (&previous);
   if (!warm)
     return fit (points, nullptr);
   FitOptions options = finalFitOptions (options_);
-  options.view_point = view_point;
-  options.depth_prior_weight = depth_prior_weight_;
+  options.depth_prior_weight = view_point ? depth_prior_weight_ : 0.0;
   options.depth_prior_ratio = depth_prior_ratio_;
+  options.view_point = view_point ? *view_point : Eigen::Vector3d::Zero ();
   const FitResult result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
   if (!result.success)
     return nullptr;
   return std::make_unique<SuperquadricPartModel> (result.model);
+}
+
+void
+SuperquadricFamily::setDepthPriorWeight (double weight)
+{
+  if (!(weight >= 0.0 && weight <= kMaxDepthPriorWeight))
+  {
+    PCL_ERROR ("[pcl::superquadric::SuperquadricFamily::setDepthPriorWeight] the weight must be in [0, %g], got %g; "
+               "kept %g.\n", kMaxDepthPriorWeight, weight, depth_prior_weight_);
+    return;
+  }
+  depth_prior_weight_ = weight;
+}
+
+void
+SuperquadricFamily::setDepthPriorRatio (double ratio)
+{
+  if (!(ratio > 0.0 && ratio <= 100.0))
+  {
+    PCL_ERROR ("[pcl::superquadric::SuperquadricFamily::setDepthPriorRatio] the ratio must be in (0, 100], got %g; "
+               "kept %g.\n", ratio, depth_prior_ratio_);
+    return;
+  }
+  depth_prior_ratio_ = ratio;
 }
 
 SuperquadricPart

@@ -884,6 +884,11 @@ recoverAndSelect (const OrganizedPoints &input, const std::vector<std::shared_pt
     error = "the range image is empty or its size does not match width x height";
     return false;
   }
+  if (!input.sensor_origin.allFinite () || !input.sensor_axis.allFinite ())
+  {
+    error = "the sensor pose (origin or axis) is not finite";
+    return false;
+  }
   if (families.empty () || std::any_of (families.begin (), families.end (), [] (const auto &f) { return !f; }))
   {
     error = "no part model family given";

@@ -978,10 +978,10 @@ invalidOptions (const FitOptions &options)
     return "invalid fit options: need 0 < min_size_fraction < max_size_factor";
   if (!(options.restart_volume_tolerance >= 0.0) || !std::isfinite (options.restart_volume_tolerance))
     return "invalid fit options: need restart_volume_tolerance >= 0";
-  if (!(options.depth_prior_weight >= 0.0) || !std::isfinite (options.depth_prior_weight) ||
+  if (!(options.depth_prior_weight >= 0.0) || !(options.depth_prior_weight <= kMaxFitDepthPriorWeight) ||
       !(options.depth_prior_ratio > 0.0) || !std::isfinite (options.depth_prior_ratio) ||
       !options.view_point.allFinite ())
-    return "invalid fit options: need depth_prior_weight >= 0, depth_prior_ratio > 0 and a finite view_point";
+    return "invalid fit options: need depth_prior_weight in [0, 1e6], depth_prior_ratio > 0 and a finite view_point";
   return {};
 }
 
@@ -1068,6 +1068,8 @@ SuperquadricFitter::fitRestarting (const Eigen::Matrix3Xd &points, const Superqu
         starts.push_back (start);
       }
     std::vector<std::pair<double, Superquadric>> outcomes; // (score, model), lower score is better
+    for (Superquadric &start : starts)
+      start = prior.withinCap (start, options_.min_size_fraction);
     for (const Superquadric &start : starts)
     {
       if (options_.robust)
@@ -1162,6 +1164,7 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
   else
   {
     const DepthPrior prior = depthPriorFor (normalised, centre, scale, options_);
+    model = prior.withinCap (model, options_.min_size_fraction);
     lm = levenbergMarquardt (normalised, nullptr, model, options_.cost, options_.mode, fit_bounds,
                              options_.max_iterations, options_.tolerance, &prior);
   }

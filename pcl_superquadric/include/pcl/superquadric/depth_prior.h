@@ -22,11 +22,11 @@ namespace superquadric
   * along the line of sight is the larger of
   * - \a ratio times the points' smaller half extent across the line of sight (a limb seen from the side: its
   *   radius; a torso seen from the front: half its width), and
-  * - the points' own extent along the line of sight (a surface that itself recedes, e.g. a box seen over a corner,
-  *   shows how deep the solid is at least).
-  * Half extents are measured between the 1st and 99th percentiles. The solid's half extent along a direction is
-  * taken as its bounding ellipsoid's, sqrt (sum_k (a_k u_k)^2) with u the direction in the local frame (exact
-  * along the axes). Beyond the cap, the fit pays \a weight times the number of points times the excess squared:
+  * - the points' own (full) extent along the line of sight: a surface that itself recedes (a box seen over a
+  *   corner) shows that the solid's half depth is at least half of it; the cap allows twice that.
+  * Extents are measured between the 1st and 99th percentiles. The solid's half extent along a direction is taken
+  * as that of the ellipsoid with its semi-axes, sqrt (sum_k (a_k u_k)^2) with u the direction in the local frame:
+  * exact along the axes, an underestimate for a box-like solid seen along a diagonal (by up to sqrt (3)). Beyond the cap, the fit pays \a weight times the number of points times the excess squared:
   * with weight 1, a solid 1 mm too deep costs as much as every point 1 mm off its surface.
   *
   * Immutable after construction; every method is const and thread-safe.
@@ -67,9 +67,19 @@ public:
     return cap_;
   }
 
-  /** \brief The solid's half extent along the line of sight (of its bounding ellipsoid). */
+  /** \brief The solid's half extent along the line of sight (of the ellipsoid with its semi-axes). */
   double
   halfDepth (const Superquadric &model) const;
+
+  /** \brief \a model brought within the cap, as a start for a fit: the semi-axes that contribute most to its half
+    * depth shortened (down to \a min_size) until it is the cap, and the centre moved towards the sensor by what
+    * the half depth lost, so that the side facing the sensor stays about where it was. A stiff prior would
+    * otherwise pull a fit started far too deep into a poor local minimum (flattened or tilted). \a model itself
+    * when the prior is inactive or the model already within the cap.
+    * \param[in] model the start
+    * \param[in] min_size the smallest semi-axis allowed (the fit's bound) */
+  Superquadric
+  withinCap (const Superquadric &model, double min_size) const;
 
   /** \brief The residual sqrt (weight x N) x max (0, halfDepth - cap) for a fit over \a point_count points, and
     * optionally its gradient in the fitter's parameter layout (a1 a2 a3 e1 e2 tx ty tz and a local rotation

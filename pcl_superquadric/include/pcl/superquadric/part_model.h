@@ -83,19 +83,43 @@ public:
   virtual std::unique_ptr<PartModel>
   fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const = 0;
 
-  /** \brief The final fit of a part to the points it was given, after growing and selection: by default
-    * fit (points, &previous). A family whose warm starts can carry a shape from a small seed that the whole region
-    * no longer supports lets a fresh fit compete (the superquadric family does). The segmenter takes the result
-    * as it is: it must explain the points about as well as \a previous by the family's own measure.
+  /** \brief The final fit of a part to the points it was given, after growing and selection (refineModel()). The
+    * segmenter takes the result as it is: it must explain the points about as well as \a previous by the family's
+    * own measure.
     * \param[in] points 3xN finite points
     * \param[in] previous the part's model so far (of this family)
-    * \param[in] view_point the sensor's position in the points' frame: the points are the side of a part that
-    *            faces it (the superquadric family's depth prior uses it; by default it is not used)
     * \return the model, or nullptr when the points cannot be fitted
     */
+  std::unique_ptr<PartModel>
+  refine (const Eigen::Matrix3Xd &points, const PartModel &previous) const
+  {
+    return refineModel (points, previous, nullptr);
+  }
+
+  /** \brief refine() for points seen from \a view_point, the sensor's position in the points' frame: the points
+    * are the side of a part that faces it (the superquadric family's depth prior uses it). The segmenter calls
+    * this one, with the cloud's sensor origin.
+    * \param[in] points 3xN finite points
+    * \param[in] previous the part's model so far (of this family)
+    * \param[in] view_point finite
+    * \return the model, or nullptr when the points cannot be fitted
+    */
+  std::unique_ptr<PartModel>
+  refine (const Eigen::Matrix3Xd &points, const PartModel &previous, const Eigen::Vector3d &view_point) const
+  {
+    return refineModel (points, previous, &view_point);
+  }
+
+protected:
+  /** \brief What refine() does: by default fit (points, &previous). A family whose warm starts can carry a shape
+    * from a small seed that the whole region no longer supports lets a fresh fit compete (the superquadric family
+    * does), and a family may use the line of sight.
+    * \param[in] points 3xN finite points
+    * \param[in] previous the part's model so far (of this family)
+    * \param[in] view_point the sensor's position in the points' frame, or nullptr when unknown
+    */
   virtual std::unique_ptr<PartModel>
-  refine (const Eigen::Matrix3Xd &points, const PartModel &previous,
-          const Eigen::Vector3d &view_point = Eigen::Vector3d::Zero ()) const
+  refineModel (const Eigen::Matrix3Xd &points, const PartModel &previous, const Eigen::Vector3d *view_point) const
   {
     (void) view_point;
     return fit (points, &previous);

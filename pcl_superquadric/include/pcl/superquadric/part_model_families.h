@@ -43,19 +43,22 @@ public:
 
   /** \brief Set the fit options. */
   void setFitOptions (const FitOptions &options) { options_ = options; }
-  /** \brief Get the fit options. */
+  /** \brief Get the fit options. The growing fits (fit()) use them as they are; the final fit (refine()) adds the
+    * one-sided restarts (finalFitOptions()) and the depth prior below, whatever the options' own depth prior. */
   const FitOptions &getFitOptions () const { return options_; }
 
   /** \brief The weight of the depth prior in a part's final fit (refine(); FitOptions::depth_prior_weight,
     * DepthPrior): a part is the side of a solid that faces the sensor, and its superquadric may not be deeper along
     * the line of sight than the points' own extents suggest without paying for it. 0 = off.
-    * \param[in] weight >= 0 (kDefaultDepthPriorWeight by default) */
-  void setDepthPriorWeight (double weight) { depth_prior_weight_ = weight; }
+    * \param[in] weight in [0, kMaxDepthPriorWeight] (kDefaultDepthPriorWeight by default); another value is
+    *            refused with PCL_ERROR and the weight kept */
+  void setDepthPriorWeight (double weight);
   /** \brief Get the weight of the final fit's depth prior. */
   double getDepthPriorWeight () const { return depth_prior_weight_; }
   /** \brief The depth prior's cap across the line of sight, times the points' smaller half extent there
-    * (FitOptions::depth_prior_ratio). \param[in] ratio > 0 (kDefaultDepthPriorRatio by default) */
-  void setDepthPriorRatio (double ratio) { depth_prior_ratio_ = ratio; }
+    * (FitOptions::depth_prior_ratio).
+    * \param[in] ratio in (0, 100] (kDefaultDepthPriorRatio by default); another value is refused with PCL_ERROR */
+  void setDepthPriorRatio (double ratio);
   /** \brief Get the depth prior's ratio. */
   double getDepthPriorRatio () const { return depth_prior_ratio_; }
 
@@ -64,6 +67,8 @@ public:
   static constexpr double kDefaultDepthPriorWeight = 1.0;
   /** The depth prior's ratio by default (a round cross-section, with a margin). */
   static constexpr double kDefaultDepthPriorRatio = 1.25;
+  /** The largest depth prior weight FitOptions accepts. */
+  static constexpr double kMaxDepthPriorWeight = kMaxFitDepthPriorWeight;
 
   /** \brief The family's default fit options: FitOptions with the APPROXIMATE_DISTANCE cost and the smallest of
     * equally good restarts (restart_volume_tolerance 0.03). The regions of a
@@ -93,13 +98,14 @@ public:
   std::size_t minimumPoints () const override { return SuperquadricFitter::kMinimumPoints; }
   std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
   std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
-  /** \brief SuperquadricFitter::fitWithRestarts() with finalFitOptions() and the depth prior seen from \a view_point
-    * (setDepthPriorWeight()): the previous model competes
+protected:
+  /** \brief SuperquadricFitter::fitWithRestarts() with finalFitOptions(), and with the depth prior
+    * (setDepthPriorWeight()) when \a view_point is given: the previous model competes
     * with fresh starts, among them the solid behind a surface seen from one side, and of the equally good the
     * smallest wins (FitOptions::restart_volume_tolerance). Only here, not in every seed's and growing fit: there
     * the one-sided starts cost 55% more time on the PCL tutorial's scene (74 superquadrics instead of 46). */
-  std::unique_ptr<PartModel> refine (const Eigen::Matrix3Xd &points, const PartModel &previous,
-                                     const Eigen::Vector3d &view_point = Eigen::Vector3d::Zero ()) const override;
+  std::unique_ptr<PartModel> refineModel (const Eigen::Matrix3Xd &points, const PartModel &previous,
+                                          const Eigen::Vector3d *view_point) const override;
 
 private:
   FitOptions options_;

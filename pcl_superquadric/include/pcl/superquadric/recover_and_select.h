@@ -25,8 +25,10 @@ struct OrganizedPoints
   std::vector<Eigen::Vector3d> points;
   std::vector<std::uint8_t> valid;
   /** Sensor position and viewing direction (optical axis) in the points' frame: a point's depth is
-    * (p - sensor_origin) . sensor_axis. Only the detection and the smoothing of quantised depth use them (see
-    * depth_quantisation.h); the defaults are a cloud in the sensor's frame (origin 0, looking along +z). */
+    * (p - sensor_origin) . sensor_axis. The detection and the smoothing of quantised depth use them (see
+    * depth_quantisation.h), and the parts' final fits the sensor position (PartModelFamily::refine, the
+    * superquadric family's depth prior); the defaults are a cloud in the sensor's frame (origin 0, looking along
+    * +z). Both must be finite. */
   Eigen::Vector3d sensor_origin {Eigen::Vector3d::Zero ()};
   Eigen::Vector3d sensor_axis {Eigen::Vector3d::UnitZ ()};
 };

@@ -41,6 +41,10 @@ enum class FitMode
   POSE_ONLY
 };
 
+/** \brief The largest FitOptions::depth_prior_weight accepted (larger weights overflow the cost of a solid far
+  * deeper than the cap). */
+constexpr double kMaxFitDepthPriorWeight = 1e6;
+
 /** \brief Options of SuperquadricFitter. Defaults suit clouds of any scale (the fitter normalises internally). */
 struct FitOptions
 {
@@ -100,7 +104,8 @@ struct FitResult
   Superquadric model;
   /** Root-mean-square radial Euclidean distance of the (inlier-weighted) points to the fitted surface. */
   double rms_distance {0.0};
-  /** Final value of the minimised cost (Eq. 4 or the sum of squared radial distances), in the cloud's units. */
+  /** Final value of the minimised cost (Eq. 4 or the sum of squared distances, plus the depth prior's term where
+    * it is on), in the cloud's units. */
   double cost {0.0};
   /** Levenberg-Marquardt iterations used, over all restarts and rounds. */
   int iterations {0};
