@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The human model (data/models/human.json) on the synthetic Kinect-scale people sets: regenerates the sets
 # (pcl_sq_make_sets -sensor kinect -sets people_learn,people), learns the constraints from the ground-truth
-# superquadrics of people_learn (pcl_sq_learn_model -gt_parts), checks that this reproduces the committed model,
+# superquadrics of people_learn (pcl_sq_learn_model -gt_parts), checks that this reproduces the committed model
+# (and, end to end, that learning from the segmentation reproduces data/models/human_segmented.json),
 # recognises people (pcl_sq_recognize) in the 20 test scenes on their ground-truth parts with the committed model
 # and with the default learning options, and, unless SEGMENTED=0, end to end: each test scan segmented with
 # pcl_sq_segment -sensor kinect (-threshold 0.01 -smooth 3) -threads 1 (a few seconds a scan), then recognised
@@ -28,7 +29,8 @@ learn=("$sets"/people_learn/scene??.pcd)
 # The committed model's options, and the tool's defaults (p_quantile 0.1) for comparison.
 "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts -p_quantile 0.02 ${LEARN_OPTIONS:-} -o "$out/learned_gt.json" > "$out/learned_gt.log" 2>&1
 "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts ${LEARN_OPTIONS:-} -o "$out/learned_gt_default.json" > "$out/learned_gt_default.log" 2>&1
-same=$(python3 - "$model" "$out/learned_gt.json" <<'PY'
+same_model () { # committed.json learned.json: "yes" when they agree but for the description
+  python3 - "$1" "$2" <<'PY'
 import json, sys
 def norm(x):
     if isinstance(x, dict): return {k: norm(v) for k, v in x.items() if k != "description"}
@@ -38,7 +40,9 @@ def norm(x):
 a, b = (norm(json.load(open(p))) for p in sys.argv[1:3])
 print("yes" if a == b else "NO")
 PY
-)
+}
+same=$(same_model "$model" "$out/learned_gt.json")
+same_seg="not run (SEGMENTED=0)"
 summary=()
 run_gt () { # name model
   local dir="$out/det_$1"; mkdir -p "$dir"
@@ -71,6 +75,7 @@ if [ "${SEGMENTED:-1}" != 0 ]; then
   done
   # shellcheck disable=SC2086 # LEARN_OPTIONS / RECOGNIZE_OPTIONS: extra options, word-split on purpose
   "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -segmented "$segl" ${LEARN_OPTIONS:-} -o "$out/learned_seg.json" > "$out/learned_seg.log" 2>&1
+  same_seg=$(same_model "$root/data/models/human_segmented.json" "$out/learned_seg.json")
   run_gt learned_seg "$out/learned_seg.json"
   for m in committed learned_default learned_seg; do
     mf="$model"; [ "$m" = committed ] || mf="$out/$m.json"; [ "$m" = learned_default ] && mf="$out/learned_gt_default.json"
@@ -88,6 +93,7 @@ fi
   echo
   echo "Model: data/models/human.json; learning set: $sets/people_learn (${#learn[@]} scans); test: $sets/people (20 scenes)."
   echo "Relearning with -gt_parts -p_quantile 0.02 reproduces the committed model: $same"
+  echo "Relearning from the segmentation reproduces data/models/human_segmented.json: $same_seg"
   echo "P and P_c learned: committed $(grep -o '"min_real_matches": [0-9]*\|"min_connected_matches": [0-9]*' "$model" | tr '\n' ' '), default options $(grep -o '"min_real_matches": [0-9]*\|"min_connected_matches": [0-9]*' "$out/learned_gt_default.json" | tr '\n' ' ')$([ -s "$out/learned_seg.json" ] && echo ", learned from the segmentation $(grep -o '"min_real_matches": [0-9]*\|"min_connected_matches": [0-9]*' "$out/learned_seg.json" | tr '\n' ' ')")"
   echo
   echo "| model | parts | result |"

@@ -3,7 +3,7 @@
 # people sets (pcl_sq_make_sets -sensor kinect -sets people_learn,people), segments every scan with
 # pcl_sq_segment -sensor kinect, learns the model from the segmentation of the 40 learning scans and recognises
 # the 20 test scenes; at least 90% of the fully visible people must be found, with no false positive on the
-# clutter. About 10 minutes on 2 cores. Usage: people_end_to_end.sh SOURCE_DIR BUILD_DIR
+# clutter, and the learned model must be the committed data/models/human_segmented.json. About 10 minutes on 2 cores. Usage: people_end_to_end.sh SOURCE_DIR BUILD_DIR
 set -u
 root="$1"
 build="$2"
@@ -13,7 +13,9 @@ trap 'rm -rf "$work"' EXIT
 if ! BUILD="$build" THREADS=2 bash "$root/scripts/evaluate_people.sh" "$work/out" > "$work/log" 2>&1; then
   tail -30 "$work/log"; echo "evaluate_people.sh failed"; exit 1
 fi
-grep "segmented" "$work/out/report.md" || true
+grep "segmented\|reproduces" "$work/out/report.md" || true
+grep -q "reproduces data/models/human_segmented.json: yes" "$work/out/report.md" ||
+  { echo "learning from the segmentation no longer reproduces data/models/human_segmented.json"; exit 1; }
 python3 - "$work/out/det_seg_learned_seg/score.json" <<'PY'
 import json, sys
 t = json.load(open(sys.argv[1]))["totals"]
