@@ -1,6 +1,7 @@
 /*
  * pcl_sq_fit: recover one superquadric from the finite points of a PCD file (or from one label's points).
  */
+#include "depth_prior_options.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/cloud_conversion.h>
@@ -92,19 +93,16 @@ main (int argc, char **argv)
   }
   else if (cost != "sb")
     return pcl_sq_tools::fail (kTool, "-cost must be 'sb', 'radial' or 'approx'");
-  if (cost == "approx")
-    options.depth_prior_weight = sq::SuperquadricFamily::kDefaultDepthPriorWeight;
-  options.depth_prior_ratio = sq::SuperquadricFamily::kDefaultDepthPriorRatio;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-depth_prior", options.depth_prior_weight) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-depth_ratio", options.depth_prior_ratio))
+  pcl_sq_tools::DepthPriorOptions depth_prior;
+  if (!pcl_sq_tools::parseDepthPriorOptions (argc, argv, kTool, depth_prior))
     return 1;
-  if (!(options.depth_prior_ratio > 0.0 && options.depth_prior_ratio <= 100.0))
-    return pcl_sq_tools::fail (kTool, "-depth_ratio must be in (0, 100]");
-  if (!(options.depth_prior_weight >= 0.0 && options.depth_prior_weight <= 1e6))
-    return pcl_sq_tools::fail (kTool, "-depth_prior must be a weight in [0, 1e6] (0 = off)");
+  // On by default only as the segmenter's final fit (-cost approx).
+  const bool weight_given = find_argument (argc, argv, "-depth_prior") >= 0;
+  options.depth_prior_weight = cost == "approx" || weight_given ? depth_prior.weight : 0.0;
+  options.depth_prior_ratio = depth_prior.ratio;
   if (options.depth_prior_weight > 0.0 && cost == "sb")
     return pcl_sq_tools::fail (kTool, "-depth_prior needs a distance cost (-cost radial or -cost approx)");
-  if (options.depth_prior_weight > 0.0 && options.robust && find_argument (argc, argv, "-depth_prior") >= 0)
+  if (options.depth_prior_weight > 0.0 && options.robust && weight_given)
     print_warn ("Note: -depth_prior does not apply with -robust.\n");
   if (!pcl_sq_tools::parseOption (argc, argv, "-emin", options.min_epsilon) ||
       !pcl_sq_tools::parseOption (argc, argv, "-emax", options.max_epsilon) ||

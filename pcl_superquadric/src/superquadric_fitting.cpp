@@ -309,12 +309,10 @@ evaluate (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, co
     if (with_jacobian)
       normal.add (g, r, w);
   }
+  // The depth prior is never combined with weights (robust mode has none: depthPriorFor), so it counts every point.
   if (prior && prior->active ())
   {
-    double count = static_cast<double> (points.cols ());
-    if (weights)
-      count = std::accumulate (weights->begin (), weights->end (), 0.0);
-    const double r = prior->residual (model, count, with_jacobian ? &g : nullptr);
+    const double r = prior->residual (model, static_cast<double> (points.cols ()), with_jacobian ? &g : nullptr);
     ev.cost += r * r;
     if (with_jacobian)
       normal.add (g, r, 1.0);
