@@ -1,7 +1,7 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
              make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring
-             smooth_quantised_depth depth_prior)
+             smooth_quantised_depth depth_prior silhouette_prior)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -50,4 +50,8 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_depth_prior ${PROJECT_SOURCE_DIR}/data/scenes/person_kinect.json)
   set_tests_properties(example_depth_prior PROPERTIES PASS_REGULAR_EXPRESSION
                        "torso +half depth [0-9.]+ m: [0-9.]+ without the prior, [0-9.]+ with it\n.*of [1-9][0-9]* body parts, more than 1\\.5 times too deep: [0-9]+ without the depth prior, [0-9]+ with it \\(fewer with the prior\\)")
+  add_test(NAME example_silhouette_prior
+           COMMAND example_silhouette_prior ${PROJECT_SOURCE_DIR}/data/scenes/figurines_realistic.json)
+  set_tests_properties(example_silhouette_prior PROPERTIES PASS_REGULAR_EXPRESSION
+                       "part +[0-9]+: volume / true [0-9.]+ without, [0-9.]+ with\n.*of [1-9][0-9]* parts, more than 2 times the true volume: [0-9]+ without the silhouette prior and free-space term, [0-9]+ with them \\(fewer with them\\)")
 endif()

@@ -12,6 +12,9 @@ add_library(pcl_superquadric
   src/part_model_families.cpp
   src/recover_and_select.cpp
   src/depth_prior.cpp
+  src/seen_free_space.cpp
+  src/region_outline.cpp
+  src/silhouette_prior.cpp
   src/depth_quantisation.cpp
   src/superquadric_segmentation.cpp
   # part-level object models (JSON) and forward kinematics

@@ -10,7 +10,9 @@
 # isolated -seed 7: other orientations and part deformations, the same seven postures; out_dir/learning_set) and
 # every raw scan of the isolated, complex and negatives sets is segmented (out_dir/segmentations) and searched
 # with that model, out_dir/figurine_learned.json). Environment: RECOGNIZE_OPTIONS, extra options of every
-# pcl_sq_recognize run; LEARN_OPTIONS, of pcl_sq_learn_model (e.g. "-anchor_depth 1" in both).
+# pcl_sq_recognize run; LEARN_OPTIONS, of pcl_sq_learn_model (e.g. "-anchor_depth 1" in both); SEGMENT_OPTIONS, of
+# the pcl_sq_segment runs of the learned mode (e.g. "-silhouette 1 -fit_free_space 1", with the same in
+# RECOGNIZE_OPTIONS for the segmented mode).
 set -euo pipefail
 command -v python3 > /dev/null || { echo "run_experiments.sh: the report needs python3 (apt-get install python3)" >&2; exit 1; }
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -63,7 +65,8 @@ if [ "$learned" = 1 ]; then
   segment() { # scan out_dir: pcl_sq_segment's defaults
     local name; name="$(basename "$1" .pcd)"
     mkdir -p "$2"
-    "$bin/pcl_sq_segment" "$1" "$2/$name.labels.pcd" "$2/$name.parts.pcd" > "$2/$name.segment.log" 2>&1
+    # shellcheck disable=SC2086 # SEGMENT_OPTIONS: extra options, word-split on purpose
+    "$bin/pcl_sq_segment" "$1" "$2/$name.labels.pcd" "$2/$name.parts.pcd" ${SEGMENT_OPTIONS:-} > "$2/$name.segment.log" 2>&1
   }
   learn_scans=()
   for scan in "$learning"/isolated/*.pcd; do

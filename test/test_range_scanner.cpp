@@ -24,22 +24,41 @@ using pcl::superquadric::test::sourceDir;
 #include <string>
 #include <unistd.h>
 
+#include <filesystem>
+#include <system_error>
+
 namespace sq = pcl::superquadric;
 using Eigen::Vector3d;
 
 namespace
 {
-std::string
-tempDir ()
+/** A directory of this process's own, removed with everything in it when the process ends. */
+struct ScratchDirectory
 {
-  static std::string dir;
-  if (dir.empty ())
+  std::string path;
+
+  ScratchDirectory ()
   {
     char tmpl[] = "/tmp/test_range_scanner_XXXXXX";
     const char *d = ::mkdtemp (tmpl);
-    dir = d ? d : "/tmp";
+    path = d ? d : "";
   }
-  return dir;
+
+  ~ScratchDirectory ()
+  {
+    if (!path.empty ())
+    {
+      std::error_code ignored;
+      std::filesystem::remove_all (path, ignored);
+    }
+  }
+};
+
+std::string
+tempDir ()
+{
+  static const ScratchDirectory dir;
+  return dir.path.empty () ? std::string ("/tmp") : dir.path;
 }
 
 void

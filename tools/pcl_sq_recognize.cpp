@@ -168,7 +168,8 @@ main (int argc, char **argv)
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
                                                    "-free_space", "-anchor_depth", "-threshold", "-smooth",
-                                                   "-depth_prior", "-depth_ratio", "-sensor"},
+                                                   "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
+                                                   "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
   if (pcds.size () != 1)
@@ -210,7 +211,8 @@ main (int argc, char **argv)
       return pcl_sq_tools::fail (kTool, error);
     loading.done (std::to_string (parts.size ()) + " scene parts");
     if (segment_threshold > 0 || smooth > 0 || depth_prior.given || sensor.given)
-      print_warn ("Note: -sensor, -threshold, -smooth, -depth_prior and -depth_ratio apply to a raw range image only; the scene "
+      print_warn ("Note: -sensor, -threshold, -smooth, -depth_prior, -depth_ratio, -silhouette and -fit_free_space apply to a "
+                  "raw range image only; the scene "
                   "is a superquadric set.\n");
   }
   else

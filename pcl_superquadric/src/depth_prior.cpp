@@ -4,6 +4,7 @@
  */
 
 #include <pcl/superquadric/depth_prior.h>
+#include <pcl/superquadric/math_utils.h>
 
 #include <Eigen/Eigenvalues>
 
@@ -23,13 +24,8 @@ namespace
 double
 robustHalfExtent (std::vector<double> &values)
 {
-  const std::size_t last = values.size () - 1;
-  const std::size_t lo = static_cast<std::size_t> (std::floor (0.01 * static_cast<double> (last)));
-  const std::size_t hi = static_cast<std::size_t> (std::ceil (0.99 * static_cast<double> (last)));
-  std::nth_element (values.begin (), values.begin () + lo, values.end ());
-  const double low = values[lo];
-  std::nth_element (values.begin (), values.begin () + hi, values.end ());
-  return 0.5 * (values[hi] - low);
+  const std::pair<double, double> interval = robustInterval (values);
+  return 0.5 * (interval.second - interval.first);
 }
 } // namespace
 

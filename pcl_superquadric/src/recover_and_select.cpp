@@ -3,6 +3,8 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl/superquadric/recover_and_select.h>
+#include <pcl/superquadric/region_outline.h>
+#include <pcl/superquadric/seen_free_space.h>
 #include <pcl/superquadric/depth_quantisation.h>
 
 #include <algorithm>
@@ -1080,10 +1082,23 @@ recoverAndSelect (const OrganizedPoints &input, const std::vector<std::shared_pt
     // a shape from its seed). PartModelFamily::refine starts from the part's model, so by the family's own
     // measure it is about as good or better; the segmenter's distance can disagree (the radial distance of a superquadric
     // overstates it near the ends of an elongated part), so it does not judge.
+    // The fit knows how the points were seen: from the sensor and, for a family that uses them, with the region's
+    // outline in the image and the space the sensor saw through beside it (a solid reaching past the part's
+    // silhouette there would have hidden what it saw).
+    PartView view;
+    view.view_point = grid.sensor_origin;
+    if (families[descs[i].family]->usesRegionView ())
+    {
+      SeenFreeSpaceOptions free_space;
+      free_space.tolerance = tau;
+      free_space.max_points = p.fit_subsample;
+      view.free_space = seenFreeSpace (grid, owner, static_cast<int> (i), members[i], free_space);
+      view.free_space_margin = tau;
+      view.outline = regionOutline (grid, owner, static_cast<int> (i), members[i], max_step, std::min (tau, max_step));
+    }
     double s = 0.0;
     if (std::shared_ptr<const PartModel> refitted =
-            families[descs[i].family]->refine (gather (grid, members[i], p.fit_subsample), *descs[i].model,
-                                               grid.sensor_origin))
+            families[descs[i].family]->refine (gather (grid, members[i], p.fit_subsample), *descs[i].model, view))
     {
       part.model = refitted;
       for (int idx : members[i])

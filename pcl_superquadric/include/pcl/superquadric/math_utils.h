@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
+#include <vector>
 
 namespace pcl
 {
@@ -36,6 +38,20 @@ inline double
 betaFunction (double a, double b)
 {
   return std::exp (std::lgamma (a) + std::lgamma (b) - std::lgamma (a + b));
+}
+
+/** \brief The 1st and 99th percentiles of \a values (reordered; not empty): a spread that a few stray points do not
+  * widen. */
+inline std::pair<double, double>
+robustInterval (std::vector<double> &values)
+{
+  const std::size_t last = values.size () - 1;
+  const std::size_t lo = static_cast<std::size_t> (std::floor (0.01 * static_cast<double> (last)));
+  const std::size_t hi = static_cast<std::size_t> (std::ceil (0.99 * static_cast<double> (last)));
+  std::nth_element (values.begin (), values.begin () + lo, values.end ());
+  const double low = values[lo];
+  std::nth_element (values.begin (), values.begin () + hi, values.end ());
+  return {low, values[hi]};
 }
 
 } // namespace superquadric
