@@ -12,6 +12,7 @@
 #include <pcl/superquadric/scene_description.h>
 #include <pcl/superquadric/superquadric_fitting.h>
 
+#include "scene_rendering.h"
 #include "synthetic_clouds.h"
 #include "test_paths.h"
 
@@ -142,22 +143,9 @@ TEST (DepthPrior, KeepsTheBodyPartsOfAKinectPersonAboutAsDeepAsTheyAre)
   // The bundled Kinect-range person (data/scenes/person_kinect.json: 3.3 m away, depth steps of about 2.5 cm there),
   // its quantised depth smoothed as the segmenter does; each body part's own pixels fitted as the segmenter's
   // final fit does (SuperquadricFamily::refine from a first fit), seen from the sensor, with and without the prior.
-  SceneDescription scene;
-  ScanResult scan;
-  std::string error;
-  ASSERT_TRUE (loadSceneDescription (sourceDir () + "/data/scenes/person_kinect.json", scene, error)) << error;
-  ASSERT_TRUE (renderScene (scene, scan, error)) << error;
-  OrganizedPoints grid;
-  grid.width = static_cast<int> (scan.cloud.width);
-  grid.height = static_cast<int> (scan.cloud.height);
-  grid.sensor_origin = scan.cloud.sensor_origin_.head<3> ().cast<double> ();
-  grid.sensor_axis = scan.cloud.sensor_orientation_.cast<double> () * Eigen::Vector3d::UnitZ ();
-  for (const auto &p : scan.cloud)
-  {
-    const bool finite = std::isfinite (p.x) && std::isfinite (p.y) && std::isfinite (p.z);
-    grid.points.push_back (finite ? Eigen::Vector3d (p.x, p.y, p.z) : Eigen::Vector3d::Zero ());
-    grid.valid.push_back (finite ? 1 : 0);
-  }
+  const ScanResult scan = renderSceneFile (sourceDir () + "/data/scenes/person_kinect.json");
+  ASSERT_GT (scan.cloud.size (), 0u);
+  OrganizedPoints grid = organizedPoints (scan);
   const DepthQuantisation quantisation = estimateDepthQuantisation (grid, 0.05);
   ASSERT_TRUE (quantisation.quantised);
   smoothQuantisedDepth (grid, quantisation.coefficient);

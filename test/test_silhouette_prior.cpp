@@ -13,6 +13,7 @@
 #include <pcl/superquadric/silhouette_prior.h>
 #include <pcl/superquadric/superquadric_fitting.h>
 
+#include "scene_rendering.h"
 #include "synthetic_clouds.h"
 #include "test_paths.h"
 
@@ -296,25 +297,14 @@ TEST (SilhouettePrior, KeepsTheFigurinesSegmentedPartsAboutTheirSize)
   // with the default parameters, with and without the silhouette prior and the free-space term in the parts' final
   // fits (both off by default). The labels are the same; the superquadric of each part correctly detected (its
   // region and a true part overlap by 80% both ways) is compared with the true part's.
-  SceneDescription scene;
-  ScanResult scan;
-  std::string error;
-  ASSERT_TRUE (loadSceneDescription (sourceDir () + "/data/scenes/figurines_realistic.json", scene, error)) << error;
-  ASSERT_TRUE (renderScene (scene, scan, error)) << error;
-  OrganizedPoints grid;
-  grid.width = static_cast<int> (scan.cloud.width);
-  grid.height = static_cast<int> (scan.cloud.height);
-  grid.sensor_origin = scan.cloud.sensor_origin_.head<3> ().cast<double> ();
-  grid.sensor_axis = scan.cloud.sensor_orientation_.cast<double> () * Eigen::Vector3d::UnitZ ();
+  const ScanResult scan = renderSceneFile (sourceDir () + "/data/scenes/figurines_realistic.json");
+  ASSERT_GT (scan.cloud.size (), 0u);
+  const OrganizedPoints grid = organizedPoints (scan);
   std::map<std::uint32_t, std::size_t> true_pixels;
-  for (const auto &p : scan.cloud)
-  {
-    const bool finite = std::isfinite (p.x) && std::isfinite (p.y) && std::isfinite (p.z);
-    grid.points.push_back (finite ? Eigen::Vector3d (p.x, p.y, p.z) : Eigen::Vector3d::Zero ());
-    grid.valid.push_back (finite ? 1 : 0);
-    if (finite)
-      ++true_pixels[p.label];
-  }
+  for (std::size_t i = 0; i < scan.cloud.size (); ++i)
+    if (grid.valid[i])
+      ++true_pixels[scan.cloud[i].label];
+  std::string error;
   std::map<std::uint32_t, Superquadric> truth;
   for (const SuperquadricPart &part : scan.parts)
     truth[part.label] = part.model;
