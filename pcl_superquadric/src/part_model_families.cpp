@@ -82,64 +82,55 @@ SuperquadricFamily::refineModel (const Eigen::Matrix3Xd &points, const PartModel
   return std::make_unique<SuperquadricPartModel> (result.model);
 }
 
+namespace
+{
+/** True when \a value lies in [low, high], or in (low, high] when \a low_open; else a PCL_ERROR naming \a setter and
+  * the value \a kept. */
+bool
+acceptable (const char *setter, const char *what, double value, double low, bool low_open, double high, double kept)
+{
+  if ((low_open ? value > low : value >= low) && value <= high)
+    return true;
+  PCL_ERROR ("[pcl::superquadric::SuperquadricFamily::%s] the %s must be in %c%g, %g], got %g; kept %g.\n", setter, what,
+             low_open ? '(' : '[', low, high, value, kept);
+  return false;
+}
+} // namespace
+
 void
 SuperquadricFamily::setDepthPriorWeight (double weight)
 {
-  if (!(weight >= 0.0 && weight <= kMaxDepthPriorWeight))
-  {
-    PCL_ERROR ("[pcl::superquadric::SuperquadricFamily::setDepthPriorWeight] the weight must be in [0, %g], got %g; "
-               "kept %g.\n", kMaxDepthPriorWeight, weight, depth_prior_weight_);
-    return;
-  }
-  depth_prior_weight_ = weight;
+  if (acceptable ("setDepthPriorWeight", "weight", weight, 0.0, false, kMaxDepthPriorWeight, depth_prior_weight_))
+    depth_prior_weight_ = weight;
 }
 
 void
 SuperquadricFamily::setDepthPriorRatio (double ratio)
 {
-  if (!(ratio > 0.0 && ratio <= 100.0))
-  {
-    PCL_ERROR ("[pcl::superquadric::SuperquadricFamily::setDepthPriorRatio] the ratio must be in (0, 100], got %g; "
-               "kept %g.\n", ratio, depth_prior_ratio_);
-    return;
-  }
-  depth_prior_ratio_ = ratio;
+  if (acceptable ("setDepthPriorRatio", "ratio", ratio, 0.0, true, 100.0, depth_prior_ratio_))
+    depth_prior_ratio_ = ratio;
 }
 
 void
 SuperquadricFamily::setFreeSpaceWeight (double weight)
 {
-  if (!(weight >= 0.0 && weight <= kMaxDepthPriorWeight))
-  {
-    PCL_ERROR ("[pcl::superquadric::SuperquadricFamily::setFreeSpaceWeight] the weight must be in [0, %g], got %g; "
-               "kept %g.\n", kMaxDepthPriorWeight, weight, free_space_weight_);
-    return;
-  }
-  free_space_weight_ = weight;
+  if (acceptable ("setFreeSpaceWeight", "weight", weight, 0.0, false, kMaxDepthPriorWeight, free_space_weight_))
+    free_space_weight_ = weight;
 }
 
 void
 SuperquadricFamily::setSilhouettePriorWeight (double weight)
 {
-  if (!(weight >= 0.0 && weight <= kMaxDepthPriorWeight))
-  {
-    PCL_ERROR ("[pcl::superquadric::SuperquadricFamily::setSilhouettePriorWeight] the weight must be in [0, %g], got "
-               "%g; kept %g.\n", kMaxDepthPriorWeight, weight, silhouette_prior_weight_);
-    return;
-  }
-  silhouette_prior_weight_ = weight;
+  if (acceptable ("setSilhouettePriorWeight", "weight", weight, 0.0, false, kMaxDepthPriorWeight,
+                  silhouette_prior_weight_))
+    silhouette_prior_weight_ = weight;
 }
 
 void
 SuperquadricFamily::setSilhouetteMargin (double margin)
 {
-  if (!(margin >= 0.0 && margin <= 10.0))
-  {
-    PCL_ERROR ("[pcl::superquadric::SuperquadricFamily::setSilhouetteMargin] the margin must be in [0, 10], got %g; "
-               "kept %g.\n", margin, silhouette_margin_);
-    return;
-  }
-  silhouette_margin_ = margin;
+  if (acceptable ("setSilhouetteMargin", "margin", margin, 0.0, false, 10.0, silhouette_margin_))
+    silhouette_margin_ = margin;
 }
 
 SuperquadricPart

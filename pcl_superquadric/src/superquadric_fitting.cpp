@@ -294,8 +294,9 @@ private:
   int fill_ {0};
 };
 
-/** What a fit seen from one side adds to the distances of its points (on the normalised points): the depth prior
-  * and the free-space term (FitOptions::free_space_weight). Each is inactive unless the options ask for it. */
+/** What a fit seen from one side adds to the distances of its points (on the normalised points): the depth prior,
+  * the silhouette prior and the free-space term (FitOptions::free_space_weight). Each is inactive unless the
+  * options ask for it. */
 struct ViewPriors
 {
   DepthPrior depth;
