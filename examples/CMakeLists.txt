@@ -1,7 +1,7 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
              make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring
-             smooth_quantised_depth depth_prior silhouette_prior)
+             smooth_quantised_depth depth_prior silhouette_prior part_grouping)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -54,4 +54,9 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_silhouette_prior ${PROJECT_SOURCE_DIR}/data/scenes/figurines_realistic.json)
   set_tests_properties(example_silhouette_prior PROPERTIES PASS_REGULAR_EXPRESSION
                        "part +[0-9]+: volume / true [0-9.]+ without, [0-9.]+ with\n.*of [1-9][0-9]* parts, more than 2 times the true volume: [0-9]+ without the silhouette prior and free-space term, [0-9]+ with them \\(fewer with them\\)")
+  add_test(NAME example_part_grouping
+           COMMAND example_part_grouping ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.gt.pcd
+                   ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd 2)
+  set_tests_properties(example_part_grouping PROPERTIES PASS_REGULAR_EXPRESSION
+                       "group 2\\+11: RMS.*\nwithout part grouping: 1 detection\\(s\\), body matched to (2|11)\nwith part grouping: 1 detection\\(s\\), body matched to 2 11\n")
 endif()

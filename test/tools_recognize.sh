@@ -75,6 +75,17 @@ cmp "$work/det3.json" "$work/det3_a0.json"
 if command -v python3 > /dev/null; then
   python3 -c "import json,sys; a=json.load(open(sys.argv[1]))['detections']; b=json.load(open(sys.argv[2]))['detections']; assert len(a) == len(b) >= 1 and all(x['model'] == 'figurine' for x in a), (a, b)" "$work/det3_a1.json" "$work/det3.json"
 else grep -q '"model": "figurine"' "$work/det3_a1.json"; fi
+# Part grouping (-group_parts R) needs the range image: without it the result is the default's byte for byte (with
+# a warning); with it the figurines are still found, no scene part is claimed twice (a group's members included),
+# and the result is the same for 1 and 2 threads.
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_group_nocloud.json" -group_parts 1.5 > "$work/group_warn.txt" 2>&1
+cmp "$work/det_nocloud.json" "$work/det_group_nocloud.json"
+grep -q "part grouping needs" "$work/group_warn.txt"
+OMP_NUM_THREADS=1 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_group1.json" -cloud "$scans/complex_scene02.pcd" -group_parts 1.5 > "$work/group_log.txt" 2>&1
+OMP_NUM_THREADS=2 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_group2.json" -cloud "$scans/complex_scene02.pcd" -group_parts 1.5 > /dev/null 2>&1
+cmp "$work/det_group1.json" "$work/det_group2.json"
+grep -q "part groups" "$work/group_log.txt"
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); x=d['detections']; assert len([h for h in x if h['model'] == 'figurine']) >= 1, x; used=[l for h in x for m in h['matches'] for l in m.get('scene_parts', [m['scene_part']]) if l is not None]; assert len(used) == len(set(used)), used; assert all(m['scene_part'] == m['scene_parts'][0] for h in x for m in h['matches'] if 'scene_parts' in m)" "$work/det_group1.json"
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
 grep -c '"model": "figurine"' "$work/det4.json" | grep -qx 1
@@ -108,6 +119,9 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -free_space -0.5
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -free_space nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -anchor_depth 2
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts -1
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts 101
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts nan
 expect_fail "$tool" "$data/clouds/superellipsoid_one_sided.pcd" "$models/figurine.json" -o "$work/keep.json" # unorganized
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n' > "$work/xyz.pcd"
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -cloud "$work/xyz.pcd" # no label

@@ -70,6 +70,11 @@ printHelp (const char *name)
               "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
               "                     0 = the scene superquadrics' centres (the paper's Eq. 3)  (default: %d)\n",
               v.anchor_depth ? 1 : 0);
+  print_info ("  -group_parts R     with a range image (-cloud, or a raw scan): also match touching scene parts\n"
+              "                     (up to %d) that one superquadric fits with at most R x their own models'\n"
+              "                     RMS distance, as one part (a part the segmentation split); its match\n"
+              "                     lists every member (\"scene_parts\"); 0 = off             (default: %g)\n",
+              sq::PartGroupingOptions ().max_members, sq::PartGroupingOptions ().max_rms_ratio);
   print_info ("  -threshold D       raw range image: the segmentation's distance threshold, 0 = estimate\n"
               "                     (pcl_sq_segment -threshold)                                (default: 0)\n");
   print_info ("  -smooth R          raw range image: smooth quantised depth first, radius R pixels, 0 = off\n"
@@ -125,7 +130,8 @@ main (int argc, char **argv)
   parse_argument (argc, argv, "-o", out_path);
   parse_argument (argc, argv, "-cloud", cloud_path);
   parse_argument (argc, argv, "-render", render_path);
-  double max_detections = 16, paper_order = 0;
+  double max_detections = 16, paper_order = 0, group_parts = sq::PartGroupingOptions ().max_rms_ratio;
+  const bool group_parts_given = find_argument (argc, argv, "-group_parts") >= 0;
   sq::VerificationOptions verification;
   double anchor_depth = verification.anchor_depth ? 1 : 0;
   pcl_sq_tools::SensorPreset sensor;
@@ -137,6 +143,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
       !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", segment_threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth))
     return 1;
@@ -155,6 +162,8 @@ main (int argc, char **argv)
   if (anchor_depth != 0 && anchor_depth != 1)
     return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
   verification.anchor_depth = anchor_depth == 1;
+  if (!(group_parts >= 0 && group_parts <= 100))
+    return pcl_sq_tools::fail (kTool, "-group_parts must be an RMS ratio in (0, 100], or 0 (off)");
   if (!(segment_threshold >= 0) || !std::isfinite (segment_threshold))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (!(smooth >= 0 && smooth <= 50) || std::floor (smooth) != smooth)
@@ -167,7 +176,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
-                                                   "-free_space", "-anchor_depth", "-threshold", "-smooth",
+                                                   "-free_space", "-anchor_depth", "-group_parts", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
@@ -293,6 +302,14 @@ main (int argc, char **argv)
   recognition.setSearchOptions (search);
   recognition.setVerificationOptions (verification);
   recognition.setMaxDetections (static_cast<int> (max_detections));
+  // On by default with a range image; asked for without one, the library says why there are no groups.
+  if (group_parts > 0 && (labelled || group_parts_given))
+  {
+    sq::PartGroupingOptions grouping;
+    grouping.max_rms_ratio = group_parts;
+    recognition.setPartGrouping (true);
+    recognition.setPartGroupingOptions (grouping);
+  }
   if (trace)
     recognition.setTraceCallback ([trace_all] (const sq::SearchTraceEntry &e) {
       if (!trace_all && (e.event == sq::SearchEvent::INCONSISTENT || e.event == sq::SearchEvent::PRUNED_STRUCTURE))
@@ -315,12 +332,19 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "recognition failed (see the message above)");
   recognizing.done (std::to_string (detections.size ()) + " detection(s), " +
                     std::to_string (recognition.getNodesExpanded ()) + " nodes, " +
-                    std::to_string (recognition.getVerifications ()) + " verifications");
+                    std::to_string (recognition.getVerifications ()) + " verifications" +
+                    (recognition.getPartGrouping () ? ", " + std::to_string (recognition.getPartGroups ().size ()) + " part groups"
+                                     : std::string ()));
   for (const auto &h : detections)
   {
     std::string matches;
     for (const auto &m : h.matches)
-      matches += " " + m.model_part + "=" + (m.scene_label ? std::to_string (*m.scene_label) : std::string ("#"));
+    {
+      std::string labels;
+      for (const auto l : m.scene_labels)
+        labels += (labels.empty () ? "" : "+") + std::to_string (l);
+      matches += " " + m.model_part + "=" + (labels.empty () ? std::string ("#") : labels);
+    }
     print_info ("  %s score %.3f (%d real matches):%s\n", h.model_name.c_str (), h.score, h.real_matches,
                 matches.c_str ());
   }

@@ -6,7 +6,9 @@
 
 #include <pcl/console/print.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <set>
@@ -64,10 +66,69 @@ regionsFromCloud (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vecto
 }
 } // namespace
 
+void
+InterpretationTreeRecognition::appendPartGroups (std::vector<SuperquadricPart> &scene,
+                                                 std::vector<std::vector<int>> &members,
+                                                 std::vector<Eigen::Matrix3Xd> &regions)
+{
+  if (!cloud_ || !cloud_->isOrganized ())
+  {
+    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] part grouping needs the organized "
+              "labelled range image (setInputCloud): no groups\n");
+    return;
+  }
+  std::string error;
+  std::vector<ScenePartGroup> groups;
+  if (!groupAdjacentParts (*cloud_, scene_, grouping_options_, groups, error))
+  {
+    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] no part groups: %s\n", error.c_str ());
+    return;
+  }
+  std::uint32_t top = 0;
+  std::map<std::uint32_t, int> index;
+  for (std::size_t i = 0; i < scene_.size (); ++i)
+  {
+    top = std::max (top, scene_[i].label);
+    index.emplace (scene_[i].label, static_cast<int> (i));
+  }
+  if (groups.size () >= std::numeric_limits<std::uint32_t>::max () - top)
+  {
+    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] no part groups: the scene's labels "
+              "leave no room for group labels\n");
+    return;
+  }
+  for (ScenePartGroup &group : groups)
+  {
+    group.part.label = ++top;
+    std::vector<int> covered;
+    Eigen::Index points = 0;
+    for (const std::uint32_t label : group.members)
+    {
+      covered.push_back (index.at (label));
+      points += regions.empty () ? 0 : regions[covered.back ()].cols ();
+    }
+    if (!regions.empty ())
+    {
+      Eigen::Matrix3Xd region (3, points);
+      Eigen::Index filled = 0;
+      for (const int j : covered)
+      {
+        region.middleCols (filled, regions[j].cols ()) = regions[j];
+        filled += regions[j].cols ();
+      }
+      regions.push_back (std::move (region));
+    }
+    scene.push_back (group.part);
+    members.push_back (std::move (covered));
+    groups_.push_back (std::move (group));
+  }
+}
+
 bool
 InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hypotheses)
 {
   hypotheses.clear ();
+  groups_.clear ();
   nodes_ = verifications_ = 0;
   if (models_.empty ())
   {
@@ -140,6 +201,15 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     }
   }
 
+  // The scene the searches match: the single parts, then the groups of parts (each with a label above every scene
+  // label); members[i]: the single parts scene part i covers.
+  std::vector<SuperquadricPart> scene = scene_;
+  std::vector<std::vector<int>> members (scene_.size ());
+  for (std::size_t i = 0; i < scene_.size (); ++i)
+    members[i] = {static_cast<int> (i)};
+  if (group_parts_)
+    appendPartGroups (scene, members, regions);
+
   const std::size_t m = models_.size ();
   std::vector<std::unique_ptr<InterpretationVerifier>> verifiers;
   std::vector<std::unique_ptr<InterpretationTreeSearch>> searches;
@@ -147,7 +217,7 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
   {
     auto verifier = std::make_unique<InterpretationVerifier> ();
     verifier->setModel (model);
-    verifier->setSceneParts (scene_);
+    verifier->setSceneParts (scene);
     verifier->setRegions (regions);
     if (cloud_)
       verifier->setSensorOrigin (cloud_->sensor_origin_.head<3> ().cast<double> ());
@@ -155,7 +225,8 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     verifier->setFreeSpaceCheck (free_space);
     auto search = std::make_unique<InterpretationTreeSearch> ();
     search->setModel (model);
-    search->setSceneParts (scene_);
+    search->setSceneParts (scene);
+    search->setPartMembers (members);
     search->setVerifier (verifier.get ());
     search->setOptions (search_options_);
     search->setTraceCallback (trace_);
@@ -165,10 +236,15 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
 
   // With a range image, a part with too few points can never pass the refit: it is not matched at all (the
   // wildcard stands in for it), which keeps the search from verifying interpretations bound to fail.
-  std::vector<bool> excluded (scene_.size (), false);
+  std::vector<bool> excluded (scene.size (), false);
   if (!regions.empty ())
-    for (std::size_t i = 0; i < scene_.size (); ++i)
+    for (std::size_t i = 0; i < scene.size (); ++i)
       excluded[i] = regions[i].cols () < verification_options_.min_region_points;
+  // covering[j]: the scene parts (single or groups) that cover single part j.
+  std::vector<std::vector<std::size_t>> covering (scene_.size ());
+  for (std::size_t i = 0; i < scene.size (); ++i)
+    for (const int j : members[i])
+      covering[j].push_back (i);
   std::vector<std::optional<SearchResult>> cached (m);
   while (static_cast<int> (hypotheses.size ()) < max_detections_)
   {
@@ -209,8 +285,14 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
       match.model_part = model.parts[i].name;
       if (r.assignment[i] >= 0)
       {
-        match.scene_label = scene_[r.assignment[i]].label;
-        excluded[r.assignment[i]] = true;
+        for (const int j : members[r.assignment[i]])
+        {
+          match.scene_labels.push_back (scene_[j].label);
+          for (const std::size_t k : covering[j])
+            excluded[k] = true;
+        }
+        std::sort (match.scene_labels.begin (), match.scene_labels.end ());
+        match.scene_label = match.scene_labels.front ();
       }
       h.matches.push_back (match);
     }

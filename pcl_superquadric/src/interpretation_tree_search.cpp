@@ -4,6 +4,8 @@
  */
 #include <pcl/superquadric/interpretation_tree_search.h>
 
+#include <pcl/console/print.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -33,7 +35,7 @@ struct InterpretationTreeSearch::State
   std::vector<int> remaining;               // per level: levels >= it with any candidate
   std::vector<int> level_scene;             // per level: the matched scene part or -1
   std::vector<int> assignment;              // per model part: the matched scene part or -1
-  std::vector<bool> used;
+  std::vector<bool> used; // per single scene part
   const std::vector<bool> *excluded {nullptr};
   SearchResult result;
   double best_score {-std::numeric_limits<double>::infinity ()};
@@ -132,6 +134,63 @@ InterpretationTreeSearch::setSceneParts (const std::vector<SuperquadricPart> &pa
     centres_.push_back (ok ? part.model.getTranslation () : Eigen::Vector3d::Zero ());
     volumes_.push_back (ok ? f.volume : 0.0);
   }
+  members_.assign (parts.size (), {});
+  for (std::size_t s = 0; s < parts.size (); ++s)
+    members_[s] = {static_cast<int> (s)};
+  single_.assign (parts.size (), true);
+}
+
+bool
+InterpretationTreeSearch::setPartMembers (const std::vector<std::vector<int>> &members)
+{
+  const int n = static_cast<int> (scene_.size ());
+  bool ok = static_cast<int> (members.size ()) == n;
+  for (std::size_t s = 0; ok && s < members.size (); ++s)
+  {
+    ok = !members[s].empty ();
+    for (const int m : members[s])
+      ok = ok && m >= 0 && m < n;
+  }
+  if (!ok)
+  {
+    PCL_ERROR ("[pcl::superquadric::InterpretationTreeSearch::setPartMembers] %zu member lists for %d scene parts, "
+               "or an empty list or an index out of range\n",
+               members.size (), n);
+    return false;
+  }
+  members_ = members;
+  for (std::size_t s = 0; s < members_.size (); ++s)
+    single_[s] = members_[s].size () == 1 && members_[s][0] == static_cast<int> (s);
+  return true;
+}
+
+bool
+InterpretationTreeSearch::isFree (const std::vector<bool> &used, int s) const
+{
+  for (const int m : members_[s])
+    if (used[m])
+      return false;
+  return true;
+}
+
+void
+InterpretationTreeSearch::setUsed (std::vector<bool> &used, int s, bool value) const
+{
+  for (const int m : members_[s])
+    used[m] = value;
+}
+
+double
+InterpretationTreeSearch::extendedVolumeOf (std::size_t s, double distance, int &neighbours) const
+{
+  // Single parts only, and not a group's own members.
+  std::vector<bool> usable (scene_.size ());
+  for (std::size_t k = 0; k < scene_.size (); ++k)
+    usable[k] = matchable_[k] && single_[k];
+  if (!single_[s])
+    for (const int m : members_[s])
+      usable[m] = false;
+  return extendedVolume (centres_, volumes_, s, distance, usable, neighbours);
 }
 
 void
@@ -162,9 +221,6 @@ InterpretationTreeSearch::search (const std::vector<bool> &excluded) const
   const std::size_t n = scene_.size ();
   state.used.assign (n, false);
   state.candidates.assign (levels, {});
-  std::vector<bool> usable (n);
-  for (std::size_t s = 0; s < n; ++s)
-    usable[s] = matchable_[s];
   for (std::size_t level = 0; level < levels; ++level)
   {
     const int part = level_part_[level];
@@ -179,7 +235,7 @@ InterpretationTreeSearch::search (const std::vector<bool> &excluded) const
       int neighbours = 0;
       double sum = 0.0;
       if (constraints.extended_volume)
-        sum = extendedVolume (centres_, volumes_, s, constraints.extended_distance, usable, neighbours);
+        sum = extendedVolumeOf (s, constraints.extended_distance, neighbours);
       if (!checkUnaryConstraints (constraints, features_[s], sum, neighbours, false).ok ())
         continue;
       const double key =
@@ -275,7 +331,8 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
     const auto &candidates = state.candidates[level];
     for (std::size_t s = 0; s < scene_.size (); ++s)
     {
-      if (state.used[s] || !matchable_[s] || (!state.excluded->empty () && (*state.excluded)[s]))
+      if (!isFree (state.used, static_cast<int> (s)) || !matchable_[s] ||
+          (!state.excluded->empty () && (*state.excluded)[s]))
         continue;
       Entry entry {0.0, static_cast<int> (s), {}};
       const auto at = std::find (candidates.begin (), candidates.end (), static_cast<int> (s));
@@ -283,9 +340,8 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       {
         int neighbours = 0;
         double sum = 0.0;
-        std::vector<bool> usable (matchable_.begin (), matchable_.end ());
         if (constraints.extended_volume)
-          sum = extendedVolume (centres_, volumes_, s, constraints.extended_distance, usable, neighbours);
+          sum = extendedVolumeOf (s, constraints.extended_distance, neighbours);
         entry.check = checkUnaryConstraints (constraints, features_[s], sum, neighbours, true);
         entry.key = options_.best_first ? -1.0 : static_cast<double> (s);
       }
@@ -307,7 +363,7 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
     for (std::size_t rank = 0; rank < candidates.size (); ++rank)
     {
       const int s = candidates[rank];
-      if (state.used[s])
+      if (!isFree (state.used, s))
         continue;
       double misfit = 0.0;
       if (!binary (s, misfit).ok ())
@@ -335,7 +391,7 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
     }
     if (!can_beat (bound_if_matched))
       break;
-    state.used[entry.scene] = true;
+    setUsed (state.used, entry.scene, true);
     state.level_scene.push_back (entry.scene);
     state.assignment[part] = entry.scene;
     bool sound = true;
@@ -353,7 +409,7 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       expand (state, level + 1, real + 1);
     state.assignment[part] = -1;
     state.level_scene.pop_back ();
-    state.used[entry.scene] = false;
+    setUsed (state.used, entry.scene, false);
     if (state.stop)
       return;
   }

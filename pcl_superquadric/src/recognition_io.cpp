@@ -22,8 +22,13 @@ detectionsToJson (const std::vector<RecognitionHypothesis> &detections)
   {
     json matches = json::array ();
     for (const PartMatch &m : h.matches)
-      matches.push_back ({{"model_part", m.model_part},
-                          {"scene_part", m.scene_label ? json (*m.scene_label) : json (nullptr)}});
+    {
+      json match = {{"model_part", m.model_part},
+                    {"scene_part", m.scene_label ? json (*m.scene_label) : json (nullptr)}};
+      if (m.scene_labels.size () > 1)
+        match["scene_parts"] = m.scene_labels; // a group of scene parts matched as one
+      matches.push_back (match);
+    }
     json pose = json::array ();
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c)

@@ -7,6 +7,7 @@
 #include <pcl/superquadric/interpretation_tree_search.h>
 #include <pcl/superquadric/interpretation_verification.h>
 #include <pcl/superquadric/object_model.h>
+#include <pcl/superquadric/scene_part_grouping.h>
 #include <pcl/superquadric/superquadric_io.h>
 
 #include <pcl/point_cloud.h>
@@ -27,8 +28,12 @@ namespace superquadric
 struct PartMatch
 {
   std::string model_part;
-  /** Scene part label; empty for a wildcard match. */
+  /** Scene part label; empty for a wildcard match. For a group of scene parts (setPartGrouping()) the smallest of
+    * its members' labels. */
   std::optional<std::uint32_t> scene_label;
+  /** The labels of the scene parts the match covers, ascending: scene_label alone, or a group's members; empty for
+    * a wildcard. */
+  std::vector<std::uint32_t> scene_labels;
 };
 
 /** \brief An accepted (verified) interpretation. */
@@ -69,7 +74,8 @@ struct RecognitionHypothesis
   * bound), sharing the arbitration: the best verified interpretation over all models is accepted, its scene
   * parts are taken out of the scene, and the searches whose best interpretation used any of those parts are
   * run again; until no search finds anything or setMaxDetections() is reached. So two accepted hypotheses
-  * never share a scene part, and a better one always wins. Deterministic.
+  * never share a scene part, and a better one always wins. Deterministic. Beyond the paper, with
+  * setPartGrouping(), touching scene parts that one superquadric explains are matched as one part too.
   *
   * Units: the scene parts (and range image) must be in the models' units (the simulator and the bundled models
   * use mm).
@@ -107,6 +113,26 @@ public:
   /** \brief Get the verification options. */
   const VerificationOptions &getVerificationOptions () const { return verification_options_; }
 
+  /** \brief Also match groups of touching scene parts that one superquadric explains (groupAdjacentParts()): a model
+    * part may then match a part the segmentation split in two or more pieces (a torso covered by plane strips).
+    * Needs the organized labelled range image (setInputCloud()); without it there are no groups (with a warning).
+    * A group competes with its members (no interpretation or two detections use a part twice); its match reports
+    * all its members' labels (PartMatch::scene_labels). Off by default.
+    * \param[in] enable true to group */
+  void setPartGrouping (bool enable) { group_parts_ = enable; }
+  /** \brief Get whether groups of scene parts are matched. */
+  bool getPartGrouping () const { return group_parts_; }
+
+  /** \brief Set the options of the part grouping (setPartGrouping()). */
+  void setPartGroupingOptions (const PartGroupingOptions &options) { grouping_options_ = options; }
+  /** \brief Get the options of the part grouping. */
+  const PartGroupingOptions &getPartGroupingOptions () const { return grouping_options_; }
+
+  /** \brief After recognize (): the groups of scene parts that were matched alongside the single parts (empty
+    * without setPartGrouping()); each group's part carries the internal label the search trace shows for it
+    * (above every scene label). */
+  const std::vector<ScenePartGroup> &getPartGroups () const { return groups_; }
+
   /** \brief Set the largest number of accepted hypotheses (default 16). */
   void setMaxDetections (int max_detections) { max_detections_ = max_detections; }
   /** \brief Get the largest number of accepted hypotheses. */
@@ -131,12 +157,19 @@ public:
   std::uint64_t getVerifications () const { return verifications_; }
 
 private:
+  /** Appends the groups of touching scene parts to the searched scene, their members and their regions. */
+  void appendPartGroups (std::vector<SuperquadricPart> &scene, std::vector<std::vector<int>> &members,
+                         std::vector<Eigen::Matrix3Xd> &regions);
+
   std::vector<ObjectModel> models_;
   std::vector<SuperquadricPart> scene_;
   LabelledCloud::ConstPtr cloud_;
   SearchOptions search_options_;
   VerificationOptions verification_options_;
   int max_detections_ {16};
+  bool group_parts_ {false};
+  PartGroupingOptions grouping_options_;
+  std::vector<ScenePartGroup> groups_;
   SearchTraceCallback trace_;
   std::uint64_t nodes_ {0};
   std::uint64_t verifications_ {0};

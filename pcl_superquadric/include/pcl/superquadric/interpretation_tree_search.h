@@ -110,6 +110,15 @@ public:
   void setSceneParts (const std::vector<SuperquadricPart> &parts);
   /** \brief Get the scene parts. */
   const std::vector<SuperquadricPart> &getSceneParts () const { return scene_; }
+  /** \brief Set which scene parts each scene part covers (index-aligned with the scene; call after setSceneParts(),
+    * which resets every part to cover itself). A group of parts (groupAdjacentParts()) appended to the scene covers
+    * its members: an interpretation never matches two scene parts that cover a common part, and the extended volume
+    * V' of a group counts neither its members nor other groups.
+    * \param[in] members per scene part, the indices of the single parts it covers (a single part: itself)
+    * \return false (with PCL_ERROR, nothing changed) when the sizes or indices do not fit the scene */
+  bool setPartMembers (const std::vector<std::vector<int>> &members);
+  /** \brief Get, per scene part, the single parts it covers. */
+  const std::vector<std::vector<int>> &getPartMembers () const { return members_; }
   /** \brief Set the verifier used at the leaves (its model and scene must be the same; not owned). */
   void setVerifier (const InterpretationVerifier *verifier) { verifier_ = verifier; }
   /** \brief Get the verifier (may be null). */
@@ -133,6 +142,9 @@ private:
   struct State;
   void expand (State &state, std::size_t level, int real) const;
   void leaf (State &state, int real) const;
+  bool isFree (const std::vector<bool> &used, int s) const;        // none of s's members used
+  void setUsed (std::vector<bool> &used, int s, bool value) const; // s's members
+  double extendedVolumeOf (std::size_t s, double distance, int &neighbours) const;
   void emit (State &state, SearchEvent event, const std::string &reason, VerificationStage stage,
              double score) const;
 
@@ -149,6 +161,8 @@ private:
   std::vector<Eigen::Vector3d> centres_;
   std::vector<double> volumes_;
   std::vector<bool> matchable_;
+  std::vector<std::vector<int>> members_;        // per scene part: the single parts it covers
+  std::vector<bool> single_;                     // per scene part: covers itself only
   std::vector<std::vector<double>> pair_bound_; // [part][part] largest centre distance (object-size bound)
   struct LevelDistance
   {
