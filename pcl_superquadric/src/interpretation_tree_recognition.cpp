@@ -100,24 +100,22 @@ InterpretationTreeRecognition::appendPartGroups (std::vector<SuperquadricPart> &
   for (ScenePartGroup &group : groups)
   {
     group.part.label = ++top;
+    // The region: the members' points (regions, index-aligned with the scene, come from the same cloud).
     std::vector<int> covered;
     Eigen::Index points = 0;
     for (const std::uint32_t label : group.members)
     {
       covered.push_back (index.at (label));
-      points += regions.empty () ? 0 : regions[covered.back ()].cols ();
+      points += regions[covered.back ()].cols ();
     }
-    if (!regions.empty ())
+    Eigen::Matrix3Xd region (3, points);
+    Eigen::Index filled = 0;
+    for (const int j : covered)
     {
-      Eigen::Matrix3Xd region (3, points);
-      Eigen::Index filled = 0;
-      for (const int j : covered)
-      {
-        region.middleCols (filled, regions[j].cols ()) = regions[j];
-        filled += regions[j].cols ();
-      }
-      regions.push_back (std::move (region));
+      region.middleCols (filled, regions[j].cols ()) = regions[j];
+      filled += regions[j].cols ();
     }
+    regions.push_back (std::move (region));
     scene.push_back (group.part);
     members.push_back (std::move (covered));
     groups_.push_back (std::move (group));

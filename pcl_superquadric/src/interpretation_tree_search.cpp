@@ -137,7 +137,7 @@ InterpretationTreeSearch::setSceneParts (const std::vector<SuperquadricPart> &pa
   members_.assign (parts.size (), {});
   for (std::size_t s = 0; s < parts.size (); ++s)
     members_[s] = {static_cast<int> (s)};
-  single_.assign (parts.size (), true);
+  volume_usable_ = matchable_;
 }
 
 bool
@@ -160,7 +160,7 @@ InterpretationTreeSearch::setPartMembers (const std::vector<std::vector<int>> &m
   }
   members_ = members;
   for (std::size_t s = 0; s < members_.size (); ++s)
-    single_[s] = members_[s].size () == 1 && members_[s][0] == static_cast<int> (s);
+    volume_usable_[s] = matchable_[s] && isSingle (static_cast<int> (s));
   return true;
 }
 
@@ -180,16 +180,21 @@ InterpretationTreeSearch::setUsed (std::vector<bool> &used, int s, bool value) c
     used[m] = value;
 }
 
+bool
+InterpretationTreeSearch::isSingle (int s) const
+{
+  return members_[s].size () == 1 && members_[s][0] == s;
+}
+
 double
 InterpretationTreeSearch::extendedVolumeOf (std::size_t s, double distance, int &neighbours) const
 {
   // Single parts only, and not a group's own members.
-  std::vector<bool> usable (scene_.size ());
-  for (std::size_t k = 0; k < scene_.size (); ++k)
-    usable[k] = matchable_[k] && single_[k];
-  if (!single_[s])
-    for (const int m : members_[s])
-      usable[m] = false;
+  if (isSingle (static_cast<int> (s)))
+    return extendedVolume (centres_, volumes_, s, distance, volume_usable_, neighbours);
+  std::vector<bool> usable = volume_usable_;
+  for (const int m : members_[s])
+    usable[m] = false;
   return extendedVolume (centres_, volumes_, s, distance, usable, neighbours);
 }
 

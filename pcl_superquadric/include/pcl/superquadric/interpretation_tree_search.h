@@ -142,6 +142,7 @@ private:
   struct State;
   void expand (State &state, std::size_t level, int real) const;
   void leaf (State &state, int real) const;
+  bool isSingle (int s) const;                                     // s covers itself only
   bool isFree (const std::vector<bool> &used, int s) const;        // none of s's members used
   void setUsed (std::vector<bool> &used, int s, bool value) const; // s's members
   double extendedVolumeOf (std::size_t s, double distance, int &neighbours) const;
@@ -162,7 +163,7 @@ private:
   std::vector<double> volumes_;
   std::vector<bool> matchable_;
   std::vector<std::vector<int>> members_;        // per scene part: the single parts it covers
-  std::vector<bool> single_;                     // per scene part: covers itself only
+  std::vector<bool> volume_usable_;              // per scene part: counted in V' (matchable, covers itself only)
   std::vector<std::vector<double>> pair_bound_; // [part][part] largest centre distance (object-size bound)
   struct LevelDistance
   {
