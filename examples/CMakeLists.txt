@@ -1,7 +1,7 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
              make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring
-             smooth_quantised_depth depth_prior silhouette_prior part_grouping)
+             smooth_quantised_depth depth_prior silhouette_prior part_grouping part_seams)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -59,4 +59,8 @@ if(PCL_SQ_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd 2)
   set_tests_properties(example_part_grouping PROPERTIES PASS_REGULAR_EXPRESSION
                        "group 2\\+11: RMS.*\nwithout part grouping: 1 detection\\(s\\), body matched to (2|11)\nwith part grouping: 1 detection\\(s\\), body matched to 2 11\n")
+  add_test(NAME example_part_seams
+           COMMAND example_part_seams ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd)
+  set_tests_properties(example_part_seams PROPERTIES PASS_REGULAR_EXPRESSION
+                       "seam [0-9]+-[0-9]+: [1-9][0-9]* contacts.*\n[1-9][0-9]* seams, [1-9][0-9]* fold inward by more than 10 degrees")
 endif()

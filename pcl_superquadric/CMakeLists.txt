@@ -33,6 +33,7 @@ add_library(pcl_superquadric
   src/free_space_check.cpp
   src/interpretation_verification.cpp
   src/interpretation_tree_search.cpp
+  src/part_seam.cpp
   src/scene_part_grouping.cpp
   src/interpretation_tree_recognition.cpp
   src/recognition_io.cpp

@@ -6,7 +6,7 @@ foreach(name test_superquadric test_fitting test_sac_model test_io test_real_dat
         test_range_scanner test_part_model_contract test_recover_and_select test_segmentation_evaluation
         test_recognition test_kinect_sensor test_free_space_check
         test_pcd_validation test_object_model_from_fit test_model_learning test_depth_quantisation test_depth_prior
-        test_silhouette_prior test_part_grouping)
+        test_silhouette_prior test_part_grouping test_part_seam)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE pcl_superquadric GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})

@@ -8,6 +8,7 @@
 #include <pcl/superquadric/interpretation_tree_search.h>
 #include <pcl/superquadric/object_model_from_fit.h>
 #include <pcl/superquadric/part_model_families.h>
+#include <pcl/superquadric/part_seam.h>
 #include <pcl/superquadric/recognition_io.h>
 #include <pcl/superquadric/scene_part_grouping.h>
 
@@ -147,13 +148,37 @@ TEST (PartGrouping, GroupsThePiecesOfOnePartAndNotTwoParts)
     EXPECT_LT ((g.part.model.getTranslation () - scene.cylinder.getTranslation ()).norm (), 3.0);
   }
 
-  // The two cubes do touch: with a loose enough ratio they are grouped, so the test above is about the
-  // ratio and not about the contact.
+  // The two cubes do touch, and the small cube's sides meet the large one's top in a concave fold: with any ratio
+  // that fold alone keeps them apart, while the cylinder's halves meet smoothly.
   PartGroupingOptions loose;
   loose.max_rms_ratio = 100.0;
   loose.max_members = 2;
   ASSERT_TRUE (groupAdjacentParts (scene.cloud, scene.parts, loose, groups, error)) << error;
+  EXPECT_FALSE (hasGroup (groups, {scene.cube_label, scene.small_cube_label}));
+  EXPECT_TRUE (hasGroup (groups, {scene.cylinder_label, kSplitLabel}));
+  // Without the fold check only the ratio keeps them apart: at 100 they are grouped (so the first check above is
+  // about the ratio, not the contact).
+  loose.max_concave_fold_deg = 180.0;
+  ASSERT_TRUE (groupAdjacentParts (scene.cloud, scene.parts, loose, groups, error)) << error;
   EXPECT_TRUE (hasGroup (groups, {scene.cube_label, scene.small_cube_label}));
+}
+
+TEST (PartGrouping, ThePiecesOfOnePartMeetSmoothlyTwoSolidsInAFold)
+{
+  const SplitScene &scene = splitScene ();
+  std::vector<PartSeam> seams;
+  std::string error;
+  ASSERT_TRUE (findPartSeams (scene.cloud, 3.0, 3, seams, error)) << error; // about 4 pixel spacings
+  const auto fold = [&] (std::uint32_t a, std::uint32_t b) {
+    for (const PartSeam &s : seams)
+      if (s.label_a == std::min (a, b) && s.label_b == std::max (a, b))
+        return s.fold_deg;
+    ADD_FAILURE () << "no seam between " << a << " and " << b;
+    return 0.0;
+  };
+  // The cylinder cut across its axis: smooth. The small cube on the large one: the 90-degree inner edge.
+  EXPECT_LT (std::abs (fold (scene.cylinder_label, kSplitLabel)), 5.0);
+  EXPECT_LT (fold (scene.cube_label, scene.small_cube_label), -45.0);
 }
 
 TEST (PartGrouping, SameGroupsWhateverTheThreadCount)
@@ -161,6 +186,7 @@ TEST (PartGrouping, SameGroupsWhateverTheThreadCount)
   const SplitScene &scene = splitScene ();
   PartGroupingOptions options;
   options.max_rms_ratio = 100.0; // every touching pair: more work to share out
+  options.max_concave_fold_deg = 180.0;
   std::vector<std::vector<ScenePartGroup>> results;
   const int threads = omp_get_max_threads ();
   for (const int n : {1, 2})
@@ -203,7 +229,10 @@ TEST (PartGrouping, RefusesBadInput)
            [] (PartGroupingOptions &o) { o.min_contact = 0; },
            [] (PartGroupingOptions &o) { o.min_region_points = 0; },
            [] (PartGroupingOptions &o) { o.max_members = 1; },
-           [] (PartGroupingOptions &o) { o.max_candidates = 0; }})
+           [] (PartGroupingOptions &o) { o.max_candidates = 0; },
+           [] (PartGroupingOptions &o) { o.max_concave_fold_deg = -1.0; },
+           [] (PartGroupingOptions &o) { o.max_concave_fold_deg = NAN; },
+           [] (PartGroupingOptions &o) { o.seam_band = 0; }})
   {
     PartGroupingOptions options;
     change (options);
@@ -287,6 +316,7 @@ TEST (PartGrouping, AGroupAndItsMembersAreNeverClaimedTwice)
   recognition.setPartGrouping (true);
   PartGroupingOptions grouping;
   grouping.max_rms_ratio = 100.0;
+  grouping.max_concave_fold_deg = 180.0; // the two cubes grouped too
   recognition.setPartGroupingOptions (grouping);
   std::vector<RecognitionHypothesis> detections;
   ASSERT_TRUE (recognition.recognize (detections));

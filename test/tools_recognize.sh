@@ -85,6 +85,15 @@ OMP_NUM_THREADS=1 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json
 OMP_NUM_THREADS=2 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_group2.json" -cloud "$scans/complex_scene02.pcd" -group_parts 1.5 > /dev/null 2>&1
 cmp "$work/det_group1.json" "$work/det_group2.json"
 grep -q "part groups" "$work/group_log.txt"
+# -group_fold: parts meeting in a concave fold are never grouped; 0 (any inward fold) finds at most the groups 180
+# (no check) finds, and the default lies between.
+groups_with () {
+  "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_fold.json" -cloud "$scans/complex_scene02.pcd" \
+    -group_parts 100 -group_fold "$1" 2>/dev/null | sed -n 's/.* \([0-9][0-9]*\) part groups.*/\1/p'
+}
+g0=$(groups_with 0); g10=$(groups_with 10); g180=$(groups_with 180)
+echo "groups at R = 100: fold 0: $g0, 10: $g10, 180: $g180"
+[ -n "$g0" ] && [ -n "$g180" ] && [ "$g0" -le "$g10" ] && [ "$g10" -le "$g180" ] && [ "$g0" -lt "$g180" ]
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); x=d['detections']; assert len([h for h in x if h['model'] == 'figurine']) >= 1, x; used=[l for h in x for m in h['matches'] for l in m.get('scene_parts', [m['scene_part']]) if l is not None]; assert len(used) == len(set(used)), used; assert all(m['scene_part'] == m['scene_parts'][0] for h in x for m in h['matches'] if 'scene_parts' in m)" "$work/det_group1.json"
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
@@ -122,6 +131,9 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts -1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts 101
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts nan
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_fold -1
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_fold 181
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_fold nan
 expect_fail "$tool" "$data/clouds/superellipsoid_one_sided.pcd" "$models/figurine.json" -o "$work/keep.json" # unorganized
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n' > "$work/xyz.pcd"
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -cloud "$work/xyz.pcd" # no label

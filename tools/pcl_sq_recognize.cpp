@@ -75,6 +75,10 @@ printHelp (const char *name)
               "                     RMS distance, as one part (a part the segmentation split); its match\n"
               "                     lists every member (\"scene_parts\"); 0 = off             (default: %g)\n",
               sq::PartGroupingOptions ().max_members, sq::PartGroupingOptions ().max_rms_ratio);
+  print_info ("  -group_fold A      parts whose surface folds inward by more than A degrees across their\n"
+              "                     boundary (two solids meeting, as a limb meets the torso) are never\n"
+              "                     grouped; 180 = no check                                   (default: %g)\n",
+              sq::PartGroupingOptions ().max_concave_fold_deg);
   print_info ("  -threshold D       raw range image: the segmentation's distance threshold, 0 = estimate\n"
               "                     (pcl_sq_segment -threshold)                                (default: 0)\n");
   print_info ("  -smooth R          raw range image: smooth quantised depth first, radius R pixels, 0 = off\n"
@@ -131,6 +135,7 @@ main (int argc, char **argv)
   parse_argument (argc, argv, "-cloud", cloud_path);
   parse_argument (argc, argv, "-render", render_path);
   double max_detections = 16, paper_order = 0, group_parts = sq::PartGroupingOptions ().max_rms_ratio;
+  double group_fold = sq::PartGroupingOptions ().max_concave_fold_deg;
   const bool group_parts_given = find_argument (argc, argv, "-group_parts") >= 0;
   sq::VerificationOptions verification;
   double anchor_depth = verification.anchor_depth ? 1 : 0;
@@ -144,6 +149,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", segment_threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth))
     return 1;
@@ -164,6 +170,8 @@ main (int argc, char **argv)
   verification.anchor_depth = anchor_depth == 1;
   if (!(group_parts >= 0 && group_parts <= 100))
     return pcl_sq_tools::fail (kTool, "-group_parts must be an RMS ratio in (0, 100], or 0 (off)");
+  if (!(group_fold >= 0 && group_fold <= 180))
+    return pcl_sq_tools::fail (kTool, "-group_fold must be an angle in [0, 180] degrees (180 = no check)");
   if (!(segment_threshold >= 0) || !std::isfinite (segment_threshold))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (!(smooth >= 0 && smooth <= 50) || std::floor (smooth) != smooth)
@@ -176,7 +184,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
-                                                   "-free_space", "-anchor_depth", "-group_parts", "-threshold", "-smooth",
+                                                   "-free_space", "-anchor_depth", "-group_parts", "-group_fold", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
@@ -307,6 +315,7 @@ main (int argc, char **argv)
   {
     sq::PartGroupingOptions grouping;
     grouping.max_rms_ratio = group_parts;
+    grouping.max_concave_fold_deg = group_fold;
     recognition.setPartGrouping (true);
     recognition.setPartGroupingOptions (grouping);
   }

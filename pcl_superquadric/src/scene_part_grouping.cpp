@@ -5,6 +5,7 @@
 #include <pcl/superquadric/scene_part_grouping.h>
 
 #include <pcl/superquadric/part_model_families.h>
+#include <pcl/superquadric/part_seam.h>
 
 #include <algorithm>
 #include <cmath>
@@ -95,10 +96,10 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
   if (!(options.max_gap_factor > 0.0) || !std::isfinite (options.max_gap_factor) || options.min_contact < 1 ||
       !(options.max_rms_ratio > 0.0) || !std::isfinite (options.max_rms_ratio) || !(options.min_rms >= 0.0) ||
       !std::isfinite (options.min_rms) || options.min_region_points < 1 || options.max_members < 2 ||
-      options.max_candidates < 1)
+      options.max_candidates < 1 || !(options.max_concave_fold_deg >= 0.0) || options.seam_band < 1)
   {
     error = "invalid part grouping options (gap factor and RMS ratio must be finite and > 0, RMS floor finite and "
-            ">= 0, contact, region size and candidates >= 1, members >= 2)";
+            ">= 0, contact, region size, candidates and seam band >= 1, members >= 2, concave fold >= 0 degrees)";
     return false;
   }
   const Eigen::Vector3d view_point = cloud.sensor_origin_.head<3> ().cast<double> ();
@@ -119,27 +120,36 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
     if (it != index.end ())
       regions[it->second].push_back (p.getVector3fMap ().cast<double> ());
   }
-  const double max_gap = options.max_gap_factor * medianNeighbourSpacing (cloud);
-  std::map<std::pair<std::size_t, std::size_t>, int> contact;
-  forEachNeighbourPair (cloud, [&] (const pcl::PointXYZL &p, const pcl::PointXYZL &q) {
-    if (q.label == p.label || (p.getVector3fMap () - q.getVector3fMap ()).norm () > max_gap)
-      return;
-    const auto a = index.find (p.label), b = index.find (q.label);
-    if (a != index.end () && b != index.end ())
-      ++contact[std::minmax (a->second, b->second)];
-  });
+  const double spacing = medianNeighbourSpacing (cloud);
+  std::vector<PartSeam> seams;
+  if (spacing > 0.0 && !findPartSeams (cloud, options.max_gap_factor * spacing, options.seam_band, seams, error))
+    return false;
   const auto usable = [&] (std::size_t i) {
     const SuperquadricPart &part = parts[i];
     return static_cast<int> (regions[i].size ()) >= options.min_region_points &&
            (part.type == PartModelType::PLANE || (part.type == PartModelType::SUPERQUADRIC && part.model.isValid ()));
   };
+  // Touching pairs of usable parts; those meeting in a concave fold (two solids, not one split) never share a group.
   std::vector<std::vector<std::size_t>> neighbours (parts.size ());
-  for (const auto &entry : contact)
-    if (entry.second >= options.min_contact && usable (entry.first.first) && usable (entry.first.second))
-    {
-      neighbours[entry.first.first].push_back (entry.first.second);
-      neighbours[entry.first.second].push_back (entry.first.first);
-    }
+  std::set<std::pair<std::size_t, std::size_t>> creased;
+  for (const PartSeam &seam : seams)
+  {
+    const auto a = index.find (seam.label_a), b = index.find (seam.label_b);
+    if (a == index.end () || b == index.end () || seam.contacts < options.min_contact || !usable (a->second) ||
+        !usable (b->second))
+      continue;
+    neighbours[a->second].push_back (b->second);
+    neighbours[b->second].push_back (a->second);
+    if (seam.fold_deg < -options.max_concave_fold_deg)
+      creased.insert (std::minmax (a->second, b->second));
+  }
+  const auto creaseFree = [&] (const std::vector<std::size_t> &members) {
+    for (std::size_t x = 0; x < members.size (); ++x)
+      for (std::size_t y = x + 1; y < members.size (); ++y)
+        if (creased.count (std::minmax (members[x], members[y])))
+          return false;
+    return true;
+  };
 
   const SuperquadricFamily family;
   // One superquadric for the union of some parts' regions, kept when it explains them nearly as well as their own
@@ -201,7 +211,7 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
   std::vector<std::vector<std::size_t>> candidates;
   for (std::size_t a = 0; a < parts.size (); ++a)
     for (const std::size_t b : neighbours[a])
-      if (a < b)
+      if (a < b && creaseFree ({a, b}))
         candidates.push_back ({a, b});
   std::set<std::vector<std::size_t>> tried (candidates.begin (), candidates.end ());
   const auto byLabels = [&] (const std::vector<std::size_t> &x, const std::vector<std::size_t> &y) {
@@ -237,7 +247,7 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
           std::vector<std::size_t> grown = candidates[k];
           grown.push_back (n);
           std::sort (grown.begin (), grown.end ());
-          if (tried.insert (grown).second)
+          if (tried.insert (grown).second && creaseFree (grown))
             next.push_back (grown);
         }
     }

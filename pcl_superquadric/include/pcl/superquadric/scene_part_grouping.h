@@ -31,6 +31,12 @@ struct PartGroupingOptions
   double max_rms_ratio {1.5};
   /** Floor of the pooled RMS distance (cloud units; 0: none). Keeps two exact parts (RMS 0) groupable. */
   double min_rms {0.0};
+  /** Two touching parts whose surface folds inward across their boundary by more than this many degrees
+    * (PartSeam::fold_deg below minus this; findPartSeams()) are two solids meeting, as a limb meets the torso, and
+    * never share a group; pieces of one solid meet smoothly or across a convex edge. 180 (or more): no check. */
+  double max_concave_fold_deg {10.0};
+  /** Half width in pixels of the band on each side of a boundary whose points give the fold. */
+  int seam_band {3};
   /** Fewest points in each part's region (smaller regions are not grouped). */
   int min_region_points {30};
   /** Most parts in one group: pairs first, then groups grown by one touching part at a time while one
@@ -55,7 +61,8 @@ struct ScenePartGroup
 /** \brief Candidate groups of scene parts for part-level recognition over an imperfect segmentation: a part
   * covered by two segments (a torso in two pieces, or a superquadric and a plane strip) is also offered as the one
   * superquadric fitted to both. For every pair of scene parts (superquadrics or planes) that touch in the labelled
-  * range image, the segmenter's final superquadric fit (SuperquadricFamily: fit, then refine seen from the cloud's
+  * range image and do not meet in a concave fold (findPartSeams(), PartGroupingOptions::max_concave_fold_deg),
+  * the segmenter's final superquadric fit (SuperquadricFamily: fit, then refine seen from the cloud's
   * sensor_origin_) is made to the union of their points, and the pair is kept when that fit's RMS radial distance
   * is at most PartGroupingOptions::max_rms_ratio times the parts' pooled own RMS. A kept group is grown by each
   * part touching one of its members in turn, judged the same way, up to PartGroupingOptions::max_members parts.

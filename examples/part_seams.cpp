@@ -1,0 +1,69 @@
+/*
+ * Example: where the labelled parts of a range image touch, and how the surface folds across each boundary.
+ *   part_seams data/scans/isolated_walking_view1.pcd
+ * Shows: findPartSeams on an organized labelled scan (here the simulator's ground-truth part labels): per pair of
+ * touching labels the contacts and the fold, positive over a convex edge of one solid, negative where two solids
+ * meet (a limb on the torso), about 0 across a smooth surface. groupAdjacentParts never groups parts whose fold is
+ * below -PartGroupingOptions::max_concave_fold_deg.
+ */
+#include <pcl/superquadric/part_seam.h>
+#include <pcl/superquadric/scene_part_grouping.h>
+
+#include <pcl/io/pcd_io.h>
+
+#include <algorithm>
+#include <iostream>
+#include <vector>
+
+namespace sq = pcl::superquadric;
+
+int
+main (int argc, char **argv)
+{
+  if (argc != 2)
+  {
+    std::cerr << "usage: " << argv[0] << " labelled_scan.pcd\n";
+    return 1;
+  }
+  pcl::PointCloud<pcl::PointXYZL> scan;
+  if (pcl::io::loadPCDFile (argv[1], scan) < 0)
+  {
+    std::cerr << "cannot read " << argv[1] << "\n";
+    return 1;
+  }
+  // Two image neighbours touch when at most 4 median point spacings apart (the grouping's default).
+  std::vector<float> spacing;
+  for (std::uint32_t v = 0; v < scan.height; ++v)
+    for (std::uint32_t u = 0; u + 1 < scan.width; ++u)
+    {
+      const pcl::PointXYZL &p = scan.at (u, v), &q = scan.at (u + 1, v);
+      if (p.label != 0 && p.label == q.label && std::isfinite (p.z) && std::isfinite (q.z))
+        spacing.push_back ((p.getVector3fMap () - q.getVector3fMap ()).norm ());
+    }
+  if (spacing.empty ())
+  {
+    std::cerr << "no labelled neighbours in " << argv[1] << "\n";
+    return 1;
+  }
+  std::nth_element (spacing.begin (), spacing.begin () + spacing.size () / 2, spacing.end ());
+  const double gap = sq::PartGroupingOptions ().max_gap_factor * spacing[spacing.size () / 2];
+
+  std::vector<sq::PartSeam> seams;
+  std::string error;
+  if (!sq::findPartSeams (scan, gap, sq::PartGroupingOptions ().seam_band, seams, error))
+  {
+    std::cerr << error << "\n";
+    return 1;
+  }
+  const double limit = sq::PartGroupingOptions ().max_concave_fold_deg;
+  int inward = 0;
+  for (const sq::PartSeam &s : seams)
+  {
+    std::cout << "seam " << s.label_a << "-" << s.label_b << ": " << s.contacts << " contacts (" << s.measured
+              << " measured), fold " << s.fold_deg << " deg\n";
+    inward += s.fold_deg < -limit;
+  }
+  std::cout << seams.size () << " seams, " << inward << " fold inward by more than " << limit
+            << " degrees (two solids meeting: never grouped)\n";
+  return 0;
+}
