@@ -29,18 +29,7 @@ learn=("$sets"/people_learn/scene??.pcd)
 # The committed model's options, and the tool's defaults (p_quantile 0.1) for comparison.
 "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts -p_quantile 0.02 ${LEARN_OPTIONS:-} -o "$out/learned_gt.json" > "$out/learned_gt.log" 2>&1
 "$bin/pcl_sq_learn_model" "$model" "${learn[@]}" -gt_parts ${LEARN_OPTIONS:-} -o "$out/learned_gt_default.json" > "$out/learned_gt_default.log" 2>&1
-same_model () { # committed.json learned.json: "yes" when they agree but for the description
-  python3 - "$1" "$2" <<'PY'
-import json, sys
-def norm(x):
-    if isinstance(x, dict): return {k: norm(v) for k, v in x.items() if k != "description"}
-    if isinstance(x, list): return [norm(v) for v in x]
-    if isinstance(x, float): return round(x, 9)
-    return x
-a, b = (norm(json.load(open(p))) for p in sys.argv[1:3])
-print("yes" if a == b else "NO")
-PY
-}
+same_model () { python3 "$root/scripts/same_model.py" "$1" "$2"; } # "yes" when they agree but for the description
 same=$(same_model "$model" "$out/learned_gt.json")
 same_seg="not run (SEGMENTED=0)"
 summary=()

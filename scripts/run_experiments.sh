@@ -78,6 +78,9 @@ if [ "$learned" = 1 ]; then
   "$bin/pcl_sq_learn_model" "$root/data/models/figurine.json" "${learn_scans[@]}" -segmented "$learning/segmentations" ${LEARN_OPTIONS:-} \
     -o "$out/figurine_learned.json" > "$out/figurine_learned.log"
   echo "learned $out/figurine_learned.json from ${#learn_scans[@]} scans" >&2
+  # With the default options this is data/models/figurine_segmented.json (the demo's model for segmented parts).
+  same="$(python3 "$root/scripts/same_model.py" "$root/data/models/figurine_segmented.json" "$out/figurine_learned.json")"
+  echo "relearning reproduces data/models/figurine_segmented.json: $same" | tee "$out/figurine_learned.check" >&2
   for set in isolated complex negatives simple; do
     model="$(model_for "$set" "$out/figurine_learned.json")"
     mkdir -p "$out/segmented_learned/$set"

@@ -95,6 +95,20 @@ g0=$(groups_with 0); g10=$(groups_with 10); g180=$(groups_with 180)
 echo "groups at R = 100: fold 0: $g0, 10: $g10, 180: $g180"
 [ -n "$g0" ] && [ -n "$g180" ] && [ "$g0" -le "$g10" ] && [ "$g10" -le "$g180" ] && [ "$g0" -lt "$g180" ]
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); x=d['detections']; assert len([h for h in x if h['model'] == 'figurine']) >= 1, x; used=[l for h in x for m in h['matches'] for l in m.get('scene_parts', [m['scene_part']]) if l is not None]; assert len(used) == len(set(used)), used; assert all(m['scene_part'] == m['scene_parts'][0] for h in x for m in h['matches'] if 'scene_parts' in m)" "$work/det_group1.json"
+# End to end with the committed model learned from the segmentation (figurine_segmented.json, the demo's): the
+# bundled complex scan segmented by pcl_sq_segment's defaults, both figurines found (torso within 15 mm of the truth,
+# scripts/recognition_report.py's rule) and no false positive.
+"$bin/pcl_sq_segment" "$scans/complex_scene02.pcd" "$work/s02.labels.pcd" "$work/s02.parts.pcd" > /dev/null 2>&1
+"$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -cloud "$work/s02.labels.pcd" -o "$work/det_s02.json" > /dev/null 2>&1
+if command -v python3 > /dev/null; then
+python3 - "$data/../scripts" "$scans/complex_scene02.gt.json" "$work/det_s02.json" <<'PY'
+import json, sys
+sys.path.insert(0, sys.argv[1])
+import recognition_report as rr
+objects, results, claimed, false_positives = rr.evaluate_geometric(json.load(open(sys.argv[2])), json.load(open(sys.argv[3])), "figurine")
+assert len(objects) == 2 and len(claimed) == 2 and false_positives == 0, (results, false_positives)
+PY
+else grep -c '"model": "figurine"' "$work/det_s02.json" | grep -qx 2; fi
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
 grep -c '"model": "figurine"' "$work/det4.json" | grep -qx 1
