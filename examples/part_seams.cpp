@@ -11,7 +11,6 @@
 
 #include <pcl/io/pcd_io.h>
 
-#include <algorithm>
 #include <iostream>
 #include <vector>
 
@@ -32,21 +31,13 @@ main (int argc, char **argv)
     return 1;
   }
   // Two image neighbours touch when at most 4 median point spacings apart (the grouping's default).
-  std::vector<float> spacing;
-  for (std::uint32_t v = 0; v < scan.height; ++v)
-    for (std::uint32_t u = 0; u + 1 < scan.width; ++u)
-    {
-      const pcl::PointXYZL &p = scan.at (u, v), &q = scan.at (u + 1, v);
-      if (p.label != 0 && p.label == q.label && std::isfinite (p.z) && std::isfinite (q.z))
-        spacing.push_back ((p.getVector3fMap () - q.getVector3fMap ()).norm ());
-    }
-  if (spacing.empty ())
+  const double spacing = sq::medianNeighbourSpacing (scan);
+  if (!(spacing > 0.0))
   {
     std::cerr << "no labelled neighbours in " << argv[1] << "\n";
     return 1;
   }
-  std::nth_element (spacing.begin (), spacing.begin () + spacing.size () / 2, spacing.end ());
-  const double gap = sq::PartGroupingOptions ().max_gap_factor * spacing[spacing.size () / 2];
+  const double gap = sq::PartGroupingOptions ().max_gap_factor * spacing;
 
   std::vector<sq::PartSeam> seams;
   std::string error;

@@ -23,6 +23,26 @@ finite (const pcl::PointXYZL &p)
   return std::isfinite (p.x) && std::isfinite (p.y) && std::isfinite (p.z);
 }
 
+/** Calls visit (i, j) for every pair of finite, labelled (non-zero) image neighbours, pixel j right of or below
+  * pixel i. */
+template <typename Visit>
+void
+forEachNeighbourPair (const pcl::PointCloud<pcl::PointXYZL> &cloud, Visit visit)
+{
+  const std::size_t w = cloud.width, h = cloud.height;
+  for (std::size_t v = 0; v < h; ++v)
+    for (std::size_t u = 0; u < w; ++u)
+    {
+      const std::size_t i = v * w + u;
+      const pcl::PointXYZL &p = cloud[i];
+      if (p.label == 0 || !finite (p))
+        continue;
+      for (const std::size_t j : {u + 1 < w ? i + 1 : i, v + 1 < h ? i + w : i})
+        if (j != i && cloud[j].label != 0 && finite (cloud[j]))
+          visit (i, j);
+    }
+}
+
 /** The touching image-neighbour pairs of one pair of labels: (pixel of label_a, pixel of label_b). */
 using Contacts = std::vector<std::pair<std::size_t, std::size_t>>;
 
@@ -83,6 +103,22 @@ foldBetween (const LocalPlane &a, const LocalPlane &b)
 }
 } // namespace
 
+double
+medianNeighbourSpacing (const pcl::PointCloud<pcl::PointXYZL> &cloud)
+{
+  std::vector<double> d;
+  if (cloud.isOrganized ())
+    forEachNeighbourPair (cloud, [&] (std::size_t i, std::size_t j) {
+      if (cloud[i].label == cloud[j].label)
+        d.push_back ((cloud[i].getVector3fMap () - cloud[j].getVector3fMap ()).norm ());
+    });
+  if (d.empty ())
+    return 0.0;
+  auto mid = d.begin () + static_cast<std::ptrdiff_t> (d.size () / 2);
+  std::nth_element (d.begin (), mid, d.end ());
+  return *mid;
+}
+
 bool
 findPartSeams (const pcl::PointCloud<pcl::PointXYZL> &cloud, double max_gap, int band, std::vector<PartSeam> &seams,
                std::string &error)
@@ -106,27 +142,16 @@ findPartSeams (const pcl::PointCloud<pcl::PointXYZL> &cloud, double max_gap, int
     return false;
   }
 
-  const std::size_t w = cloud.width, h = cloud.height;
   std::map<std::pair<std::uint32_t, std::uint32_t>, Contacts> contacts;
-  for (std::size_t v = 0; v < h; ++v)
-    for (std::size_t u = 0; u < w; ++u)
-    {
-      const std::size_t i = v * w + u;
-      const pcl::PointXYZL &p = cloud[i];
-      if (p.label == 0 || !finite (p))
-        continue;
-      for (const std::size_t j : {u + 1 < w ? i + 1 : i, v + 1 < h ? i + w : i})
-      {
-        const pcl::PointXYZL &q = cloud[j];
-        if (j == i || q.label == 0 || q.label == p.label || !finite (q) ||
-            !((p.getVector3fMap () - q.getVector3fMap ()).norm () <= max_gap))
-          continue;
-        if (p.label < q.label)
-          contacts[{p.label, q.label}].emplace_back (i, j);
-        else
-          contacts[{q.label, p.label}].emplace_back (j, i);
-      }
-    }
+  forEachNeighbourPair (cloud, [&] (std::size_t i, std::size_t j) {
+    const pcl::PointXYZL &p = cloud[i], &q = cloud[j];
+    if (q.label == p.label || !((p.getVector3fMap () - q.getVector3fMap ()).norm () <= max_gap))
+      return;
+    if (p.label < q.label)
+      contacts[{p.label, q.label}].emplace_back (i, j);
+    else
+      contacts[{q.label, p.label}].emplace_back (j, i);
+  });
 
   // Each boundary pixel's local plane once (a pixel may touch several neighbours across the boundary).
   std::map<std::size_t, LocalPlane> planes;

@@ -29,40 +29,6 @@ finite (const pcl::PointXYZL &p)
   return std::isfinite (p.x) && std::isfinite (p.y) && std::isfinite (p.z);
 }
 
-/** Calls visit (p, q) for every pair of finite, labelled (non-zero) image neighbours, q right of or below p. */
-template <typename Visit>
-void
-forEachNeighbourPair (const pcl::PointCloud<pcl::PointXYZL> &cloud, Visit visit)
-{
-  const std::size_t w = cloud.width, h = cloud.height;
-  for (std::size_t v = 0; v < h; ++v)
-    for (std::size_t u = 0; u < w; ++u)
-    {
-      const auto &p = cloud.at (u, v);
-      if (p.label == 0 || !finite (p))
-        continue;
-      for (const auto *q : {u + 1 < w ? &cloud.at (u + 1, v) : nullptr, v + 1 < h ? &cloud.at (u, v + 1) : nullptr})
-        if (q && q->label != 0 && finite (*q))
-          visit (p, *q);
-    }
-}
-
-/** Median 3-D distance between finite image neighbours of the same non-zero label. */
-double
-medianNeighbourSpacing (const pcl::PointCloud<pcl::PointXYZL> &cloud)
-{
-  std::vector<double> d;
-  forEachNeighbourPair (cloud, [&] (const pcl::PointXYZL &p, const pcl::PointXYZL &q) {
-    if (q.label == p.label)
-      d.push_back ((p.getVector3fMap () - q.getVector3fMap ()).norm ());
-  });
-  if (d.empty ())
-    return 0.0;
-  auto mid = d.begin () + static_cast<std::ptrdiff_t> (d.size () / 2);
-  std::nth_element (d.begin (), mid, d.end ());
-  return *mid;
-}
-
 /** Distance of a point to a scene part's own model: radial for a superquadric, to the plane for a plane. */
 double
 ownDistance (const SuperquadricPart &part, const Eigen::Vector3d &point)

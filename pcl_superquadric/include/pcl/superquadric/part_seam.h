@@ -36,6 +36,12 @@ struct PartSeam
   double fold_deg {0.0};
 };
 
+/** \brief Median 3-D distance between finite 4-neighbours of the same non-zero label in an organized labelled
+  * range image (the image's point spacing, for a gap such as findPartSeams()'s); 0 when there are none or the cloud
+  * is not organized. */
+double
+medianNeighbourSpacing (const pcl::PointCloud<pcl::PointXYZL> &cloud);
+
 /** \brief Finds the boundaries between touching labelled regions of an organized range image and measures how the
   * surface folds across each one (PartSeam::fold_deg), from local planes fitted on both sides of every contact.
   * Label 0 and non-finite points are ignored. Local, so a boundary that turns a corner (a small cube on a large
