@@ -12,7 +12,9 @@
 # with that model, out_dir/figurine_learned.json). Environment: RECOGNIZE_OPTIONS, extra options of every
 # pcl_sq_recognize run; LEARN_OPTIONS, of pcl_sq_learn_model (e.g. "-anchor_depth 1" in both); SEGMENT_OPTIONS, of
 # the pcl_sq_segment runs of the learned mode (e.g. "-silhouette 1 -fit_free_space 1", with the same in
-# RECOGNIZE_OPTIONS for the segmented mode).
+# RECOGNIZE_OPTIONS for the segmented mode); SETS_SEED, the benchmark sets' base seed (pcl_sq_make_sets -seed; default
+# 2004, the sets of out/benchmark_sets; another seed makes out/benchmark_sets_seedS, a held-out set of the same kind:
+# other poses' deformations, viewpoints, clutter and scenes).
 set -euo pipefail
 command -v python3 > /dev/null || { echo "run_experiments.sh: the report needs python3 (apt-get install python3)" >&2; exit 1; }
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -28,7 +30,12 @@ while [ $# -gt 0 ]; do
 done
 out="${1:-$root/out/experiments}"
 sets="$root/out/benchmark_sets"
-bash "$root/scripts/make_benchmark_sets.sh" "$sets" > /dev/null
+seed_option=()
+if [ -n "${SETS_SEED:-}" ] && [ "$SETS_SEED" != 2004 ]; then
+  sets="$root/out/benchmark_sets_seed$SETS_SEED"
+  seed_option=(-seed "$SETS_SEED")
+fi
+bash "$root/scripts/make_benchmark_sets.sh" "$sets" "${seed_option[@]}" > /dev/null
 tool="${PCL_SQ_BUILD_DIR:-$root/build}/tools/pcl_sq_recognize"
 # recognise BASE SCENE MODEL [options...]: one pcl_sq_recognize run; detections, log, trace and time beside BASE.
 recognise() {

@@ -50,6 +50,9 @@ struct SplitScene
   std::uint32_t cylinder_label {0}, cube_label {0}, small_cube_label {0};
 };
 
+std::vector<SuperquadricPart>
+fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud);
+
 /** Scans kScene, splits the cylinder's pixels in two labels and fits every region with the segmenter's family. */
 SplitScene
 makeSplitScene ()
@@ -71,18 +74,24 @@ makeSplitScene ()
       scene.small_cube_label = p.label;
   }
   EXPECT_TRUE (scene.cylinder_label && scene.cube_label && scene.small_cube_label);
-  std::map<std::uint32_t, std::vector<Eigen::Vector3d>> regions;
   for (auto &p : scene.cloud)
-  {
-    if (!std::isfinite (p.x))
-      continue;
-    if (p.label == scene.cylinder_label && p.x < -40.0f)
+    if (std::isfinite (p.x) && p.label == scene.cylinder_label && p.x < -40.0f)
       p.label = kSplitLabel;
-    if (p.label != 0)
+  scene.parts = fitRegions (scene.cloud);
+  return scene;
+}
+
+/** Every labelled region of \a cloud fitted with the segmenter's family, as a segmenter would give the parts. */
+std::vector<SuperquadricPart>
+fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud)
+{
+  std::map<std::uint32_t, std::vector<Eigen::Vector3d>> regions;
+  for (const auto &p : cloud)
+    if (std::isfinite (p.x) && p.label != 0)
       regions[p.label].push_back (p.getVector3fMap ().cast<double> ());
-  }
+  std::vector<SuperquadricPart> parts;
   const SuperquadricFamily family;
-  const Eigen::Vector3d view = scene.cloud.sensor_origin_.head<3> ().cast<double> ();
+  const Eigen::Vector3d view = cloud.sensor_origin_.head<3> ().cast<double> ();
   for (const auto &region : regions)
   {
     Eigen::Matrix3Xd points (3, static_cast<Eigen::Index> (region.second.size ()));
@@ -100,9 +109,9 @@ makeSplitScene ()
     for (Eigen::Index i = 0; i < points.cols (); ++i)
       sum += std::pow (model->distance (points.col (i)), 2);
     part.fit_error = static_cast<float> (std::sqrt (sum / static_cast<double> (points.cols ())));
-    scene.parts.push_back (part);
+    parts.push_back (part);
   }
-  return scene;
+  return parts;
 }
 
 const SplitScene &
@@ -181,6 +190,45 @@ TEST (PartGrouping, ThePiecesOfOnePartMeetSmoothlyTwoSolidsInAFold)
   EXPECT_LT (fold (scene.cube_label, scene.small_cube_label), -45.0);
 }
 
+TEST (PartGrouping, TheFacesOfABoxMeetInARidgeAndAreNotGrouped)
+{
+  // The large cube's top face and its sides as two parts (as two planes of a segmentation): one solid, but a crease
+  // of 90 degrees, not a smooth surface cut in two. Grouping rejoins pieces of smooth parts only: a group across
+  // such a ridge is what turned two faces of a clutter box into a figurine's torso.
+  const SplitScene &scene = splitScene ();
+  pcl::PointCloud<pcl::PointXYZL> cloud = scene.cloud;
+  constexpr std::uint32_t kTopLabel = 9;
+  std::size_t top = 0;
+  for (auto &p : cloud)
+    if (std::isfinite (p.x) && p.label == scene.cube_label && p.z > 29.5f)
+    {
+      p.label = kTopLabel;
+      ++top;
+    }
+  ASSERT_GT (top, 200u);
+  const std::vector<SuperquadricPart> parts = fitRegions (cloud);
+  std::vector<PartSeam> seams;
+  std::string error;
+  ASSERT_TRUE (findPartSeams (cloud, 3.0, 3, seams, error)) << error;
+  const auto seam = std::find_if (seams.begin (), seams.end (), [&] (const PartSeam &s) {
+    return s.label_a == std::min (scene.cube_label, kTopLabel) && s.label_b == std::max (scene.cube_label, kTopLabel);
+  });
+  ASSERT_NE (seam, seams.end ());
+  EXPECT_GT (seam->fold_deg, 60.0);
+
+  PartGroupingOptions loose;
+  loose.max_rms_ratio = 100.0;
+  loose.max_members = 2;
+  std::vector<ScenePartGroup> groups;
+  ASSERT_TRUE (groupAdjacentParts (cloud, parts, loose, groups, error)) << error;
+  EXPECT_FALSE (hasGroup (groups, {scene.cube_label, kTopLabel}));
+  EXPECT_TRUE (hasGroup (groups, {scene.cylinder_label, kSplitLabel}));
+  // Without the ridge check the ratio alone decides: at 100 the faces are grouped.
+  loose.max_convex_fold_deg = 180.0;
+  ASSERT_TRUE (groupAdjacentParts (cloud, parts, loose, groups, error)) << error;
+  EXPECT_TRUE (hasGroup (groups, {scene.cube_label, kTopLabel}));
+}
+
 TEST (PartGrouping, SameGroupsWhateverTheThreadCount)
 {
   const SplitScene &scene = splitScene ();
@@ -232,6 +280,8 @@ TEST (PartGrouping, RefusesBadInput)
            [] (PartGroupingOptions &o) { o.max_candidates = 0; },
            [] (PartGroupingOptions &o) { o.max_concave_fold_deg = -1.0; },
            [] (PartGroupingOptions &o) { o.max_concave_fold_deg = NAN; },
+           [] (PartGroupingOptions &o) { o.max_convex_fold_deg = -1.0; },
+           [] (PartGroupingOptions &o) { o.max_convex_fold_deg = NAN; },
            [] (PartGroupingOptions &o) { o.seam_band = 0; }})
   {
     PartGroupingOptions options;

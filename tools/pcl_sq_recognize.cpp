@@ -79,6 +79,10 @@ printHelp (const char *name)
               "                     boundary (two solids meeting, as a limb meets the torso) are never\n"
               "                     grouped; 180 = no check                                   (default: %g)\n",
               sq::PartGroupingOptions ().max_concave_fold_deg);
+  print_info ("  -group_convex A    parts whose surface folds outward by more than A degrees across their\n"
+              "                     boundary (a ridge: two faces of a box, not a smooth part cut in two)\n"
+              "                     are never grouped; 180 = no check                         (default: %g)\n",
+              sq::PartGroupingOptions ().max_convex_fold_deg);
   print_info ("  -threshold D       raw range image: the segmentation's distance threshold, 0 = estimate\n"
               "                     (pcl_sq_segment -threshold)                                (default: 0)\n");
   print_info ("  -smooth R          raw range image: smooth quantised depth first, radius R pixels, 0 = off\n"
@@ -136,6 +140,7 @@ main (int argc, char **argv)
   parse_argument (argc, argv, "-render", render_path);
   double max_detections = 16, paper_order = 0, group_parts = sq::PartGroupingOptions ().max_rms_ratio;
   double group_fold = sq::PartGroupingOptions ().max_concave_fold_deg;
+  double group_convex = sq::PartGroupingOptions ().max_convex_fold_deg;
   const bool group_parts_given = find_argument (argc, argv, "-group_parts") >= 0;
   sq::VerificationOptions verification;
   double anchor_depth = verification.anchor_depth ? 1 : 0;
@@ -150,6 +155,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-group_convex", group_convex) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", segment_threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth))
     return 1;
@@ -172,6 +178,8 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-group_parts must be an RMS ratio in (0, 100], or 0 (off)");
   if (!(group_fold >= 0 && group_fold <= 180))
     return pcl_sq_tools::fail (kTool, "-group_fold must be an angle in [0, 180] degrees (180 = no check)");
+  if (!(group_convex >= 0 && group_convex <= 180))
+    return pcl_sq_tools::fail (kTool, "-group_convex must be an angle in [0, 180] degrees (180 = no check)");
   if (!(segment_threshold >= 0) || !std::isfinite (segment_threshold))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (!(smooth >= 0 && smooth <= 50) || std::floor (smooth) != smooth)
@@ -184,7 +192,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
-                                                   "-free_space", "-anchor_depth", "-group_parts", "-group_fold", "-threshold", "-smooth",
+                                                   "-free_space", "-anchor_depth", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
@@ -316,6 +324,7 @@ main (int argc, char **argv)
     sq::PartGroupingOptions grouping;
     grouping.max_rms_ratio = group_parts;
     grouping.max_concave_fold_deg = group_fold;
+    grouping.max_convex_fold_deg = group_convex;
     recognition.setPartGrouping (true);
     recognition.setPartGroupingOptions (grouping);
   }

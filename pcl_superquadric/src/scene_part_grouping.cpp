@@ -62,10 +62,12 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
   if (!(options.max_gap_factor > 0.0) || !std::isfinite (options.max_gap_factor) || options.min_contact < 1 ||
       !(options.max_rms_ratio > 0.0) || !std::isfinite (options.max_rms_ratio) || !(options.min_rms >= 0.0) ||
       !std::isfinite (options.min_rms) || options.min_region_points < 1 || options.max_members < 2 ||
-      options.max_candidates < 1 || !(options.max_concave_fold_deg >= 0.0) || options.seam_band < 1)
+      options.max_candidates < 1 || !(options.max_concave_fold_deg >= 0.0) ||
+      !(options.max_convex_fold_deg >= 0.0) || options.seam_band < 1)
   {
     error = "invalid part grouping options (gap factor and RMS ratio must be finite and > 0, RMS floor finite and "
-            ">= 0, contact, region size, candidates and seam band >= 1, members >= 2, concave fold >= 0 degrees)";
+            ">= 0, contact, region size, candidates and seam band >= 1, members >= 2, concave and convex folds >= 0 "
+            "degrees)";
     return false;
   }
   const Eigen::Vector3d view_point = cloud.sensor_origin_.head<3> ().cast<double> ();
@@ -95,7 +97,8 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
     return static_cast<int> (regions[i].size ()) >= options.min_region_points &&
            (part.type == PartModelType::PLANE || (part.type == PartModelType::SUPERQUADRIC && part.model.isValid ()));
   };
-  // Touching pairs of usable parts; those meeting in a concave fold (two solids, not one split) never share a group.
+  // Touching pairs of usable parts; those meeting in a concave fold (two solids, not one split) or across a sharp
+  // ridge (two faces of a box) never share a group.
   std::vector<std::vector<std::size_t>> neighbours (parts.size ());
   std::set<std::pair<std::size_t, std::size_t>> creased;
   for (const PartSeam &seam : seams)
@@ -106,7 +109,7 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
       continue;
     neighbours[a->second].push_back (b->second);
     neighbours[b->second].push_back (a->second);
-    if (seam.fold_deg < -options.max_concave_fold_deg)
+    if (seam.fold_deg < -options.max_concave_fold_deg || seam.fold_deg > options.max_convex_fold_deg)
       creased.insert (std::minmax (a->second, b->second));
   }
   const auto creaseFree = [&] (const std::vector<std::size_t> &members) {

@@ -27,14 +27,22 @@ struct PartGroupingOptions
   int min_contact {5};
   /** One superquadric must explain the two parts' points together with an RMS distance of at most this factor
     * times the pooled RMS distance of each part to its own model (superquadric: radial distance; plane: distance
-    * to the plane); the pooled RMS is taken at least min_rms. */
-  double max_rms_ratio {1.5};
+    * to the plane); the pooled RMS is taken at least min_rms. (2.5 since the ridge check, max_convex_fold_deg; it
+    * was 1.5. README, "Part grouping", has what other values do on the benchmark and on two held-out sets.) */
+  double max_rms_ratio {2.5};
   /** Floor of the pooled RMS distance (cloud units; 0: none). Keeps two exact parts (RMS 0) groupable. */
   double min_rms {0.0};
   /** Two touching parts whose surface folds inward across their boundary by more than this many degrees
     * (PartSeam::fold_deg below minus this; findPartSeams()) are two solids meeting, as a limb meets the torso, and
-    * never share a group; pieces of one solid meet smoothly or across a convex edge. 180 (or more): no check. */
+    * never share a group. 180 (or more): no check. */
   double max_concave_fold_deg {10.0};
+  /** Two touching parts whose surface folds outward across their boundary by more than this many degrees (a ridge:
+    * PartSeam::fold_deg above this) never share a group either. Grouping rejoins the pieces of a smooth part that
+    * the segmentation cut in two, which meet smoothly; across a sharp ridge lie two faces of a polyhedral solid
+    * (a box), which the segmentation describes as planes on purpose. (Measured on the benchmark segmentations,
+    * README "Part grouping": pieces of one figurine part fold by at most 35 degrees but for one arm's end cap,
+    * faces of boxes and blocks by 70-90.) 180 (or more): no check. */
+  double max_convex_fold_deg {45.0};
   /** Half width in pixels of the band on each side of a boundary whose points give the fold. */
   int seam_band {3};
   /** Fewest points in each part's region (smaller regions are not grouped). */
@@ -61,7 +69,8 @@ struct ScenePartGroup
 /** \brief Candidate groups of scene parts for part-level recognition over an imperfect segmentation: a part
   * covered by two segments (a torso in two pieces, or a superquadric and a plane strip) is also offered as the one
   * superquadric fitted to both. For every pair of scene parts (superquadrics or planes) that touch in the labelled
-  * range image and do not meet in a concave fold (findPartSeams(), PartGroupingOptions::max_concave_fold_deg),
+  * range image and do not meet in a concave fold or across a sharp ridge (findPartSeams(),
+  * PartGroupingOptions::max_concave_fold_deg and max_convex_fold_deg),
   * the segmenter's final superquadric fit (SuperquadricFamily: fit, then refine seen from the cloud's
   * sensor_origin_) is made to the union of their points, and the pair is kept when that fit's RMS radial distance
   * is at most PartGroupingOptions::max_rms_ratio times the parts' pooled own RMS. A kept group is grown by each
