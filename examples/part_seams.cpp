@@ -4,7 +4,8 @@
  * Shows: findPartSeams on an organized labelled scan (here the simulator's ground-truth part labels): per pair of
  * touching labels the contacts and the fold, positive over a convex edge of one solid, negative where two solids
  * meet (a limb on the torso), about 0 across a smooth surface. groupAdjacentParts never groups parts whose fold is
- * below -PartGroupingOptions::max_concave_fold_deg.
+ * below -PartGroupingOptions::max_concave_fold_deg (two solids) or above max_convex_fold_deg (a ridge: two faces of
+ * a box).
  */
 #include <pcl/superquadric/part_seam.h>
 #include <pcl/superquadric/scene_part_grouping.h>
@@ -47,14 +48,17 @@ main (int argc, char **argv)
     return 1;
   }
   const double limit = sq::PartGroupingOptions ().max_concave_fold_deg;
-  int inward = 0;
+  const double ridge = sq::PartGroupingOptions ().max_convex_fold_deg;
+  int inward = 0, outward = 0;
   for (const sq::PartSeam &s : seams)
   {
     std::cout << "seam " << s.label_a << "-" << s.label_b << ": " << s.contacts << " contacts (" << s.measured
               << " measured), fold " << s.fold_deg << " deg\n";
     inward += s.fold_deg < -limit;
+    outward += s.fold_deg > ridge;
   }
   std::cout << seams.size () << " seams, " << inward << " fold inward by more than " << limit
-            << " degrees (two solids meeting: never grouped)\n";
+            << " degrees (two solids meeting), " << outward << " outward by more than " << ridge
+            << " (a ridge): never grouped\n";
   return 0;
 }
