@@ -110,14 +110,14 @@ assert len(objects) == 2 and len(claimed) == 2 and false_positives == 0, (result
 PY
 else grep -c '"model": "figurine"' "$work/det_s02.json" | grep -qx 2; fi
 # -group_convex likewise for ridges (outward folds; two faces of a box), on the segmented scan (the ground-truth parts
-# have no piece of one part beside another), with the inward check off: 0 keeps fewer groups than 180, the default
-# lies between (measured: 541, 552, 560).
+# have no piece of one part beside another), at R = 3 with the inward check off: 0 keeps fewer groups than 180, the
+# default lies between (measured: 1, 7, 8; at R = 100 over 500 groups, a minute a run).
 ridge_groups_with () {
   "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -o "$work/det_fold.json" -cloud "$work/s02.labels.pcd" \
-    -group_parts 100 -group_fold 180 -group_convex "$1" 2>/dev/null | sed -n 's/.* \([0-9][0-9]*\) part groups.*/\1/p'
+    -group_parts 3 -group_fold 180 -group_convex "$1" 2>/dev/null | sed -n 's/.* \([0-9][0-9]*\) part groups.*/\1/p'
 }
 c0=$(ridge_groups_with 0); c45=$(ridge_groups_with 45); c180=$(ridge_groups_with 180)
-echo "groups of the segmented scan at R = 100 without the fold check: ridge 0: $c0, 45: $c45, 180: $c180"
+echo "groups of the segmented scan at R = 3 without the fold check: ridge 0: $c0, 45: $c45, 180: $c180"
 [ -n "$c0" ] && [ -n "$c180" ] && [ "$c0" -le "$c45" ] && [ "$c45" -le "$c180" ] && [ "$c0" -lt "$c180" ]
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
