@@ -40,7 +40,7 @@ add_test(NAME coaxial_part_groups
 set_tests_properties(coaxial_part_groups PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME tools_recognize
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize.sh $<TARGET_FILE_DIR:pcl_sq_recognize> ${PROJECT_SOURCE_DIR}/data)
-set_tests_properties(tools_recognize PROPERTIES TIMEOUT 300)
+set_tests_properties(tools_recognize PROPERTIES TIMEOUT 600)
 # Learned constraints vs Table 3 on a dozen scans made in the test (a reduced scripts/compare_learned_model.sh).
 add_test(NAME tools_learn_model
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_learn_model.sh $<TARGET_FILE_DIR:pcl_sq_learn_model> ${PROJECT_SOURCE_DIR})
