@@ -21,6 +21,11 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_recognize_figurine ${PROJECT_SOURCE_DIR}/data/models/figurine.json
                    ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd)
   set_tests_properties(example_recognize_figurine PROPERTIES PASS_REGULAR_EXPRESSION "2 detection\\(s\\)")
+  add_test(NAME example_recognize_figurine_scan
+           COMMAND example_recognize_figurine ${PROJECT_SOURCE_DIR}/data/models/figurine.json
+                   ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.pcd)
+  set_tests_properties(example_recognize_figurine_scan PROPERTIES
+                       PASS_REGULAR_EXPRESSION "real matches, torso at [^\n]*, [0-9.e-]+ of its visible surface in free space")
   add_test(NAME example_make_single_part_model
            COMMAND example_make_single_part_model ${PROJECT_SOURCE_DIR}/data/clouds/superellipsoid_one_sided.pcd)
   set_tests_properties(example_make_single_part_model PROPERTIES PASS_REGULAR_EXPRESSION "1 detection\\(s\\), centre")

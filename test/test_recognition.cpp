@@ -526,6 +526,38 @@ correctInterpretation (const sq::ObjectModel &figurine, const sq::ScanResult &sc
       assignment[label - 1] = static_cast<int> (s);
   }
 }
+/** Free-space reasoning over a simulated scan (its points and sensor origin). */
+std::shared_ptr<sq::FreeSpaceCheck>
+freeSpace (const pcl::PointCloud<pcl::PointXYZL> &cloud)
+{
+  Eigen::Matrix3Xd points (3, cloud.size ());
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+    points.col (static_cast<Eigen::Index> (i)) = cloud[i].getVector3fMap ().cast<double> ();
+  auto check = std::make_shared<sq::FreeSpaceCheck> ();
+  std::string error;
+  EXPECT_TRUE (check->setObservation (points, cloud.sensor_origin_.head<3> ().cast<double> (), error)) << error;
+  return check;
+}
+
+/** A simulated figurine scan, a scan of the same place without it, and the figurine's correct interpretation. */
+struct LookedThroughScene
+{
+  sq::ObjectModel figurine;
+  sq::ScanResult scan, empty;
+  std::vector<Eigen::Matrix3Xd> regions;
+  std::vector<int> assignment;
+};
+
+LookedThroughScene
+lookedThroughScene ()
+{
+  LookedThroughScene scene;
+  scene.figurine = loadModel ("figurine.json");
+  scene.scan = simulateFigurine (true, 7);
+  scene.empty = simulateFigurine (false, 7);
+  correctInterpretation (scene.figurine, scene.scan, scene.regions, scene.assignment);
+  return scene;
+}
 } // namespace
 
 TEST (FigurineRecognition, SimulatedScanWithRangeImageVerification)
@@ -558,22 +590,12 @@ TEST (FigurineRecognition, FreeSpaceRejectsPartsTheSensorLookedThrough)
 {
   // The correct interpretation of a simulated scan, verified against the scan itself and against a scan of the
   // same place without the figurine (the sensor saw the table where the figurine's parts are claimed).
-  const sq::ObjectModel figurine = loadModel ("figurine.json");
-  const sq::ScanResult scan = simulateFigurine (true, 7);
-  const sq::ScanResult empty = simulateFigurine (false, 7);
-  std::vector<Eigen::Matrix3Xd> regions;
-  std::vector<int> assignment;
-  correctInterpretation (figurine, scan, regions, assignment);
+  const LookedThroughScene scene = lookedThroughScene ();
+  const sq::ObjectModel &figurine = scene.figurine;
+  const sq::ScanResult &scan = scene.scan, &empty = scene.empty;
+  const std::vector<Eigen::Matrix3Xd> &regions = scene.regions;
+  const std::vector<int> &assignment = scene.assignment;
   ASSERT_GE (std::count_if (assignment.begin (), assignment.end (), [] (int a) { return a >= 0; }), 8);
-  auto freeSpace = [] (const pcl::PointCloud<pcl::PointXYZL> &cloud) {
-    Eigen::Matrix3Xd points (3, cloud.size ());
-    for (std::size_t i = 0; i < cloud.size (); ++i)
-      points.col (static_cast<Eigen::Index> (i)) = cloud[i].getVector3fMap ().cast<double> ();
-    auto check = std::make_shared<sq::FreeSpaceCheck> ();
-    std::string error;
-    EXPECT_TRUE (check->setObservation (points, cloud.sensor_origin_.head<3> ().cast<double> (), error)) << error;
-    return check;
-  };
   sq::InterpretationVerifier verifier;
   verifier.setModel (figurine);
   verifier.setSceneParts (scan.parts);
@@ -594,10 +616,79 @@ TEST (FigurineRecognition, FreeSpaceRejectsPartsTheSensorLookedThrough)
   // The check off: accepted whatever the free space says; no check set: accepted too.
   sq::VerificationOptions off;
   off.max_free_space_fraction = 1.0;
+  off.max_object_free_space_fraction = 1.0;
   verifier.setOptions (off);
   EXPECT_TRUE (verifier.verify (assignment).accepted ());
   verifier.setOptions (sq::VerificationOptions ());
   verifier.setFreeSpaceCheck (nullptr);
+  EXPECT_TRUE (verifier.verify (assignment).accepted ());
+}
+
+TEST (FigurineRecognition, TheWholeObjectIsJudgedAgainstFreeSpaceAndByItsScore)
+{
+  // The object-level free-space check pools the samples of all judged parts; the score threshold is P - margin.
+  const LookedThroughScene scene = lookedThroughScene ();
+  const sq::ObjectModel &figurine = scene.figurine;
+  const sq::ScanResult &scan = scene.scan, &empty = scene.empty;
+  const std::vector<Eigen::Matrix3Xd> &regions = scene.regions;
+  const std::vector<int> &assignment = scene.assignment;
+  sq::VerificationOptions object_only; // the per-part check off, the object check on
+  object_only.max_free_space_fraction = 1.0;
+  object_only.max_object_free_space_fraction = 0.1;
+  sq::InterpretationVerifier verifier;
+  verifier.setModel (figurine);
+  verifier.setSceneParts (scan.parts);
+  verifier.setRegions (regions);
+  verifier.setOptions (object_only);
+  verifier.setFreeSpaceCheck (freeSpace (scan.cloud));
+  const sq::VerificationResult seen = verifier.verify (assignment);
+  ASSERT_TRUE (seen.accepted ()) << seen.reason;
+  // The pooled fraction is a weighted mean of the parts' fractions.
+  double lo = 1.0, hi = 0.0;
+  for (const double f : seen.part_free_space)
+    if (f >= 0.0)
+    {
+      lo = std::min (lo, f);
+      hi = std::max (hi, f);
+    }
+  ASSERT_LE (lo, hi);
+  EXPECT_GE (seen.free_space, lo - 1e-12);
+  EXPECT_LE (seen.free_space, hi + 1e-12);
+  EXPECT_LE (seen.free_space, 0.1);
+
+  verifier.setFreeSpaceCheck (freeSpace (empty.cloud));
+  const sq::VerificationResult looked_through = verifier.verify (assignment);
+  EXPECT_EQ (looked_through.stage, sq::VerificationStage::FREE_SPACE) << looked_through.reason;
+  EXPECT_NE (looked_through.reason.find ("the object"), std::string::npos) << looked_through.reason;
+  sq::VerificationOptions off = object_only;
+  off.max_object_free_space_fraction = 1.0;
+  verifier.setOptions (off);
+  const sq::VerificationResult unjudged = verifier.verify (assignment);
+  EXPECT_TRUE (unjudged.accepted ()) << unjudged.reason;
+  EXPECT_EQ (unjudged.free_space, -1.0); // neither check on: nothing is computed
+
+  // Score: accepted at margin 1 with real matches R and score S < R; P = R and a margin just under R - S rejects it,
+  // just over R - S accepts it.
+  sq::ObjectModel strict = figurine;
+  verifier.setFreeSpaceCheck (nullptr);
+  sq::VerificationOptions no_score;
+  no_score.score_margin = 1.0;
+  verifier.setOptions (no_score);
+  const sq::VerificationResult plain = verifier.verify (assignment);
+  ASSERT_TRUE (plain.accepted ()) << plain.reason;
+  const double gap = plain.real_matches - plain.score;
+  ASSERT_GT (gap, 0.02);
+  ASSERT_LT (gap, 0.98);
+  strict.verification.min_real_matches = plain.real_matches;
+  verifier.setModel (strict);
+  sq::VerificationOptions margin = no_score;
+  margin.score_margin = gap - 0.01;
+  verifier.setOptions (margin);
+  const sq::VerificationResult low = verifier.verify (assignment);
+  EXPECT_EQ (low.stage, sq::VerificationStage::SCORE) << low.reason;
+  EXPECT_STREQ (sq::toString (low.stage), "score");
+  margin.score_margin = gap + 0.01;
+  verifier.setOptions (margin);
   EXPECT_TRUE (verifier.verify (assignment).accepted ());
 }
 
@@ -820,7 +911,20 @@ TEST (FigurineRecognition, BadInput)
     options.free_space_margin_factor = bad;
     recognition.setVerificationOptions (options);
     EXPECT_FALSE (recognition.recognize (detections)) << bad;
+    options = sq::VerificationOptions ();
+    options.max_object_free_space_fraction = bad;
+    recognition.setVerificationOptions (options);
+    EXPECT_FALSE (recognition.recognize (detections)) << bad;
   }
+  for (double bad : {-0.1, 1.5, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    sq::VerificationOptions options;
+    options.score_margin = bad;
+    recognition.setVerificationOptions (options);
+    EXPECT_FALSE (recognition.recognize (detections)) << bad;
+  }
+  recognition.setVerificationOptions (sq::VerificationOptions ());
+  EXPECT_TRUE (recognition.recognize (detections));
 }
 
 TEST (RecognitionIO, DetectionsJson)

@@ -58,11 +58,27 @@ grep -Eq " inconsistent \[accepted\] (volume|extended volume|size|shape|distance
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) >= 1, d" "$work/det3.json"
 grep -q '"model": "figurine"' "$work/det3.json"
 # The labelled scan is organized and carries its VIEWPOINT: the matched parts are judged against free space
-# (a fraction per part, small for the right figurine); without the scan, or with -free_space 1, they are not.
-json_ok "import json,sys; d=json.load(open(sys.argv[1])); f=[p['free_space'] for p in d['detections'][0]['parts'] if p['error'] is not None and p['free_space'] is not None]; assert len(f) >= 5 and max(f) <= 0.3, f" "$work/det3.json"
-json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']), d" "$work/det.json"
-"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3off.json" -cloud "$scans/complex_scene02.pcd" -free_space 1 > /dev/null 2>&1
-json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']), d" "$work/det3off.json"
+# (a fraction per part, small for the right figurine) and so is the whole object (its pooled fraction, a weighted
+# mean of the parts', within -object_free_space 0.1); without the scan, or with -free_space 1 -object_free_space 1,
+# they are not.
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); x=d['detections'][0]; f=[p['free_space'] for p in x['parts'] if p['error'] is not None and p['free_space'] is not None]; assert len(f) >= 5 and max(f) <= 0.3, f; assert min(f) - 1e-9 <= x['free_space'] <= min(0.1, max(f)) + 1e-9, (x['free_space'], f)" "$work/det3.json"
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']) and all(x['free_space'] is None for x in d['detections']), d" "$work/det.json"
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3off.json" -cloud "$scans/complex_scene02.pcd" -free_space 1 -object_free_space 1 > /dev/null 2>&1
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']) and all(x['free_space'] is None for x in d['detections']), d" "$work/det3off.json"
+# -object_free_space 0 refuses every detection with any part in free space; the part check alone (-free_space 1)
+# still computes the fractions for the object check.
+"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3obj.json" -cloud "$scans/complex_scene02.pcd" -free_space 1 -object_free_space 0 > /dev/null 2>&1
+json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(x['free_space'] == 0 for x in d['detections']), d" "$work/det3obj.json"
+# The score threshold P - M (-score_margin M, off by default): with P raised to 9, the 9-match detection (score
+# under 9) is refused at M = 0 and kept at the off value 1 and at 0.5 as long as its score is at least 8.5.
+sed 's/"min_real_matches": 5/"min_real_matches": 9/' "$models/figurine.json" > "$work/figurine_p9.json"
+grep -q '"min_real_matches": 9' "$work/figurine_p9.json"
+for m in 0 0.5 1; do
+  "$tool" "$scans/complex_scene02.gt.pcd" "$work/figurine_p9.json" -o "$work/det3score$m.json" -cloud "$scans/complex_scene02.pcd" -score_margin $m > /dev/null 2>&1
+done
+json_ok "import json,sys; d=json.load(open(sys.argv[1]))['detections']; assert len(d) == 1 and d[0]['real_matches'] == 9 and 8 < d[0]['score'] < 9, d" "$work/det3score1.json"
+json_ok "import json,sys; d=json.load(open(sys.argv[1]))['detections']; assert d == [], d" "$work/det3score0.json"
+json_ok "import json,sys; d=json.load(open(sys.argv[1]))['detections']; s=json.load(open('$work/det3score1.json'))['detections'][0]['score']; assert len(d) == (1 if s >= 8.5 else 0), (d, s)" "$work/det3score0.5.json"
 # Depth anchoring (-anchor_depth 1) needs the range image: without it the result is the default's byte for byte;
 # with it the figurines are still found; -anchor_depth 0 is the default.
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_nocloud.json" > /dev/null 2>&1
@@ -151,6 +167,11 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -tolerance nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -free_space -0.5
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -free_space nan
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -object_free_space -0.5
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -object_free_space nan
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -score_margin -0.1
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -score_margin 1.5
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -score_margin nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -anchor_depth 2
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts -1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts 101

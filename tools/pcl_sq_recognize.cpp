@@ -65,6 +65,14 @@ printHelp (const char *name)
               "                     than this fraction of its visible surface lies where the sensor saw\n"
               "                     through it (the scan's VIEWPOINT is the sensor); 1 = off  (default: %g)\n",
               v.max_free_space_fraction);
+  print_info ("  -object_free_space F  with a range image: an interpretation fails when more than this\n"
+              "                     fraction of the visible surface of all its judged parts together lies\n"
+              "                     where the sensor saw through it; 1 = off             (default: %g)\n",
+              v.max_object_free_space_fraction);
+  print_info ("  -score_margin M    an interpretation scoring below P - M fails (score: real matches minus\n"
+              "                     their mean normalised refit error, error / E or pole displacement / D_i;\n"
+              "                     P: the model's size threshold); [0, 1], 1 = off     (default: %g)\n",
+              v.score_margin);
   print_info ("  -anchor_depth 0|1  with a range image: 1 = the configuration takes each matched part's centre\n"
               "                     along the line of sight from a pose-only refit of the model part to its\n"
               "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
@@ -152,6 +160,8 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
       !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
       !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-object_free_space", verification.max_object_free_space_fraction) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-score_margin", verification.score_margin) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
@@ -171,6 +181,10 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
   if (!(verification.max_free_space_fraction >= 0) || !std::isfinite (verification.max_free_space_fraction))
     return pcl_sq_tools::fail (kTool, "-free_space must be a number >= 0 (1 or more: no free-space check)");
+  if (!(verification.max_object_free_space_fraction >= 0) || !std::isfinite (verification.max_object_free_space_fraction))
+    return pcl_sq_tools::fail (kTool, "-object_free_space must be a number >= 0 (1 or more: no object check)");
+  if (!(verification.score_margin >= 0 && verification.score_margin <= 1))
+    return pcl_sq_tools::fail (kTool, "-score_margin must be a number in [0, 1] (1: no score threshold)");
   if (anchor_depth != 0 && anchor_depth != 1)
     return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
   verification.anchor_depth = anchor_depth == 1;
@@ -192,7 +206,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
-                                                   "-free_space", "-anchor_depth", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
+                                                   "-free_space", "-object_free_space", "-score_margin", "-anchor_depth", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))

@@ -134,11 +134,12 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     return false;
   }
   const VerificationOptions &v = verification_options_;
-  if (!(v.max_free_space_fraction >= 0.0) || !(v.free_space_margin_factor >= 0.0) ||
+  if (!(v.max_free_space_fraction >= 0.0) || !(v.max_object_free_space_fraction >= 0.0) ||
+      !(v.free_space_margin_factor >= 0.0) || !(v.score_margin >= 0.0 && v.score_margin <= 1.0) ||
       !std::isfinite (v.free_space_margin_factor) || v.free_space_samples < 0 || v.min_free_space_samples < 0)
   {
-    PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] invalid free-space options (fraction "
-               "and margin factor must be numbers >= 0, sample counts >= 0)\n");
+    PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] invalid verification options (free-space "
+               "fractions and margin factor must be numbers >= 0, sample counts >= 0, the score margin in [0, 1])\n");
     return false;
   }
   for (const ObjectModel &model : models_)
@@ -183,7 +184,9 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
   {
     regions = regionsFromCloud (*cloud_, scene_, verification_options_.min_region_points);
     // Free space needs one viewpoint: an organized cloud (a range image); an unorganized one may merge views.
-    if (verification_options_.max_free_space_fraction < 1.0 && cloud_->isOrganized ())
+    if ((verification_options_.max_free_space_fraction < 1.0 ||
+         verification_options_.max_object_free_space_fraction < 1.0) &&
+        cloud_->isOrganized ())
     {
       Eigen::Matrix3Xd points (3, cloud_->size ());
       for (std::size_t i = 0; i < cloud_->size (); ++i)
@@ -277,6 +280,7 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     h.parts = r.verification.refitted;
     h.part_errors = r.verification.part_error;
     h.part_free_space = r.verification.part_free_space;
+    h.free_space = r.verification.free_space;
     for (std::size_t i = 0; i < model.parts.size (); ++i)
     {
       PartMatch match;

@@ -97,6 +97,7 @@ toString (VerificationStage stage)
   case VerificationStage::FIT_ERROR: return "fit_error";
   case VerificationStage::POLE_DISPLACEMENT: return "pole_displacement";
   case VerificationStage::FREE_SPACE: return "free_space";
+  case VerificationStage::SCORE: return "score";
   case VerificationStage::NO_POINTS: return "no_points";
   }
   return "unknown";
@@ -565,7 +566,8 @@ InterpretationVerifier::refitter () const
 
 bool
 InterpretationVerifier::refitPart (int j, int scene_index, const SuperquadricFitter &fitter,
-                                   VerificationResult &result, double &normalised) const
+                                   VerificationResult &result, double &normalised,
+                                   FreeSpaceCounts &judged) const
 {
   const auto reject = [&result] (VerificationStage stage, const std::string &reason) {
     result.stage = stage;
@@ -599,13 +601,17 @@ InterpretationVerifier::refitPart (int j, int scene_index, const SuperquadricFit
                                                        " > E = " + fmt (model_.verification.max_fit_error));
     normalised = fit.rms_distance / model_.verification.max_fit_error;
   }
-  if (free_space_ && free_space_->isReady () && options_.max_free_space_fraction < 1.0)
+  if (free_space_ && free_space_->isReady () &&
+      (options_.max_free_space_fraction < 1.0 || options_.max_object_free_space_fraction < 1.0))
   {
     FreeSpaceCounts counts;
     const double fraction = freeSpaceFraction (j, scene_index, fit.model, counts);
     if (fraction >= 0.0)
     {
       result.part_free_space[j] = fraction;
+      judged.violating += counts.violating;
+      judged.explained += counts.explained;
+      judged.occluded += counts.occluded;
       if (fraction > options_.max_free_space_fraction)
         return reject (VerificationStage::FREE_SPACE,
                        what + ": " + std::to_string (counts.violating) + " of " + std::to_string (counts.observed ()) +
@@ -710,16 +716,35 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
   result.part_error.assign (n, -1.0);
   result.part_free_space.assign (n, -1.0);
   double normalised_sum = 0.0;
+  FreeSpaceCounts judged;
+  int judged_parts = 0;
   for (std::size_t j = 0; j < n; ++j)
   {
     if (assignment[j] < 0)
       continue;
     double normalised = 0.0;
-    if (!refitPart (static_cast<int> (j), assignment[j], fitter, result, normalised))
+    if (!refitPart (static_cast<int> (j), assignment[j], fitter, result, normalised, judged))
       return result;
     normalised_sum += normalised;
+    judged_parts += result.part_free_space[j] >= 0.0;
+  }
+  if (judged.observed () > 0)
+  {
+    result.free_space = judged.violatingFraction ();
+    // One judged part is the part check's business (max_free_space_fraction).
+    if (judged_parts >= 2 && result.free_space > options_.max_object_free_space_fraction)
+      return reject (VerificationStage::FREE_SPACE,
+                     "the object: " + std::to_string (judged.violating) + " of " + std::to_string (judged.observed ()) +
+                         " visible surface samples of its parts (" + fmt (result.free_space) + " > " +
+                         fmt (options_.max_object_free_space_fraction) + ") lie where the sensor saw through");
   }
   result.score = result.real_matches - normalised_sum / result.real_matches;
+  const double min_score = model_.verification.min_real_matches - options_.score_margin;
+  // Only where one more part could pay for the error: a model of P parts (a one-part model) is left to E and D_i.
+  if (options_.score_margin < 1.0 && static_cast<int> (n) > model_.verification.min_real_matches &&
+      result.score < min_score)
+    return reject (VerificationStage::SCORE, "score " + fmt (result.score) + " < P - " + fmt (options_.score_margin) +
+                                                 " = " + fmt (min_score));
   result.pose = result.refitted[central_].getPose ();
   return result;
 }

@@ -365,7 +365,8 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
   report = LearningReport ();
   report.examples = static_cast<int> (examples.size ());
   const ObjectModel open = openVerificationModel (model_);
-  const VerificationOptions verification_options = o.verification;
+  VerificationOptions verification_options = o.verification;
+  verification_options.score_margin = 1.0; // the learner observes the open model's refits; it never rejects them
   InterpretationVerifier joints; // only its model: the recovered parts joined to the central part
   joints.setModel (open);
   for (const LearningExample &example : examples)

@@ -52,6 +52,7 @@ detectionsToJson (const std::vector<RecognitionHypothesis> &detections)
     list.push_back ({{"model", h.model_name},
                      {"score", h.score},
                      {"real_matches", h.real_matches},
+                     {"free_space", h.free_space >= 0.0 ? json (h.free_space) : json (nullptr)},
                      {"matches", matches},
                      {"pose", pose},
                      {"parts", parts}});

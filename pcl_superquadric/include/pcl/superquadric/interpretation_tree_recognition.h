@@ -56,6 +56,8 @@ struct RecognitionHypothesis
   /** Per part: the free-space violating fraction of the refitted part (VerificationResult::part_free_space); -1 =
     * not judged. */
   std::vector<double> part_free_space;
+  /** The whole object's free-space fraction (VerificationResult::free_space); -1 = not judged. */
+  double free_space {-1.0};
 };
 
 /** \brief Part-level recognition of articulated objects with interpretation trees (Krivic & Solina, CVIU 2004).

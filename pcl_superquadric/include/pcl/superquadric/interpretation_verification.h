@@ -35,6 +35,7 @@ enum class VerificationStage
   FIT_ERROR,      ///< pose-only refit error above E (reliable parts)
   POLE_DISPLACEMENT, ///< pose-only refit moved a pole more than D_i (unreliable parts)
   FREE_SPACE,     ///< a refitted part's visible surface lies where the sensor saw through it (setFreeSpaceCheck())
+  SCORE,          ///< the score is below P - VerificationOptions::score_margin
   NO_POINTS       ///< a matched part has too few points to refit
 };
 
@@ -74,6 +75,24 @@ struct VerificationOptions
     * sets' ground-truth parts (Table 3 model, labelled scans) 99% of the parts of the accepted detections stay at
     * or under 0.11 (median 0); README, "Free space", has what stricter values do end to end. */
   double max_free_space_fraction {0.3};
+  /** Free space, the whole object (beyond the paper): an interpretation fails when more than this fraction of the
+    * observed surface samples of all its judged parts together (VerificationResult::free_space) lie in seen free
+    * space. A part may be partial and is allowed max_free_space_fraction on its own; an object made of several
+    * parts that each stand a little beside their data (clutter arranged like the model) is not a view of it. On the
+    * benchmark and held-out sets' segmentations the accepted true detections pool at most 0.13 (all but one at or
+    * under 0.08), clutter assemblies 0.07 to 0.22; README, "Free space of the whole object". Judged only with two
+    * or more judged parts (one is the part check's). 1 or more turns it off. */
+  double max_object_free_space_fraction {0.1};
+  /** Score threshold, relative to the size threshold P (VerificationParameters::min_real_matches; beyond the
+    * paper): an interpretation fails when its score (VerificationResult::score: real matches minus their mean
+    * normalised refit error, each error in [0, 1]) is below P - score_margin. At 0.5 an interpretation of only P
+    * parts must fit on average within half of its limits (E, D_i), while one more part pays for any error. Applied
+    * only to models with more parts than P (a one-part model is left to E and D_i). 1 (the default) turns it off:
+    * every interpretation of P or more parts scores above P - 1. Off by default because learned limits (E, D_i)
+    * are the largest errors of true examples: a true object seen with only P parts may fit worse than half of
+    * them, and a learned model should recognise its own examples; README, "Score threshold", has what 0.5 does on
+    * the held-out sets. Range [0, 1]. */
+  double score_margin {1.0};
   /** Free space: the margin is this factor times the part's smallest semi-axis (so it scales with the model:
     * millimetres for the figurine, centimetres for a person in metres), and at least the spread of the ranges the
     * sensor saw around the ray (FreeSpaceCheck::evaluate: its noise and depth steps, and silhouettes). */
@@ -107,6 +126,9 @@ struct VerificationResult
   /** Per model part: the free-space violating fraction of the refitted part; -1 when not judged (wildcard, no
     * FreeSpaceCheck, too few observed samples, or the part failed before). */
   std::vector<double> part_free_space;
+  /** The whole object's free-space fraction: violating over observed samples, summed over the judged parts (-1
+    * when none was judged). */
+  double free_space {-1.0};
   /** The object pose: the refitted central part's pose. */
   Eigen::Isometry3d pose {Eigen::Isometry3d::Identity ()};
 
@@ -212,7 +234,7 @@ private:
   VerificationResult verifyUncached (const std::vector<int> &assignment) const;
   SuperquadricFitter refitter () const;
   bool refitPart (int part, int scene_index, const SuperquadricFitter &fitter, VerificationResult &result,
-                  double &normalised) const;
+                  double &normalised, FreeSpaceCounts &judged) const;
   FitResult refit (int part, int scene_index, const Eigen::Matrix3Xd &points, const Superquadric &initial,
                    const SuperquadricFitter &fitter) const;
   bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
