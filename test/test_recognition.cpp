@@ -526,6 +526,7 @@ correctInterpretation (const sq::ObjectModel &figurine, const sq::ScanResult &sc
       assignment[label - 1] = static_cast<int> (s);
   }
 }
+
 /** Free-space reasoning over a simulated scan (its points and sensor origin). */
 std::shared_ptr<sq::FreeSpaceCheck>
 freeSpace (const pcl::PointCloud<pcl::PointXYZL> &cloud)

@@ -65,8 +65,8 @@ json_ok "import json,sys; d=json.load(open(sys.argv[1])); x=d['detections'][0]; 
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']) and all(x['free_space'] is None for x in d['detections']), d" "$work/det.json"
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3off.json" -cloud "$scans/complex_scene02.pcd" -free_space 1 -object_free_space 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(p['free_space'] is None for x in d['detections'] for p in x['parts']) and all(x['free_space'] is None for x in d['detections']), d" "$work/det3off.json"
-# -object_free_space 0 refuses every detection with any part in free space; the part check alone (-free_space 1)
-# still computes the fractions for the object check.
+# -object_free_space 0 refuses every detection with any part in free space; with the part check off (-free_space 1)
+# the fractions are still computed for the object check.
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3obj.json" -cloud "$scans/complex_scene02.pcd" -free_space 1 -object_free_space 0 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert all(x['free_space'] == 0 for x in d['detections']), d" "$work/det3obj.json"
 # The score threshold P - M (-score_margin M, off by default): with P raised to 9, the 9-match detection (score

@@ -184,9 +184,7 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
   {
     regions = regionsFromCloud (*cloud_, scene_, verification_options_.min_region_points);
     // Free space needs one viewpoint: an organized cloud (a range image); an unorganized one may merge views.
-    if ((verification_options_.max_free_space_fraction < 1.0 ||
-         verification_options_.max_object_free_space_fraction < 1.0) &&
-        cloud_->isOrganized ())
+    if (verification_options_.judgesFreeSpace () && cloud_->isOrganized ())
     {
       Eigen::Matrix3Xd points (3, cloud_->size ());
       for (std::size_t i = 0; i < cloud_->size (); ++i)

@@ -601,8 +601,7 @@ InterpretationVerifier::refitPart (int j, int scene_index, const SuperquadricFit
                                                        " > E = " + fmt (model_.verification.max_fit_error));
     normalised = fit.rms_distance / model_.verification.max_fit_error;
   }
-  if (free_space_ && free_space_->isReady () &&
-      (options_.max_free_space_fraction < 1.0 || options_.max_object_free_space_fraction < 1.0))
+  if (free_space_ && free_space_->isReady () && options_.judgesFreeSpace ())
   {
     FreeSpaceCounts counts;
     const double fraction = freeSpaceFraction (j, scene_index, fit.model, counts);

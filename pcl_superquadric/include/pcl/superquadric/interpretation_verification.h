@@ -93,6 +93,9 @@ struct VerificationOptions
     * them, and a learned model should recognise its own examples; README, "Score threshold", has what 0.5 does on
     * the held-out sets. Range [0, 1]. */
   double score_margin {1.0};
+  /** \brief True when either free-space check (a part's, the whole object's) is on: only then are the refitted
+    * parts judged against free space. */
+  bool judgesFreeSpace () const { return max_free_space_fraction < 1.0 || max_object_free_space_fraction < 1.0; }
   /** Free space: the margin is this factor times the part's smallest semi-axis (so it scales with the model:
     * millimetres for the figurine, centimetres for a person in metres), and at least the spread of the ranges the
     * sensor saw around the ray (FreeSpaceCheck::evaluate: its noise and depth steps, and silhouettes). */
