@@ -51,7 +51,7 @@ main (int argc, char **argv)
   }
   sq::ModelLearning learning;
   learning.setInputModel (model);
-  sq::LearningOptions options;          // margin 0.2, trim 0.05, ...
+  sq::LearningOptions options;          // margin 0.2, trim 0.05, no score margin, ...
   options.min_observations = 1;         // a demonstration on one or two scans; use >= 3 (the default) for real
   learning.setOptions (options);
   sq::ObjectModel learned;

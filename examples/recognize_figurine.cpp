@@ -42,7 +42,8 @@ main (int argc, char **argv)
   // Defaults: with an organized scan and its VIEWPOINT, a part fails with more than 30% of its visible surface where
   // the sensor saw through it, an interpretation with more than 10% of all its parts' (max_object_free_space_fraction).
   sq::VerificationOptions verification;
-  verification.score_margin = 0.5; // opt-in: an interpretation of only P parts must fit within half its limits
+  verification.score_margin = 0.5; // overrides the model's (figurine_segmented.json has 0.5, figurine.json none): an
+                                   // interpretation of only P parts must fit within half its limits
   recognition.setVerificationOptions (verification);
   std::vector<sq::RecognitionHypothesis> detections;
   if (!recognition.recognize (detections))

@@ -524,6 +524,8 @@ TEST (ModelLearning, VerificationThresholdsAndTheLearnedModelRecognisesItsExampl
   learning.setInputModel (model);
   sq::LearningOptions options;
   options.min_real_matches = 2;
+  options.margin = 0.4;       // as data/models/figurine_segmented.json
+  options.score_margin = 0.5; // the default, 1, writes none (below)
   learning.setOptions (options);
   const std::vector<sq::LearningExample> examples = toyExamples (model, 8, 0.08, 11);
   sq::ObjectModel learned;
@@ -537,26 +539,54 @@ TEST (ModelLearning, VerificationThresholdsAndTheLearnedModelRecognisesItsExampl
   EXPECT_TRUE (e->learned);
   EXPECT_EQ (d->observations, 8);
   EXPECT_EQ (e->observations, 8); // the body (no D) gives E
-  EXPECT_GE (learned.verification.max_pole_displacement.at ("arm"), d->observed_max * 1.2);
-  EXPECT_GE (learned.verification.max_fit_error, e->observed_max * 1.2);
+  EXPECT_GE (learned.verification.max_pole_displacement.at ("arm"), d->observed_max * (1.0 + options.margin));
+  EXPECT_GE (learned.verification.max_fit_error, e->observed_max * (1.0 + options.margin));
+  EXPECT_EQ (learned.verification.score_margin, 0.5); // written with the limits
+  {
+    sq::ModelLearning defaults;
+    defaults.setInputModel (model);
+    sq::LearningOptions d_options;
+    d_options.min_real_matches = 2;
+    defaults.setOptions (d_options);
+    sq::ObjectModel plain;
+    sq::LearningReport plain_report;
+    ASSERT_TRUE (defaults.learn (examples, plain, plain_report));
+    EXPECT_EQ (plain.verification.score_margin, 1.0); // none: the paper's verification
+    EXPECT_EQ (sq::toJson (plain).find ("score_margin"), std::string::npos);
+  }
   EXPECT_GT (learned.verification.max_fit_error, 0.0);
   EXPECT_LT (learned.verification.max_fit_error, 2.5); // exact surface points refit well: below the paper's E
   EXPECT_EQ (learned.verification.min_real_matches, 2);
 
-  // Every training example is recognised with the learned model, with the right matches.
+  // The learned limits hold every training example: with the score threshold off, each is recognised with the
+  // right matches. With the model's own score margin M (the examples show 2 of the 3 parts, P = 2), exactly those
+  // whose correct interpretation scores at least P - M are: one more part would pay for the error, a bare P parts
+  // must fit within half of the limits on average.
+  int refused = 0;
   for (const sq::LearningExample &example : examples)
   {
     sq::InterpretationTreeRecognition recognition;
     recognition.setObjectModels ({learned});
     recognition.setSceneParts (example.parts);
     recognition.setInputCloud (example.cloud);
+    sq::VerificationOptions no_score;
+    no_score.score_margin = 1.0;
+    recognition.setVerificationOptions (no_score);
     std::vector<sq::RecognitionHypothesis> detections;
     ASSERT_TRUE (recognition.recognize (detections));
     ASSERT_EQ (detections.size (), 1u);
     ASSERT_TRUE (detections[0].matches[0].scene_label && detections[0].matches[1].scene_label);
     EXPECT_EQ (*detections[0].matches[0].scene_label, 1u);
     EXPECT_EQ (*detections[0].matches[1].scene_label, 2u);
+    ASSERT_EQ (detections[0].real_matches, 2);
+    const bool passes = detections[0].score >= 2 - learned.verification.score_margin;
+    recognition.setVerificationOptions (sq::VerificationOptions ());
+    std::vector<sq::RecognitionHypothesis> with_margin;
+    ASSERT_TRUE (recognition.recognize (with_margin));
+    EXPECT_EQ (with_margin.size (), passes ? 1u : 0u) << "score " << detections[0].score;
+    refused += !passes;
   }
+  EXPECT_LT (refused, static_cast<int> (examples.size ())); // most fit within half of the limits
 }
 
 TEST (ModelLearning, AllConstraintsAddsSizeShapeAndParentDistances)
@@ -626,7 +656,9 @@ TEST (ModelLearning, BadInput)
   for (const auto &tweak : std::vector<std::function<void (sq::LearningOptions &)>> {
            [] (sq::LearningOptions &o) { o.margin = -0.1; }, [] (sq::LearningOptions &o) { o.margin = NAN; },
            [] (sq::LearningOptions &o) { o.min_overlap = 0.0; }, [] (sq::LearningOptions &o) { o.trim = 0.5; },
-           [] (sq::LearningOptions &o) { o.p_quantile = 1.5; }, [] (sq::LearningOptions &o) { o.min_points = 0; }})
+           [] (sq::LearningOptions &o) { o.p_quantile = 1.5; }, [] (sq::LearningOptions &o) { o.min_points = 0; },
+           [] (sq::LearningOptions &o) { o.score_margin = -0.1; }, [] (sq::LearningOptions &o) { o.score_margin = 1.5; },
+           [] (sq::LearningOptions &o) { o.score_margin = NAN; }})
   {
     sq::LearningOptions o;
     tweak (o);

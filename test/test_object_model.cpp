@@ -179,6 +179,7 @@ expectModelsEqual (const ObjectModel &a, const ObjectModel &b)
   EXPECT_EQ (a.verification.max_fit_error, b.verification.max_fit_error);
   EXPECT_EQ (a.verification.max_pole_displacement, b.verification.max_pole_displacement);
   EXPECT_NEAR (a.verification.max_rigid_angle, b.verification.max_rigid_angle, 1e-12);
+  EXPECT_EQ (a.verification.score_margin, b.verification.score_margin);
 }
 
 /** Sizes a'_1..3 and shapes e'_1..2 along the minimal-inertia ordering (Section 2.5). */
@@ -1020,6 +1021,28 @@ TEST (ObjectModelValidation, MinConnectedMatches)
   {
     j["verification"]["min_connected_matches"] = bad.first;
     expectJsonError (j, "verification.min_connected_matches", bad.second);
+  }
+}
+
+TEST (ObjectModelValidation, ScoreMargin)
+{
+  // Absent: 1, no score threshold (the paper's verification); present: a number in [0, 1], as ModelLearning writes.
+  ObjectModel m;
+  std::string error;
+  json j = baseJson ();
+  ASSERT_TRUE (parseObjectModel (j.dump (), m, error)) << error;
+  EXPECT_EQ (m.verification.score_margin, 1.0);
+  EXPECT_EQ (toJson (m).find ("score_margin"), std::string::npos);
+  j["verification"]["score_margin"] = 0.5;
+  ASSERT_TRUE (parseObjectModel (j.dump (), m, error)) << error;
+  EXPECT_EQ (m.verification.score_margin, 0.5);
+  ObjectModel back;
+  ASSERT_TRUE (parseObjectModel (toJson (m), back, error)) << error;
+  EXPECT_EQ (back.verification.score_margin, 0.5);
+  for (const auto &bad : std::vector<std::pair<json, std::string>> {{-0.1, "[0, 1]"}, {1.5, "[0, 1]"}, {"half", "number"}})
+  {
+    j["verification"]["score_margin"] = bad.first;
+    expectJsonError (j, "verification.score_margin", bad.second);
   }
 }
 

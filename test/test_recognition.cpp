@@ -691,6 +691,22 @@ TEST (FigurineRecognition, TheWholeObjectIsJudgedAgainstFreeSpaceAndByItsScore)
   margin.score_margin = gap + 0.01;
   verifier.setOptions (margin);
   EXPECT_TRUE (verifier.verify (assignment).accepted ());
+
+  // The model's own margin (verification.score_margin, as ModelLearning writes it) applies when the options leave
+  // it unset, and an option set overrides it either way.
+  strict.verification.score_margin = gap - 0.01;
+  verifier.setModel (strict);
+  verifier.setOptions (sq::VerificationOptions ());
+  EXPECT_EQ (verifier.verify (assignment).stage, sq::VerificationStage::SCORE);
+  verifier.setOptions (no_score);
+  EXPECT_TRUE (verifier.verify (assignment).accepted ());
+  strict.verification.score_margin = 1.0;
+  verifier.setModel (strict);
+  verifier.setOptions (sq::VerificationOptions ());
+  EXPECT_TRUE (verifier.verify (assignment).accepted ());
+  margin.score_margin = gap - 0.01;
+  verifier.setOptions (margin);
+  EXPECT_EQ (verifier.verify (assignment).stage, sq::VerificationStage::SCORE);
 }
 
 TEST (FigurineRecognition, DepthAnchoringUndoesATorsoRecoveredTooDeep)

@@ -60,7 +60,7 @@ printHelp (const char *name)
   print_info ("  -segmented DIR       use DIR/X.labels.pcd and DIR/X.parts.pcd (pcl_sq_segment's outputs for X.pcd)\n"
               "                       instead of segmenting again\n");
   print_info ("  -object O            the model instance's object index in the labels, for scans without X.gt.json\n");
-  print_info ("  -margin M            relative margin                                      (default: %g)\n", o.margin);
+  print_info ("  -margin M            relative margin of the intervals, E and D_i        (default: %g)\n", o.margin);
   print_info ("  -trim T              fraction of observations dropped on each side       (default: %g)\n", o.trim);
   print_info ("  -outlier_factor K    far outliers dropped: |log v - median| > K robust sigmas and > log 10,\n"
               "                       0 = keep all                                        (default: %g)\n",
@@ -83,6 +83,11 @@ printHelp (const char *name)
               "                       P = 1); 0 writes none (P_c not checked, even if the input has one)\n"
               "                                                                        (default: 1)\n");
   print_info ("  -verification 0|1    learn E and D_i from refits of the correct interpretation (default: 1)\n");
+  print_info ("  -score_margin M      with -verification 1: the model's score margin, an interpretation\n"
+              "                       scoring below P - M fails (pcl_sq_recognize -score_margin); [0, 1],\n"
+              "                       1 = none (figurine_segmented.json: -margin 0.4 -score_margin 0.5)\n"
+              "                                                                        (default: %g)\n",
+              o.score_margin);
   print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
               o.verification.centre_tolerance_factor);
   print_info ("  -anchor_depth 0|1    E/D_i: depth anchoring, as pcl_sq_recognize's      (default: %d)\n",
@@ -215,6 +220,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-min_points", options.min_points) ||
       !pcl_sq_tools::parseOption (argc, argv, "-min_observations", options.min_observations) ||
       !pcl_sq_tools::parseOption (argc, argv, "-p_quantile", options.p_quantile) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-score_margin", options.score_margin) ||
       !pcl_sq_tools::parseOption (argc, argv, "-min_P", options.min_real_matches) ||
       !pcl_sq_tools::parseOption (argc, argv, "-verification", verification) ||
       !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
@@ -244,6 +250,8 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-min_overlap must be a number in (0, 1]");
   if (!inRange (options.p_quantile, 0.0, 1.0))
     return pcl_sq_tools::fail (kTool, "-p_quantile must be a number in [0, 1]");
+  if (!inRange (options.score_margin, 0.0, 1.0))
+    return pcl_sq_tools::fail (kTool, "-score_margin must be a number in [0, 1] (1: no score threshold)");
   if (options.min_points < 1 || options.min_observations < 1 || options.min_real_matches < 1)
     return pcl_sq_tools::fail (kTool, "-min_points, -min_observations and -min_P must be >= 1");
   if (verification != 0 && verification != 1)
@@ -274,7 +282,7 @@ main (int argc, char **argv)
   std::vector<std::string> scans, models;
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
-                                      "-min_observations", "-p_quantile", "-min_P", "-verification", "-connected", "-anchor_depth", "-threshold",
+                                      "-min_observations", "-p_quantile", "-score_margin", "-min_P", "-verification", "-connected", "-anchor_depth", "-threshold",
                                       "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-silhouette",
                                       "-fit_free_space", "-sensor"};
   std::string unexpected;
@@ -405,7 +413,10 @@ main (int argc, char **argv)
               << options.min_overlap << ", min_observations " << options.min_observations << ", P quantile "
               << options.p_quantile << " (at least " << options.min_real_matches << ")"
               << (report.min_connected_matches > 0 ? ", P_c learned" : ", no P_c")
-              << (options.learn_verification ? ", E and D_i learned" : ", verification kept")
+              << (options.learn_verification ? ", E and D_i learned, score margin " : ", verification kept");
+  if (options.learn_verification)
+    description << options.score_margin;
+  description
               << (options.all_constraints ? ", all constraints" : "") << ". Not learned (kept from the input):";
   int kept = 0;
   for (const auto &p : report.parts)

@@ -71,8 +71,9 @@ printHelp (const char *name)
               v.max_object_free_space_fraction);
   print_info ("  -score_margin M    an interpretation scoring below P - M fails (score: real matches minus\n"
               "                     their mean normalised refit error, error / E or pole displacement / D_i;\n"
-              "                     P: the model's size threshold); [0, 1], 1 = off     (default: %g)\n",
-              v.score_margin);
+              "                     P: the model's size threshold); [0, 1], 1 = off   (default: the\n"
+              "                     model's verification.score_margin, 1 if it has none; pcl_sq_learn_model\n"
+              "                     writes 0.5)\n");
   print_info ("  -anchor_depth 0|1  with a range image: 1 = the configuration takes each matched part's centre\n"
               "                     along the line of sight from a pose-only refit of the model part to its\n"
               "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
@@ -156,12 +157,13 @@ main (int argc, char **argv)
   if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
     return 1;
   double segment_threshold = sensor.threshold, smooth = sensor.smooth;
+  double score_margin = 1.0; // -score_margin: overrides the models' own when given
   if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
       !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
       !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
       !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-object_free_space", verification.max_object_free_space_fraction) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-score_margin", verification.score_margin) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-score_margin", score_margin) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
@@ -183,8 +185,12 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-free_space must be a number >= 0 (1 or more: no free-space check)");
   if (!(verification.max_object_free_space_fraction >= 0) || !std::isfinite (verification.max_object_free_space_fraction))
     return pcl_sq_tools::fail (kTool, "-object_free_space must be a number >= 0 (1 or more: no object check)");
-  if (!(verification.score_margin >= 0 && verification.score_margin <= 1))
-    return pcl_sq_tools::fail (kTool, "-score_margin must be a number in [0, 1] (1: no score threshold)");
+  if (find_argument (argc, argv, "-score_margin") >= 0)
+  {
+    if (!(score_margin >= 0 && score_margin <= 1))
+      return pcl_sq_tools::fail (kTool, "-score_margin must be a number in [0, 1] (1: no score threshold)");
+    verification.score_margin = score_margin;
+  }
   if (anchor_depth != 0 && anchor_depth != 1)
     return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
   verification.anchor_depth = anchor_depth == 1;

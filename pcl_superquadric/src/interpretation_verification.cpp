@@ -738,11 +738,11 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
                          fmt (options_.max_object_free_space_fraction) + ") lie where the sensor saw through");
   }
   result.score = result.real_matches - normalised_sum / result.real_matches;
-  const double min_score = model_.verification.min_real_matches - options_.score_margin;
+  const double margin = options_.scoreMargin (model_.verification);
+  const double min_score = model_.verification.min_real_matches - margin;
   // Only where one more part could pay for the error: a model of P parts (a one-part model) is left to E and D_i.
-  if (options_.score_margin < 1.0 && static_cast<int> (n) > model_.verification.min_real_matches &&
-      result.score < min_score)
-    return reject (VerificationStage::SCORE, "score " + fmt (result.score) + " < P - " + fmt (options_.score_margin) +
+  if (margin < 1.0 && static_cast<int> (n) > model_.verification.min_real_matches && result.score < min_score)
+    return reject (VerificationStage::SCORE, "score " + fmt (result.score) + " < P - " + fmt (margin) +
                                                  " = " + fmt (min_score));
   result.pose = result.refitted[central_].getPose ();
   return result;

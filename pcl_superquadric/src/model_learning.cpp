@@ -319,11 +319,12 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
   }
   if (!(o.margin >= 0.0 && o.margin <= 10.0) || !(o.min_overlap > 0.0 && o.min_overlap <= 1.0) ||
       !(o.trim >= 0.0 && o.trim < 0.5) || !(o.outlier_factor >= 0.0) ||
-      !(o.p_quantile >= 0.0 && o.p_quantile <= 1.0) || o.min_points < 1 || o.min_observations < 1 ||
+      !(o.p_quantile >= 0.0 && o.p_quantile <= 1.0) || !(o.score_margin >= 0.0 && o.score_margin <= 1.0) ||
+      o.min_points < 1 || o.min_observations < 1 ||
       o.min_real_matches < 1 || !(o.max_centre_offset >= 0.0))
   {
     PCL_ERROR ("%s options out of range (margin in [0, 10], min_overlap in (0, 1], trim in [0, 0.5), outlier_factor "
-               "and max_centre_offset >= 0, p_quantile in [0, 1], min_points, min_observations and "
+               "and max_centre_offset >= 0, p_quantile and score_margin in [0, 1], min_points, min_observations and "
                "min_real_matches >= 1)\n",
                who);
     return false;
@@ -537,6 +538,8 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     pr.part = "(reliable parts)";
     pr.quantities.push_back (learnThreshold ("E", fit_errors, o, out.verification.max_fit_error));
     report.parts.push_back (pr);
+    if (o.score_margin < 1.0)
+      out.verification.score_margin = o.score_margin;
   }
   // P.
   out.verification.min_real_matches =

@@ -39,7 +39,8 @@
  *       "min_connected_matches": 4,                    P_c, integer in [0, P] (default 0 = not checked)
  *       "max_fit_error": 2.5,                          E > 0 (default 2.5)
  *       "max_pole_displacement": {"torso": 3},         D_i >= 0 per part name (unreliable parts)
- *       "max_rigid_angle_deg": 20}                     in [0, 180] (default 20.05 = 0.35 rad)
+ *       "max_rigid_angle_deg": 20,                     in [0, 180] (default 20.05 = 0.35 rad)
+ *       "score_margin": 0.5}                           in [0, 1] (default 1 = no score threshold)
  *   }
  *
  * An interval is [min, max] with finite numbers and min <= max. Angles are degrees in the file (keys ending
@@ -460,7 +461,7 @@ parseVerification (const json &root, ObjectModel &model, const PartNames &names)
   requireObject (*ver, "verification");
   checkKeys (*ver, "verification",
              {"min_real_matches", "min_connected_matches", "max_fit_error", "max_pole_displacement",
-              "max_rigid_angle_deg"});
+              "max_rigid_angle_deg", "score_margin"});
   VerificationParameters &vp = model.verification;
   if (const json *p = optionalKey (*ver, "min_real_matches"))
   {
@@ -503,6 +504,12 @@ parseVerification (const json &root, ObjectModel &model, const PartNames &names)
     if (deg < 0.0 || deg > 180.0)
       fail ("verification.max_rigid_angle_deg", "must be in [0, 180] degrees");
     vp.max_rigid_angle = deg * kDegToRad;
+  }
+  if (const json *m = optionalKey (*ver, "score_margin"))
+  {
+    vp.score_margin = getNumber (*m, "verification.score_margin");
+    if (!(vp.score_margin >= 0.0 && vp.score_margin <= 1.0))
+      fail ("verification.score_margin", "must be in [0, 1] (1 = no score threshold)");
   }
 }
 
@@ -810,6 +817,8 @@ toJson (const ObjectModel &model)
       poles[kv.first] = kv.second;
     ver["max_pole_displacement"] = poles;
     ver["max_rigid_angle_deg"] = model.verification.max_rigid_angle * kRadToDeg;
+    if (model.verification.score_margin < 1.0)
+      ver["score_margin"] = model.verification.score_margin;
     root["verification"] = ver;
     // Non-finite numbers (only possible for a model built in code) would be written as null and rejected
     // when read back; replace invalid UTF-8 instead of throwing.

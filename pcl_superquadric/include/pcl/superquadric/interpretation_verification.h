@@ -15,6 +15,7 @@
 
 #include <map>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -85,14 +86,16 @@ struct VerificationOptions
   double max_object_free_space_fraction {0.1};
   /** Score threshold, relative to the size threshold P (VerificationParameters::min_real_matches; beyond the
     * paper): an interpretation fails when its score (VerificationResult::score: real matches minus their mean
-    * normalised refit error, each error in [0, 1]) is below P - score_margin. At 0.5 an interpretation of only P
-    * parts must fit on average within half of its limits (E, D_i), while one more part pays for any error. Applied
-    * only to models with more parts than P (a one-part model is left to E and D_i). 1 (the default) turns it off:
-    * every interpretation of P or more parts scores above P - 1. Off by default because learned limits (E, D_i)
-    * are the largest errors of true examples: a true object seen with only P parts may fit worse than half of
-    * them, and a learned model should recognise its own examples; README, "Score threshold", has what 0.5 does on
-    * the held-out sets. Range [0, 1]. */
-  double score_margin {1.0};
+    * normalised refit error, each error in [0, 1]) is below P - M. At M = 0.5 an interpretation of only P parts must
+    * fit on average within half of its limits (E, D_i), while one more part pays for any error. Applied only to
+    * models with more parts than P (a one-part model is left to E and D_i). M = 1 turns it off: every
+    * interpretation of P or more parts scores above P - 1. Unset (the default), M is the model's
+    * (VerificationParameters::score_margin: 1 in a model file without one, such as the paper's Table 3 and 4 model;
+    * ModelLearning writes 0.5 next to limits widened by its margin, README "Score threshold"); set, it overrides
+    * the model's. Range [0, 1]. */
+  std::optional<double> score_margin;
+  /** \brief The score margin M used for \a model: score_margin when set, else the model's. */
+  double scoreMargin (const VerificationParameters &model) const { return score_margin.value_or (model.score_margin); }
   /** \brief True when either free-space check (a part's, the whole object's) is on: only then are the refitted
     * parts judged against free space. */
   bool judgesFreeSpace () const { return max_free_space_fraction < 1.0 || max_object_free_space_fraction < 1.0; }

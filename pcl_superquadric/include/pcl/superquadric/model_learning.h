@@ -62,8 +62,16 @@ struct LearningOptions
     * times their RMS distance from that centroid is ignored (0 = no such test): a superquadric fitted to a
     * near-flat patch can be metres across with its centre far from the patch, and describes no part. */
   double max_centre_offset {2.0};
-  /** Interval margin M: an observed range [lo, hi] becomes [lo (1 - M), hi (1 + M)] (every quantity is >= 0). */
+  /** Interval margin M: an observed range [lo, hi] becomes [lo (1 - M), hi (1 + M)] (every quantity is >= 0), and the
+    * thresholds E and D_i the largest observed value times 1 + M. */
   double margin {0.2};
+  /** With learn_verification: the score margin written into the model (VerificationParameters::score_margin, in
+    * [0, 1]; 1, the default, writes none). Wider limits (a larger margin) let a true object through that was just
+    * outside them, and more accidental arrangements as well; a score margin then makes an interpretation of only P
+    * parts fit within that fraction of its limits on average, and a learned model no longer recognises every
+    * example of its own seen with only P parts. data/models/figurine_segmented.json is learned with margin 0.4 and
+    * score margin 0.5 (README, "Score threshold", has both on five sets; the people keep the defaults). */
+  double score_margin {1.0};
   /** Outliers: floor (trim x n) of the n observations are dropped on each side before taking [lo, hi] (0.05
     * drops nothing below 20 observations, one on each side from 20 to 39, ...). */
   double trim {0.05};
@@ -171,7 +179,7 @@ struct LearningReport
   *
   * Intervals: the observed values, far outliers (\c outlier_factor, on a log scale) and \c trim of each tail
   * dropped, widened by the relative \c margin; thresholds
-  * E and D_i: the trimmed maximum times (1 + margin). P: the \c p_quantile of the per-example number of
+  * E and D_i: the trimmed maximum times (1 + margin), and the score margin \c score_margin. P: the \c p_quantile of the per-example number of
   * recovered model parts, within [min_real_matches, number of parts]. P_c (\c learn_min_connected): the same
   * quantile, over the examples whose central part is recovered, of the recovered parts joined to it through
   * recovered joints, at most P - 1 (0, not checked, when P = 1). A quantity with fewer than
@@ -207,7 +215,8 @@ public:
     * \param[out] learned the input model with the learned constraints and verification parameters
     * \param[out] report what was observed and written per part
     * \return false (PCL_ERROR, \a learned unchanged) on unusable input: no examples, a bad example, options out
-    * of range (margin < 0, min_overlap outside (0, 1], trim outside [0, 0.5), p_quantile outside [0, 1])
+    * of range (margin < 0, min_overlap outside (0, 1], trim outside [0, 0.5), p_quantile or score_margin outside
+    * [0, 1])
     */
   bool
   learn (const std::vector<LearningExample> &examples, ObjectModel &learned, LearningReport &report) const;

@@ -108,6 +108,10 @@ struct VerificationParameters
   std::map<std::string, double> max_pole_displacement;
   /** Rigid joints: the largest angle (radians) between the main axes of the matched parts and the model's. */
   double max_rigid_angle {0.35};
+  /** Score threshold margin M (beyond the paper; in [0, 1], 1 = no score threshold): an interpretation whose score
+    * (real matches minus their mean normalised refit error) is below P - M fails, for models with more parts than
+    * P; VerificationOptions::score_margin overrides it. ModelLearning writes LearningOptions::score_margin. */
+  double score_margin {1.0};
 };
 
 /** \brief A part-level object model: superquadric parts, joints, the central part, the search order, the
