@@ -91,8 +91,8 @@ struct VerificationOptions
     * models with more parts than P (a one-part model is left to E and D_i). M = 1 turns it off: every
     * interpretation of P or more parts scores above P - 1. Unset (the default), M is the model's
     * (VerificationParameters::score_margin: 1 in a model file without one, such as the paper's Table 3 and 4 model;
-    * ModelLearning writes 0.5 next to limits widened by its margin, README "Score threshold"); set, it overrides
-    * the model's. Range [0, 1]. */
+    * ModelLearning writes LearningOptions::score_margin, 0.5 in data/models/figurine_segmented.json next to limits
+    * widened by 0.4, README "Score threshold"); set, it overrides the model's. Range [0, 1]. */
   std::optional<double> score_margin;
   /** \brief The score margin M used for \a model: score_margin when set, else the model's. */
   double scoreMargin (const VerificationParameters &model) const { return score_margin.value_or (model.score_margin); }
