@@ -413,9 +413,9 @@ main (int argc, char **argv)
               << options.min_overlap << ", min_observations " << options.min_observations << ", P quantile "
               << options.p_quantile << " (at least " << options.min_real_matches << ")"
               << (report.min_connected_matches > 0 ? ", P_c learned" : ", no P_c")
-              << (options.learn_verification ? ", E and D_i learned, score margin " : ", verification kept");
-  if (options.learn_verification)
-    description << options.score_margin;
+              << (options.learn_verification ? ", E and D_i learned" : ", verification kept");
+  if (options.learn_verification && options.score_margin < 1.0) // as ModelLearning writes it
+    description << ", score margin " << options.score_margin;
   description
               << (options.all_constraints ? ", all constraints" : "") << ". Not learned (kept from the input):";
   int kept = 0;

@@ -72,8 +72,8 @@ printHelp (const char *name)
   print_info ("  -score_margin M    an interpretation scoring below P - M fails (score: real matches minus\n"
               "                     their mean normalised refit error, error / E or pole displacement / D_i;\n"
               "                     P: the model's size threshold); [0, 1], 1 = off   (default: the\n"
-              "                     model's verification.score_margin, 1 if it has none; pcl_sq_learn_model\n"
-              "                     writes 0.5)\n");
+              "                     model's verification.score_margin, 1 if it has none; figurine_segmented.json:\n"
+              "                     0.5)\n");
   print_info ("  -anchor_depth 0|1  with a range image: 1 = the configuration takes each matched part's centre\n"
               "                     along the line of sight from a pose-only refit of the model part to its\n"
               "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
