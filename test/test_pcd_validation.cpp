@@ -12,6 +12,8 @@
 #include <fstream>
 #include <string>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 using pcl::superquadric::validatePCDFile;
 
@@ -143,4 +145,46 @@ TEST (PCDValidation, RefusesBadOrMissingPointsLine)
   EXPECT_FALSE (validatePCDFile (PCL_SQ_SOURCE_DIR "/fuzz/corpus/fuzz_pcd_cloud/crash-bad-points-line.pcd", error));
   for (const std::string &p : {bad_path, missing_path})
     std::remove (p.c_str ());
+}
+
+// PCL's reader takes the offsets and the point size from SIZE, TYPE and COUNT as it meets them and sizes the data
+// at POINTS: a SIZE line repeated after TYPE left 8-byte fields in 4-byte slots and its compressed reader wrote
+// past the data (fuzz/corpus/fuzz_pcd_cloud/crash-size-after-type.pcd); POINTS before COUNT sized the data for one
+// value per field (crash-points-before-count.pcd). Header lines come once each, in the format's order.
+TEST (PCDValidation, RefusesHeaderLinesRepeatedOrOutOfOrder)
+{
+  std::string error;
+  const std::string body = "DATA ascii\n1 2 3\n4 5 6\n";
+  std::vector<std::string> bad;
+  for (const auto &edit : std::vector<std::pair<std::string, std::string>>{
+           {"TYPE F F F\n", "TYPE F F F\nSIZE 4 4 4\n"},           // SIZE repeated after TYPE
+           {"FIELDS x y z\n", "FIELDS x y z w\nFIELDS x y z\n"},   // FIELDS repeated
+           {"COUNT 1 1 1\n", "COUNT 1 1 1\nCOUNT 1 1 1\n"},        // COUNT repeated
+           {"SIZE 4 4 4\nTYPE F F F\n", "TYPE F F F\nSIZE 4 4 4\n"}, // TYPE before SIZE
+           {"POINTS 2\n", ""}})                                      // (POINTS moved before COUNT below)
+  {
+    std::string header = kHeader;
+    header.replace (header.find (edit.first), edit.first.size (), edit.second);
+    if (edit.second.empty ())
+      header.replace (header.find ("COUNT"), 0, "POINTS 2\n");
+    bad.push_back (writeTemp ("order" + std::to_string (bad.size ()) + ".pcd", header + body));
+  }
+  std::string width_first = kHeader;
+  width_first.erase (width_first.find ("WIDTH 2\n"), 8);
+  width_first.replace (width_first.find ("SIZE"), 0, "WIDTH 2\n");
+  bad.push_back (writeTemp ("width_first.pcd", width_first + body));
+  for (const std::string &path : bad)
+  {
+    EXPECT_FALSE (validatePCDFile (path, error)) << path;
+    EXPECT_NE (error.find ("repeated or out of order"), std::string::npos) << path << ": " << error;
+    std::remove (path.c_str ());
+  }
+  for (const char *reproducer : {"/fuzz/corpus/fuzz_pcd_cloud/crash-size-after-type.pcd",
+                                 "/fuzz/corpus/fuzz_pcd_cloud/crash-points-before-count.pcd"})
+    EXPECT_FALSE (validatePCDFile (PCL_SQ_SOURCE_DIR + std::string (reproducer), error)) << reproducer;
+  // The optional lines (VERSION, COUNT, HEIGHT, VIEWPOINT) may be left out, and comments go anywhere.
+  const std::string minimal = writeTemp ("minimal.pcd", "# c\nFIELDS x y z\n# c\nSIZE 4 4 4\nTYPE F F F\nWIDTH 2\n"
+                                                        "POINTS 2\n" + body);
+  EXPECT_TRUE (validatePCDFile (minimal, error)) << error;
+  std::remove (minimal.c_str ());
 }

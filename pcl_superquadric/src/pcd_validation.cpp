@@ -4,6 +4,7 @@
  */
 #include <pcl/superquadric/pcd_validation.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <sstream>
@@ -67,6 +68,24 @@ headerContinuesAfterData (std::istream &in)
   return in.good (); // 100000 empty or comment lines: refuse rather than guess
 }
 
+/** The position of a header keyword in the order the PCD format prescribes (0 for other lines). PCL's reader
+  * computes each field's offset and the point size from the SIZE, TYPE and COUNT lines as it meets them, and
+  * sizes the data at POINTS: a SIZE line repeated after TYPE, or POINTS before COUNT, left fields wider than their
+  * slots or the data shorter than the points, and the reader wrote past the end of it (found by
+  * fuzz/fuzz_pcd_cloud.cpp). */
+int
+headerLineRank (const std::string &keyword)
+{
+  static const char *const order[] = {"FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH",
+                                      "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  if (keyword == "COLUMNS")
+    return 1;
+  for (int i = 0; i < 9; ++i)
+    if (keyword == order[i])
+      return i + 1;
+  return 0;
+}
+
 bool
 toUnsigned (const std::string &s, std::uint64_t &value)
 {
@@ -98,6 +117,7 @@ validatePCDFile (const std::string &path, std::string &error)
   bool have_width = false, have_points = false;
   std::string data;
   std::string line;
+  int last_rank = 0;
   for (int n = 0; n < 200 && std::getline (in, line); ++n)
   {
     if (line.size () > 65536)
@@ -121,7 +141,17 @@ validatePCDFile (const std::string &path, std::string &error)
     if (t.empty () || t[0][0] == '#')
       continue;
     const std::vector<std::string> rest (t.begin () + 1, t.end ());
-    if (t[0] == "VERSION" || t[0] == "VIEWPOINT")
+    if (t[0] == "VERSION")
+      continue;
+    const int rank = headerLineRank (t[0]);
+    if (rank > 0 && rank <= last_rank)
+    {
+      error = where + "header line '" + t[0] + "' repeated or out of order (a PCD header has FIELDS, SIZE, TYPE, "
+              "COUNT, WIDTH, HEIGHT, VIEWPOINT, POINTS and DATA at most once each, in that order)";
+      return false;
+    }
+    last_rank = std::max (last_rank, rank);
+    if (t[0] == "VIEWPOINT")
       continue;
     if (t[0] == "FIELDS" || t[0] == "COLUMNS")
       fields = rest;
