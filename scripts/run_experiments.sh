@@ -6,14 +6,14 @@
 # 1.5 minutes on 2 cores; -segmented adds a mode that segments every raw scan first (pcl_sq_recognize scan.pcd ...),
 # about 10 minutes more; -learned adds the mode segmented_learned, about 10 minutes more: as the paper set Table 3
 # "on the basis of thirty superquadric reconstructions", the figurine's constraints are learned
-# (pcl_sq_learn_model -segmented -margin 0.4 -score_margin 0.5) from the segmentations of a separate learning set (pcl_sq_make_sets -sets
+# (pcl_sq_learn_model -segmented -margin 0.4 -score_margin 0.5 -open_joint 3) from the segmentations of a separate learning set (pcl_sq_make_sets -sets
 # isolated -seed 7: other orientations and part deformations, the same seven postures; out_dir/learning_set) and
 # every raw scan of the isolated, complex and negatives sets is segmented (out_dir/segmentations) and searched
 # with that model, out_dir/figurine_learned.json). Environment: RECOGNIZE_OPTIONS, extra options of every
 # pcl_sq_recognize run; LEARN_OPTIONS, of pcl_sq_learn_model (e.g. "-anchor_depth 1" in both); SEGMENT_OPTIONS, of
 # the pcl_sq_segment runs of the learned mode (e.g. "-silhouette 1 -fit_free_space 1", with the same in
 # RECOGNIZE_OPTIONS for the segmented mode); FIGURINE_LEARN_OPTIONS, the figurine learning's margins (default
-# "-margin 0.4 -score_margin 0.5", the committed model's; "" = the learner's defaults); SETS_SEED, the benchmark sets' base seed (pcl_sq_make_sets -seed; default
+# "-margin 0.4 -score_margin 0.5 -open_joint 3", the committed model's; "" = the learner's defaults); SETS_SEED, the benchmark sets' base seed (pcl_sq_make_sets -seed; default
 # 2004, the sets of out/benchmark_sets; another seed makes out/benchmark_sets_seedS, a held-out set of the same kind:
 # other poses' deformations, viewpoints, clutter and scenes).
 set -euo pipefail
@@ -83,11 +83,11 @@ if [ "$learned" = 1 ]; then
     learn_scans+=("$scan")
   done
   # shellcheck disable=SC2086 # LEARN_OPTIONS: extra options, word-split on purpose
-  # FIGURINE_LEARN_OPTIONS: the committed model's margins (README, "Score threshold") unless set (empty: the
-  # learner's defaults, margin 0.2 and no score margin).
+  # FIGURINE_LEARN_OPTIONS: the committed model's margins and open joints (README, "Score threshold", "Open joints") unless set (empty: the
+  # learner's defaults, margin 0.2, no score margin, no open-joint check).
   # shellcheck disable=SC2086 # word-split on purpose
   "$bin/pcl_sq_learn_model" "$root/data/models/figurine.json" "${learn_scans[@]}" -segmented "$learning/segmentations" \
-    ${FIGURINE_LEARN_OPTIONS--margin 0.4 -score_margin 0.5} ${LEARN_OPTIONS:-} \
+    ${FIGURINE_LEARN_OPTIONS--margin 0.4 -score_margin 0.5 -open_joint 3} ${LEARN_OPTIONS:-} \
     -o "$out/figurine_learned.json" > "$out/figurine_learned.log"
   echo "learned $out/figurine_learned.json from ${#learn_scans[@]} scans" >&2
   # Without LEARN_OPTIONS this is data/models/figurine_segmented.json (the demo's model for segmented parts).

@@ -526,6 +526,7 @@ TEST (ModelLearning, VerificationThresholdsAndTheLearnedModelRecognisesItsExampl
   options.min_real_matches = 2;
   options.margin = 0.4;       // as data/models/figurine_segmented.json
   options.score_margin = 0.5; // the default, 1, writes none (below)
+  options.open_joint_samples = 3; // likewise (the default, 0, writes none)
   learning.setOptions (options);
   const std::vector<sq::LearningExample> examples = toyExamples (model, 8, 0.08, 11);
   sq::ObjectModel learned;
@@ -542,6 +543,8 @@ TEST (ModelLearning, VerificationThresholdsAndTheLearnedModelRecognisesItsExampl
   EXPECT_GE (learned.verification.max_pole_displacement.at ("arm"), d->observed_max * (1.0 + options.margin));
   EXPECT_GE (learned.verification.max_fit_error, e->observed_max * (1.0 + options.margin));
   EXPECT_EQ (learned.verification.score_margin, 0.5); // written with the limits
+  EXPECT_EQ (learned.verification.open_joint_samples, 3);
+  EXPECT_NE (sq::toJson (learned).find ("\"open_joint_samples\": 3"), std::string::npos);
   {
     sq::ModelLearning defaults;
     defaults.setInputModel (model);
@@ -553,6 +556,8 @@ TEST (ModelLearning, VerificationThresholdsAndTheLearnedModelRecognisesItsExampl
     ASSERT_TRUE (defaults.learn (examples, plain, plain_report));
     EXPECT_EQ (plain.verification.score_margin, 1.0); // none: the paper's verification
     EXPECT_EQ (sq::toJson (plain).find ("score_margin"), std::string::npos);
+    EXPECT_EQ (plain.verification.open_joint_samples, 0);
+    EXPECT_EQ (sq::toJson (plain).find ("open_joint_samples"), std::string::npos);
   }
   EXPECT_GT (learned.verification.max_fit_error, 0.0);
   EXPECT_LT (learned.verification.max_fit_error, 2.5); // exact surface points refit well: below the paper's E
@@ -657,7 +662,7 @@ TEST (ModelLearning, BadInput)
            [] (sq::LearningOptions &o) { o.margin = -0.1; }, [] (sq::LearningOptions &o) { o.margin = NAN; },
            [] (sq::LearningOptions &o) { o.min_overlap = 0.0; }, [] (sq::LearningOptions &o) { o.trim = 0.5; },
            [] (sq::LearningOptions &o) { o.p_quantile = 1.5; }, [] (sq::LearningOptions &o) { o.min_points = 0; },
-           [] (sq::LearningOptions &o) { o.score_margin = -0.1; }, [] (sq::LearningOptions &o) { o.score_margin = 1.5; },
+           [] (sq::LearningOptions &o) { o.score_margin = -0.1; }, [] (sq::LearningOptions &o) { o.score_margin = 1.5; }, [] (sq::LearningOptions &o) { o.open_joint_samples = -1; },
            [] (sq::LearningOptions &o) { o.score_margin = NAN; }})
   {
     sq::LearningOptions o;

@@ -1046,6 +1046,28 @@ TEST (ObjectModelValidation, ScoreMargin)
   }
 }
 
+TEST (ObjectModelValidation, OpenJointSamples)
+{
+  // Absent: 0, open joints not checked; present: an integer in [0, 1000], written back only when above 0.
+  ObjectModel m;
+  std::string error;
+  json j = baseJson ();
+  ASSERT_TRUE (parseObjectModel (j.dump (), m, error)) << error;
+  EXPECT_EQ (m.verification.open_joint_samples, 0);
+  EXPECT_EQ (toJson (m).find ("open_joint_samples"), std::string::npos);
+  j["verification"]["open_joint_samples"] = 3;
+  ASSERT_TRUE (parseObjectModel (j.dump (), m, error)) << error;
+  EXPECT_EQ (m.verification.open_joint_samples, 3);
+  ObjectModel back;
+  ASSERT_TRUE (parseObjectModel (toJson (m), back, error)) << error;
+  EXPECT_EQ (back.verification.open_joint_samples, 3);
+  for (const auto &bad : std::vector<std::pair<json, std::string>> {{-1, "[0, 1000]"}, {1001, "[0, 1000]"}, {2.5, "integer"}, {"three", "integer"}})
+  {
+    j["verification"]["open_joint_samples"] = bad.first;
+    expectJsonError (j, "verification.open_joint_samples", bad.second);
+  }
+}
+
 TEST (ObjectModelValidation, OtherVerificationValues)
 {
   json j = baseJson ();

@@ -851,6 +851,90 @@ TEST (FigurineRecognition, MinConnectedMatchesIgnoresMatchesBelowAWildcard)
   EXPECT_TRUE (verifier.verify (assignment).accepted ()) << verifier.verify (assignment).reason;
 }
 
+// The parts of one object touch at their joints, or the gap between them is hidden; a gap the sensor looked
+// through opens the joint, and a child across it does not count towards P_c.
+TEST (FigurineRecognition, AJointTheSensorSawThroughIsOpenAndDoesNotCountTowardsPc)
+{
+  LookedThroughScene scene = lookedThroughScene ();
+  sq::ObjectModel &figurine = scene.figurine;
+  const std::vector<int> &assignment = scene.assignment;
+  const int head = figurine.partIndex ("head"), torso = figurine.partIndex ("torso");
+  ASSERT_GE (assignment[head], 0);
+  ASSERT_GE (assignment[torso], 0);
+  int head_joint = -1;
+  for (std::size_t k = 0; k < figurine.joints.size (); ++k)
+    if (figurine.joints[k].child == "head")
+      head_joint = static_cast<int> (k);
+  ASSERT_GE (head_joint, 0);
+  const int all = static_cast<int> (std::count_if (assignment.begin (), assignment.end (), [] (int a) { return a >= 0; }));
+  figurine.verification.min_real_matches = all;
+  figurine.verification.min_connected_matches = all;
+  figurine.verification.open_joint_samples = 3; // the model's, used while the options leave it unset
+
+  // The head's region lifted 20 mm off the torso (its superquadric left where it is): a 20 mm gap above the torso.
+  std::vector<Eigen::Matrix3Xd> lifted = scene.regions;
+  lifted[static_cast<std::size_t> (assignment[head])].row (2).array () += 20.0;
+  sq::InterpretationVerifier verifier;
+  verifier.setModel (figurine);
+  verifier.setSceneParts (scene.scan.parts);
+  verifier.setOptions (sq::VerificationOptions ());
+  int open_joint = -2;
+
+  // The true interpretation in its own scan: every joint's regions touch, or their gap is hidden.
+  verifier.setRegions (scene.regions);
+  verifier.setFreeSpaceCheck (freeSpace (scene.scan.cloud));
+  EXPECT_EQ (verifier.closedConnectedMatches (assignment, open_joint), all);
+  EXPECT_EQ (open_joint, -1);
+  EXPECT_TRUE (verifier.verify (assignment).accepted ()) << verifier.verify (assignment).reason;
+  // The head's region touches the torso's: not judged even where the sensor saw the table behind both.
+  verifier.setFreeSpaceCheck (freeSpace (scene.empty.cloud));
+  EXPECT_FALSE (verifier.jointSeenOpen (head_joint, assignment));
+
+  // The gap hidden: in the scan with the figurine, the sensor saw the real head in front of the bridge.
+  verifier.setRegions (lifted);
+  verifier.setFreeSpaceCheck (freeSpace (scene.scan.cloud));
+  EXPECT_FALSE (verifier.jointSeenOpen (head_joint, assignment));
+  EXPECT_EQ (verifier.closedConnectedMatches (assignment, open_joint), all);
+  // (the lifted head itself lies where the sensor saw through: the part's free-space check rejects it)
+  EXPECT_EQ (verifier.verify (assignment).stage, sq::VerificationStage::FREE_SPACE) << verifier.verify (assignment).reason;
+
+  // The gap seen through: in the scan without the figurine, the sensor saw the table behind the bridge.
+  verifier.setFreeSpaceCheck (freeSpace (scene.empty.cloud));
+  EXPECT_TRUE (verifier.jointSeenOpen (head_joint, assignment));
+  EXPECT_EQ (verifier.connectedMatches (assignment), all); // matched joints, open or not
+  const int closed = verifier.closedConnectedMatches (assignment, open_joint);
+  EXPECT_LE (closed, all - 1);
+  EXPECT_GE (open_joint, 0);
+  const sq::VerificationResult rejected = verifier.verify (assignment);
+  EXPECT_EQ (rejected.stage, sq::VerificationStage::SIZE);
+  EXPECT_NE (rejected.reason.find ("saw through the gap between"), std::string::npos) << rejected.reason;
+  EXPECT_NE (rejected.reason.find (std::to_string (closed) + " matches"), std::string::npos) << rejected.reason;
+
+  // The check off (the options override the model's), or a model without P_c: not judged.
+  sq::VerificationOptions off;
+  off.open_joint_samples = 0;
+  off.max_free_space_fraction = off.max_object_free_space_fraction = 1.0; // (the lifted region is refitted too)
+  verifier.setOptions (off);
+  EXPECT_FALSE (verifier.jointSeenOpen (head_joint, assignment));
+  EXPECT_EQ (verifier.closedConnectedMatches (assignment, open_joint), all);
+  EXPECT_NE (verifier.verify (assignment).stage, sq::VerificationStage::SIZE) << verifier.verify (assignment).reason;
+  sq::VerificationOptions on = off;
+  on.open_joint_samples = 3;
+  verifier.setOptions (on);
+  EXPECT_EQ (verifier.verify (assignment).stage, sq::VerificationStage::SIZE);
+  figurine.verification.min_connected_matches = all;
+  figurine.verification.open_joint_samples = 0; // a model without the check, the options unset: off
+  verifier.setModel (figurine);
+  verifier.setOptions (sq::VerificationOptions ());
+  EXPECT_FALSE (verifier.jointSeenOpen (head_joint, assignment));
+  on.open_joint_samples = 3; // the options switch it on for such a model
+  verifier.setOptions (on);
+  EXPECT_TRUE (verifier.jointSeenOpen (head_joint, assignment));
+  figurine.verification.min_connected_matches = 0;
+  verifier.setModel (figurine);
+  EXPECT_NE (verifier.verify (assignment).stage, sq::VerificationStage::SIZE) << verifier.verify (assignment).reason;
+}
+
 TEST (FigurineRecognition, Deterministic)
 {
   const sq::ObjectModel figurine = loadModel ("figurine.json");
@@ -939,6 +1023,12 @@ TEST (FigurineRecognition, BadInput)
     options.score_margin = bad;
     recognition.setVerificationOptions (options);
     EXPECT_FALSE (recognition.recognize (detections)) << bad;
+  }
+  {
+    sq::VerificationOptions options;
+    options.open_joint_samples = -1;
+    recognition.setVerificationOptions (options);
+    EXPECT_FALSE (recognition.recognize (detections));
   }
   recognition.setVerificationOptions (sq::VerificationOptions ());
   EXPECT_TRUE (recognition.recognize (detections));

@@ -88,6 +88,11 @@ printHelp (const char *name)
               "                       1 = none (figurine_segmented.json: -margin 0.4 -score_margin 0.5)\n"
               "                                                                        (default: %g)\n",
               o.score_margin);
+  print_info ("  -open_joint N        with -verification 1: the model's open-joint sample count, a child\n"
+              "                       across a joint seen open does not count towards P_c\n"
+              "                       (pcl_sq_recognize -open_joint); 0 = none (figurine_segmented.json: 3)\n"
+              "                                                                        (default: %d)\n",
+              o.open_joint_samples);
   print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
               o.verification.centre_tolerance_factor);
   print_info ("  -anchor_depth 0|1    E/D_i: depth anchoring, as pcl_sq_recognize's      (default: %d)\n",
@@ -221,6 +226,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-min_observations", options.min_observations) ||
       !pcl_sq_tools::parseOption (argc, argv, "-p_quantile", options.p_quantile) ||
       !pcl_sq_tools::parseOption (argc, argv, "-score_margin", options.score_margin) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-open_joint", options.open_joint_samples) ||
       !pcl_sq_tools::parseOption (argc, argv, "-min_P", options.min_real_matches) ||
       !pcl_sq_tools::parseOption (argc, argv, "-verification", verification) ||
       !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
@@ -252,6 +258,8 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-p_quantile must be a number in [0, 1]");
   if (!inRange (options.score_margin, 0.0, 1.0))
     return pcl_sq_tools::fail (kTool, "-score_margin must be a number in [0, 1] (1: no score threshold)");
+  if (options.open_joint_samples < 0 || options.open_joint_samples > 1000)
+    return pcl_sq_tools::fail (kTool, "-open_joint must be an integer in [0, 1000] (0: none)");
   if (options.min_points < 1 || options.min_observations < 1 || options.min_real_matches < 1)
     return pcl_sq_tools::fail (kTool, "-min_points, -min_observations and -min_P must be >= 1");
   if (verification != 0 && verification != 1)
@@ -282,7 +290,7 @@ main (int argc, char **argv)
   std::vector<std::string> scans, models;
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
-                                      "-min_observations", "-p_quantile", "-score_margin", "-min_P", "-verification", "-connected", "-anchor_depth", "-threshold",
+                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-anchor_depth", "-threshold",
                                       "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-silhouette",
                                       "-fit_free_space", "-sensor"};
   std::string unexpected;
@@ -416,6 +424,8 @@ main (int argc, char **argv)
               << (options.learn_verification ? ", E and D_i learned" : ", verification kept");
   if (options.learn_verification && options.score_margin < 1.0) // as ModelLearning writes it
     description << ", score margin " << options.score_margin;
+  if (options.learn_verification && options.open_joint_samples > 0)
+    description << ", open joints at " << options.open_joint_samples << " samples";
   description
               << (options.all_constraints ? ", all constraints" : "") << ". Not learned (kept from the input):";
   int kept = 0;

@@ -69,6 +69,11 @@ printHelp (const char *name)
               "                     fraction of the visible surface of all its judged parts together lies\n"
               "                     where the sensor saw through it; 1 = off             (default: %g)\n",
               v.max_object_free_space_fraction);
+  print_info ("  -open_joint N      with a range image and a model with P_c: a matched joint whose regions do\n"
+              "                     not touch is open when N or more samples of the bridge between them lie\n"
+              "                     where the sensor saw through; a child across an open joint does not count\n"
+              "                     towards P_c; 0 = off   (default: the model's verification.open_joint_samples,\n"
+              "                     0 if it has none; figurine_segmented.json: 3)\n");
   print_info ("  -score_margin M    an interpretation scoring below P - M fails (score: real matches minus\n"
               "                     their mean normalised refit error, error / E or pole displacement / D_i;\n"
               "                     P: the model's size threshold); [0, 1], 1 = off   (default: the\n"
@@ -158,12 +163,14 @@ main (int argc, char **argv)
     return 1;
   double segment_threshold = sensor.threshold, smooth = sensor.smooth;
   double score_margin = 1.0; // -score_margin: overrides the models' own when given
+  double open_joint = 0.0; // -open_joint: overrides the models' own when given
   if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
       !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
       !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
       !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-object_free_space", verification.max_object_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-score_margin", score_margin) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-open_joint", open_joint) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
@@ -185,6 +192,12 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-free_space must be a number >= 0 (1 or more: no free-space check)");
   if (!(verification.max_object_free_space_fraction >= 0) || !std::isfinite (verification.max_object_free_space_fraction))
     return pcl_sq_tools::fail (kTool, "-object_free_space must be a number >= 0 (1 or more: no object check)");
+  if (find_argument (argc, argv, "-open_joint") >= 0)
+  {
+    if (!(open_joint >= 0 && open_joint <= 1000) || std::floor (open_joint) != open_joint)
+      return pcl_sq_tools::fail (kTool, "-open_joint must be an integer in [0, 1000] (0: no open-joint check)");
+    verification.open_joint_samples = static_cast<int> (open_joint);
+  }
   if (find_argument (argc, argv, "-score_margin") >= 0)
   {
     if (!(score_margin >= 0 && score_margin <= 1))
@@ -212,7 +225,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
-                                                   "-free_space", "-object_free_space", "-score_margin", "-anchor_depth", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
+                                                   "-free_space", "-object_free_space", "-score_margin", "-open_joint", "-anchor_depth", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))

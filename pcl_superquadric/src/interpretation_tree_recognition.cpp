@@ -136,7 +136,8 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
   const VerificationOptions &v = verification_options_;
   if (!(v.max_free_space_fraction >= 0.0) || !(v.max_object_free_space_fraction >= 0.0) ||
       !(v.free_space_margin_factor >= 0.0) || (v.score_margin && !(*v.score_margin >= 0.0 && *v.score_margin <= 1.0)) ||
-      !std::isfinite (v.free_space_margin_factor) || v.free_space_samples < 0 || v.min_free_space_samples < 0)
+      !std::isfinite (v.free_space_margin_factor) || v.free_space_samples < 0 || v.min_free_space_samples < 0 ||
+      (v.open_joint_samples && *v.open_joint_samples < 0))
   {
     PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] invalid verification options (free-space "
                "fractions and margin factor must be numbers >= 0, sample counts >= 0, the score margin in [0, 1])\n");

@@ -657,8 +657,25 @@ InterpretationVerifier::freeSpaceFraction (int part, int scene_index, const Supe
 int
 InterpretationVerifier::connectedMatches (const std::vector<int> &assignment) const
 {
+  int open_joint = -1;
+  return countConnected (assignment, false, open_joint);
+}
+
+int
+InterpretationVerifier::closedConnectedMatches (const std::vector<int> &assignment, int &open_joint) const
+{
+  return countConnected (assignment, true, open_joint);
+}
+
+int
+InterpretationVerifier::countConnected (const std::vector<int> &assignment, bool closed_only, int &open_joint) const
+{
+  open_joint = -1;
   if (central_ < 0 || assignment.size () != model_.parts.size () || assignment[central_] < 0)
     return 0;
+  const bool judge = closed_only && options_.openJointSamples (model_.verification) > 0 && free_space_ &&
+                     free_space_->isReady () && !regions_.empty ();
+  const std::vector<Superquadric> configured = judge ? configure (assignment) : std::vector<Superquadric> ();
   // The joints form a tree rooted at the central part (loadObjectModel checks it): walk the matched subtree.
   std::vector<int> stack {central_};
   int connected = 0;
@@ -668,10 +685,87 @@ InterpretationVerifier::connectedMatches (const std::vector<int> &assignment) co
     stack.pop_back ();
     ++connected;
     for (const int k : child_joints_[static_cast<std::size_t> (p)])
-      if (assignment[static_cast<std::size_t> (joint_child_[k])] >= 0)
-        stack.push_back (joint_child_[k]);
+    {
+      const int child = joint_child_[k];
+      if (assignment[static_cast<std::size_t> (child)] < 0)
+        continue;
+      if (judge && jointOpen (k, assignment, configured))
+      {
+        if (open_joint < 0 || k < open_joint)
+          open_joint = k;
+        continue;
+      }
+      stack.push_back (child);
+    }
   }
   return connected;
+}
+
+bool
+InterpretationVerifier::jointSeenOpen (int joint, const std::vector<int> &assignment) const
+{
+  if (options_.openJointSamples (model_.verification) <= 0 || !free_space_ || !free_space_->isReady () ||
+      regions_.empty () || joint < 0 || joint >= static_cast<int> (model_.joints.size ()) ||
+      assignment.size () != model_.parts.size () || central_ < 0 || assignment[central_] < 0)
+    return false;
+  return jointOpen (joint, assignment, configure (assignment));
+}
+
+bool
+InterpretationVerifier::jointOpen (int joint, const std::vector<int> &assignment,
+                                   const std::vector<Superquadric> &configured) const
+{
+  const int parent = joint_parent_[static_cast<std::size_t> (joint)];
+  const int child = joint_child_[static_cast<std::size_t> (joint)];
+  if (parent < 0 || child < 0)
+    return false;
+  const int parent_scene = assignment[static_cast<std::size_t> (parent)];
+  const int child_scene = assignment[static_cast<std::size_t> (child)];
+  if (parent_scene < 0 || child_scene < 0 || parent_scene >= static_cast<int> (regions_.size ()) ||
+      child_scene >= static_cast<int> (regions_.size ()))
+    return false;
+  // Where the configured model puts the joint (the parent's end of it).
+  const Superquadric &frame = configured[static_cast<std::size_t> (parent)];
+  const Eigen::Vector3d at =
+      frame.getRotation () * model_.joints[static_cast<std::size_t> (joint)].parent_offset + frame.getTranslation ();
+  // Each region's point nearest the joint, over an evenly strided subset of at most 300 points.
+  const auto nearest = [&at] (const Eigen::Matrix3Xd &region, Eigen::Vector3d &point) {
+    double best = std::numeric_limits<double>::infinity ();
+    const Eigen::Index step = std::max<Eigen::Index> (1, region.cols () / 300);
+    for (Eigen::Index i = 0; i < region.cols (); i += step)
+    {
+      const double d = (region.col (i) - at).squaredNorm ();
+      if (d < best)
+      {
+        best = d;
+        point = region.col (i);
+      }
+    }
+    return std::isfinite (best);
+  };
+  Eigen::Vector3d from, to;
+  if (!at.allFinite () || !nearest (regions_[static_cast<std::size_t> (parent_scene)], from) ||
+      !nearest (regions_[static_cast<std::size_t> (child_scene)], to))
+    return false;
+  const double scale = std::min (model_.parts[static_cast<std::size_t> (parent)].size.minCoeff (),
+                                 model_.parts[static_cast<std::size_t> (child)].size.minCoeff ());
+  const double spacing = 0.2 * scale;
+  const double gap = (to - from).norm ();
+  if (!(spacing > 0.0) || !(gap > scale)) // the regions meet at the joint
+    return false;
+  const int samples = std::min (1000, static_cast<int> (std::ceil (gap / spacing)));
+  std::vector<SurfaceSample> bridge;
+  bridge.reserve (static_cast<std::size_t> (samples));
+  for (int i = 1; i < samples; ++i)
+  {
+    SurfaceSample s;
+    s.point = from + (to - from) * (static_cast<double> (i) / samples);
+    s.normal = (free_space_->getOrigin () - s.point).normalized (); // facing the sensor: every sample is judged
+    s.eta = s.omega = 0.0;
+    bridge.push_back (s);
+  }
+  const FreeSpaceCounts counts = free_space_->evaluate (bridge, options_.free_space_margin_factor * scale);
+  return static_cast<int> (counts.violating) >= options_.openJointSamples (model_.verification);
 }
 
 VerificationResult
@@ -704,6 +798,16 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
       return reject (VerificationStage::SIZE, std::to_string (connected) +
                                                   " matches joined to the central part through matched joints < P_c = " +
                                                   std::to_string (model_.verification.min_connected_matches));
+    int open_joint = -1;
+    const int closed = closedConnectedMatches (assignment, open_joint);
+    if (closed < model_.verification.min_connected_matches)
+    {
+      const Joint &j = model_.joints[static_cast<std::size_t> (open_joint)];
+      return reject (VerificationStage::SIZE,
+                     std::to_string (closed) + " matches joined to the central part through joints not seen open " +
+                         "< P_c = " + std::to_string (model_.verification.min_connected_matches) +
+                         " (the sensor saw through the gap between '" + j.parent + "' and '" + j.child + "')");
+    }
   }
 
   if (!checkStructureInto (assignment, result))

@@ -320,12 +320,13 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
   if (!(o.margin >= 0.0 && o.margin <= 10.0) || !(o.min_overlap > 0.0 && o.min_overlap <= 1.0) ||
       !(o.trim >= 0.0 && o.trim < 0.5) || !(o.outlier_factor >= 0.0) ||
       !(o.p_quantile >= 0.0 && o.p_quantile <= 1.0) || !(o.score_margin >= 0.0 && o.score_margin <= 1.0) ||
+      o.open_joint_samples < 0 || o.open_joint_samples > 1000 ||
       o.min_points < 1 || o.min_observations < 1 ||
       o.min_real_matches < 1 || !(o.max_centre_offset >= 0.0))
   {
     PCL_ERROR ("%s options out of range (margin in [0, 10], min_overlap in (0, 1], trim in [0, 0.5), outlier_factor "
-               "and max_centre_offset >= 0, p_quantile and score_margin in [0, 1], min_points, min_observations and "
-               "min_real_matches >= 1)\n",
+               "and max_centre_offset >= 0, p_quantile and score_margin in [0, 1], open_joint_samples in [0, 1000], "
+               "min_points, min_observations and min_real_matches >= 1)\n",
                who);
     return false;
   }
@@ -368,6 +369,7 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
   const ObjectModel open = openVerificationModel (model_);
   VerificationOptions verification_options = o.verification;
   verification_options.score_margin = 1.0; // the learner observes the open model's refits; it never rejects them
+  verification_options.open_joint_samples = 0;
   InterpretationVerifier joints; // only its model: the recovered parts joined to the central part
   joints.setModel (open);
   for (const LearningExample &example : examples)
@@ -540,6 +542,7 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     report.parts.push_back (pr);
     if (o.score_margin < 1.0)
       out.verification.score_margin = o.score_margin;
+    out.verification.open_joint_samples = o.open_joint_samples;
   }
   // P.
   out.verification.min_real_matches =

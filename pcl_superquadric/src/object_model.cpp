@@ -40,7 +40,8 @@
  *       "max_fit_error": 2.5,                          E > 0 (default 2.5)
  *       "max_pole_displacement": {"torso": 3},         D_i >= 0 per part name (unreliable parts)
  *       "max_rigid_angle_deg": 20,                     in [0, 180] (default 20.05 = 0.35 rad)
- *       "score_margin": 0.5}                           in [0, 1] (default 1 = no score threshold)
+ *       "score_margin": 0.5,                           in [0, 1] (default 1 = no score threshold)
+ *       "open_joint_samples": 3}                       integer in [0, 1000] (default 0 = open joints not checked)
  *   }
  *
  * An interval is [min, max] with finite numbers and min <= max. Angles are degrees in the file (keys ending
@@ -461,7 +462,7 @@ parseVerification (const json &root, ObjectModel &model, const PartNames &names)
   requireObject (*ver, "verification");
   checkKeys (*ver, "verification",
              {"min_real_matches", "min_connected_matches", "max_fit_error", "max_pole_displacement",
-              "max_rigid_angle_deg", "score_margin"});
+              "max_rigid_angle_deg", "score_margin", "open_joint_samples"});
   VerificationParameters &vp = model.verification;
   if (const json *p = optionalKey (*ver, "min_real_matches"))
   {
@@ -510,6 +511,13 @@ parseVerification (const json &root, ObjectModel &model, const PartNames &names)
     vp.score_margin = getNumber (*m, "verification.score_margin");
     if (!(vp.score_margin >= 0.0 && vp.score_margin <= 1.0))
       fail ("verification.score_margin", "must be in [0, 1] (1 = no score threshold)");
+  }
+  if (const json *o = optionalKey (*ver, "open_joint_samples"))
+  {
+    const long long v = getInteger (*o, "verification.open_joint_samples");
+    if (v < 0 || v > 1000)
+      fail ("verification.open_joint_samples", "must be an integer in [0, 1000] (0 = open joints not checked)");
+    vp.open_joint_samples = static_cast<int> (v);
   }
 }
 
@@ -819,6 +827,8 @@ toJson (const ObjectModel &model)
     ver["max_rigid_angle_deg"] = model.verification.max_rigid_angle * kRadToDeg;
     if (model.verification.score_margin < 1.0)
       ver["score_margin"] = model.verification.score_margin;
+    if (model.verification.open_joint_samples > 0)
+      ver["open_joint_samples"] = model.verification.open_joint_samples;
     root["verification"] = ver;
     // Non-finite numbers (only possible for a model built in code) would be written as null and rejected
     // when read back; replace invalid UTF-8 instead of throwing.

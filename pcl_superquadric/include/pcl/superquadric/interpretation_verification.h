@@ -109,6 +109,23 @@ struct VerificationOptions
   /** Free space: a part with fewer observed samples facing the sensor than this is not judged (mostly hidden, or
     * outside the image). */
   int min_free_space_samples {20};
+  /** Open joints (beyond the paper; only with regions, a FreeSpaceCheck, and a model with P_c,
+    * VerificationParameters::min_connected_matches): the parts of one object meet at their joints, or the gap
+    * between them there is hidden (behind an occluder, in a shadow, or on the object's own unsegmented surface);
+    * clutter set out like the model leaves gaps the sensor looked through. At each matched joint, where the
+    * configured model (Eq. 3) puts it, the bridge from the parent's region point nearest the joint to the child's
+    * is judged when it is longer than the smaller of the two model parts' smallest semi-axes: the joint is seen
+    * open when at least this many of its samples (a fifth of that semi-axis apart) lie where the sensor saw
+    * through (FreeSpaceCheck::evaluate, margin free_space_margin_factor times that semi-axis). A child across an
+    * open joint, and everything below it, does not count towards P_c. 0 turns it off. Unset (the default), the
+    * model's (VerificationParameters::open_joint_samples: 0 in a model file without one; 3 in
+    * data/models/figurine_segmented.json); set, it overrides the model's. README, "Open joints". */
+  std::optional<int> open_joint_samples;
+  /** \brief The open-joint sample count used for \a model: open_joint_samples when set, else the model's. */
+  int openJointSamples (const VerificationParameters &model) const
+  {
+    return open_joint_samples.value_or (model.open_joint_samples);
+  }
 };
 
 /** \brief Outcome of verifying one interpretation. */
@@ -235,6 +252,20 @@ public:
   int
   connectedMatches (const std::vector<int> &assignment) const;
 
+  /** \brief As connectedMatches(), but a joint seen open (VerificationOptions::open_joint_samples) does not join:
+    * the matches reached through matched joints whose gap the sensor did not see through. Equal to
+    * connectedMatches() when the check is off or has nothing to judge (no regions or no FreeSpaceCheck).
+    * \param[in] assignment scene part index per model part, -1 = wildcard
+    * \param[out] open_joint the first joint found open (index into the model's joints), -1 when none */
+  int
+  closedConnectedMatches (const std::vector<int> &assignment, int &open_joint) const;
+
+  /** \brief True when joint \a joint (an index into the model's joints) is seen open in \a assignment
+    * (VerificationOptions::open_joint_samples); false when the check is off or cannot judge (a wildcard at either
+    * end, no regions, no FreeSpaceCheck). */
+  bool
+  jointSeenOpen (int joint, const std::vector<int> &assignment) const;
+
 private:
   static constexpr std::size_t kMaxCachedRejections = 200000;
   VerificationResult verifyUncached (const std::vector<int> &assignment) const;
@@ -263,6 +294,8 @@ private:
   bool has_origin_ {false};
   Eigen::Vector3d origin_ {Eigen::Vector3d::Zero ()};
   mutable std::map<std::pair<int, int>, Eigen::Vector3d> centre_cache_; // by (model part, scene part)
+  int countConnected (const std::vector<int> &assignment, bool closed_only, int &open_joint) const;
+  bool jointOpen (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;
   mutable std::vector<std::vector<SurfaceSample>> local_samples_; // per model part, at the identity pose
   /** Values remembered per (model part, scene part) and exact pose, at most 64 poses per pair. */
   template <typename T>

@@ -72,6 +72,10 @@ struct LearningOptions
     * example of its own seen with only P parts. data/models/figurine_segmented.json is learned with margin 0.4 and
     * score margin 0.5 (README, "Score threshold", has both on five sets; the people keep the defaults). */
   double score_margin {1.0};
+  /** With learn_verification: the open-joint sample count written into the model
+    * (VerificationParameters::open_joint_samples; 0, the default, writes none). data/models/figurine_segmented.json
+    * is learned with 3 (README, "Open joints"; the people keep the default: on them it cost detections). */
+  int open_joint_samples {0};
   /** Outliers: floor (trim x n) of the n observations are dropped on each side before taking [lo, hi] (0.05
     * drops nothing below 20 observations, one on each side from 20 to 39, ...). */
   double trim {0.05};

@@ -112,6 +112,11 @@ struct VerificationParameters
     * (real matches minus their mean normalised refit error) is below P - M fails, for models with more parts than
     * P; VerificationOptions::score_margin overrides it. ModelLearning writes LearningOptions::score_margin. */
   double score_margin {1.0};
+  /** Open joints (beyond the paper; 0 = not checked): with P_c, a matched joint is seen open when at least this
+    * many samples of the bridge between its two regions, where the configured model puts the joint, lie where the
+    * sensor saw through (VerificationOptions::open_joint_samples overrides it; README, "Open joints").
+    * ModelLearning writes LearningOptions::open_joint_samples. */
+  int open_joint_samples {0};
 };
 
 /** \brief A part-level object model: superquadric parts, joints, the central part, the search order, the
