@@ -4,7 +4,6 @@
  */
 #include <pcl/superquadric/pcd_validation.h>
 
-#include <algorithm>
 #include <cstdint>
 #include <fstream>
 #include <sstream>
@@ -38,6 +37,11 @@ hasStrayControlCharacter (const std::string &line)
   return false;
 }
 
+/** The header keywords in the order the PCD format prescribes (VERSION, skipped by PCL, aside; COLUMNS is an old
+  * name of FIELDS). */
+constexpr const char *kHeaderKeywords[] = {"FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH",
+                                           "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+
 /** PCL 1.13's readHeader does not stop at the DATA line: it goes on reading lines as header lines while they are
   * empty, comments, or start with a header keyword (matched as a prefix: "SIZEx" is SIZE), and stops at the first
   * other line. Binary data that happens to hold such a line silently redefines the header behind the validation
@@ -46,8 +50,9 @@ hasStrayControlCharacter (const std::string &line)
 bool
 headerContinuesAfterData (std::istream &in)
 {
-  static const char *const keywords[] = {"FIELDS", "COLUMNS", "SIZE", "TYPE", "COUNT", "WIDTH",
-                                         "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
+  const auto starts_with = [] (const std::string &type, const char *keyword) {
+    return type.compare (0, std::char_traits<char>::length (keyword), keyword) == 0;
+  };
   std::string line;
   for (int n = 0; n < 100000 && std::getline (in, line); ++n)
   {
@@ -60,8 +65,10 @@ headerContinuesAfterData (std::istream &in)
       return false;
     if (type[0] == '#' || type.compare (0, 7, "VERSION") == 0)
       continue;
-    for (const char *keyword : keywords)
-      if (type.compare (0, std::char_traits<char>::length (keyword), keyword) == 0)
+    if (starts_with (type, "COLUMNS"))
+      return true;
+    for (const char *keyword : kHeaderKeywords)
+      if (starts_with (type, keyword))
         return true;
     return false;
   }
@@ -76,13 +83,15 @@ headerContinuesAfterData (std::istream &in)
 int
 headerLineRank (const std::string &keyword)
 {
-  static const char *const order[] = {"FIELDS", "SIZE", "TYPE", "COUNT", "WIDTH",
-                                      "HEIGHT", "VIEWPOINT", "POINTS", "DATA"};
   if (keyword == "COLUMNS")
     return 1;
-  for (int i = 0; i < 9; ++i)
-    if (keyword == order[i])
-      return i + 1;
+  int rank = 0;
+  for (const char *k : kHeaderKeywords)
+  {
+    ++rank;
+    if (keyword == k)
+      return rank;
+  }
   return 0;
 }
 
@@ -150,7 +159,8 @@ validatePCDFile (const std::string &path, std::string &error)
               "COUNT, WIDTH, HEIGHT, VIEWPOINT, POINTS and DATA at most once each, in that order)";
       return false;
     }
-    last_rank = std::max (last_rank, rank);
+    if (rank > 0)
+      last_rank = rank;
     if (t[0] == "VIEWPOINT")
       continue;
     if (t[0] == "FIELDS" || t[0] == "COLUMNS")

@@ -220,7 +220,7 @@ public:
     * \param[out] report what was observed and written per part
     * \return false (PCL_ERROR, \a learned unchanged) on unusable input: no examples, a bad example, options out
     * of range (margin < 0, min_overlap outside (0, 1], trim outside [0, 0.5), p_quantile or score_margin outside
-    * [0, 1])
+    * [0, 1], open_joint_samples outside [0, 1000])
     */
   bool
   learn (const std::vector<LearningExample> &examples, ObjectModel &learned, LearningReport &report) const;
