@@ -1,7 +1,7 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
              make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring
-             smooth_quantised_depth depth_prior silhouette_prior part_grouping part_seams)
+             smooth_quantised_depth depth_prior silhouette_prior part_grouping part_seams chain_matches)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -47,6 +47,11 @@ if(PCL_SQ_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd)
   set_tests_properties(example_depth_anchoring PROPERTIES PASS_REGULAR_EXPRESSION
                        "twice as deep, paper: configuration[^\n]*\ntorso twice as deep, anchored: (accepted|pole_displacement|fit_error)")
+  add_test(NAME example_chain_matches
+           COMMAND example_chain_matches ${PROJECT_SOURCE_DIR}/data/models/figurine.json
+                   ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.pcd)
+  set_tests_properties(example_chain_matches PROPERTIES PASS_REGULAR_EXPRESSION
+                       "merged '[a-z_0-9]+' and '[a-z_0-9]+'[^\n]*\npaper: [^\n]*\nchain matches: [^\n]*\\(matched to both\\)")
   add_test(NAME example_smooth_quantised_depth
            COMMAND example_smooth_quantised_depth ${PROJECT_SOURCE_DIR}/data/scenes/person_kinect.json)
   set_tests_properties(example_smooth_quantised_depth PROPERTIES PASS_REGULAR_EXPRESSION

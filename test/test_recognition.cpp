@@ -9,6 +9,7 @@
 #include <pcl/superquadric/part_match_constraints.h>
 #include <pcl/superquadric/range_scanner.h>
 #include <pcl/superquadric/recognition_io.h>
+#include <pcl/superquadric/superquadric_fitting.h>
 #include <pcl/superquadric/superquadric_io.h>
 
 #include <pcl/io/pcd_io.h>
@@ -933,6 +934,142 @@ TEST (FigurineRecognition, AJointTheSensorSawThroughIsOpenAndDoesNotCountTowards
   figurine.verification.min_connected_matches = 0;
   verifier.setModel (figurine);
   EXPECT_NE (verifier.verify (assignment).stage, sq::VerificationStage::SIZE) << verifier.verify (assignment).reason;
+}
+
+// A straight limb is one superquadric to the sensor, and the segmentation recovers it as one part: with chain
+// matches that part is matched to the thigh and to the shank, each refitted to its side of the knee.
+namespace
+{
+struct MergedLegScene
+{
+  sq::ObjectModel figurine;
+  std::vector<sq::SuperquadricPart> truth; // the bundled scan's ground-truth parts
+  std::vector<sq::SuperquadricPart> parts; // thigh_2 and shank_2 of the first figurine as one superquadric
+  pcl::PointCloud<pcl::PointXYZL>::Ptr cloud {new pcl::PointCloud<pcl::PointXYZL>}; // shank_2's points relabelled
+  std::uint32_t thigh {0}, shank {0}; // their labels (model part p of the first figurine: label p + 1)
+};
+
+MergedLegScene
+mergedLegScene ()
+{
+  MergedLegScene scene;
+  scene.figurine = loadModel ("figurine.json");
+  scene.truth = loadParts (sourceDir () + "/data/scans/complex_scene02.gt.pcd");
+  EXPECT_EQ (pcl::io::loadPCDFile (sourceDir () + "/data/scans/complex_scene02.pcd", *scene.cloud), 0);
+  scene.thigh = static_cast<std::uint32_t> (scene.figurine.partIndex ("thigh_2") + 1);
+  scene.shank = static_cast<std::uint32_t> (scene.figurine.partIndex ("shank_2") + 1);
+  std::vector<Vector3d> points;
+  for (auto &p : *scene.cloud)
+  {
+    if (p.label == scene.shank)
+      p.label = scene.thigh;
+    if (p.label == scene.thigh && std::isfinite (p.z))
+      points.emplace_back (p.x, p.y, p.z);
+  }
+  Eigen::Matrix3Xd union_points (3, static_cast<Eigen::Index> (points.size ()));
+  for (std::size_t i = 0; i < points.size (); ++i)
+    union_points.col (static_cast<Eigen::Index> (i)) = points[i];
+  const sq::FitResult fit = sq::SuperquadricFitter ().fit (union_points);
+  EXPECT_TRUE (fit.success) << fit.message;
+  for (const auto &part : scene.truth)
+    if (part.label != scene.shank)
+    {
+      scene.parts.push_back (part);
+      if (part.label == scene.thigh)
+        scene.parts.back ().model = fit.model;
+    }
+  return scene;
+}
+
+std::vector<sq::RecognitionHypothesis>
+recognizeMergedLeg (const MergedLegScene &scene, bool chain)
+{
+  sq::InterpretationTreeRecognition recognition;
+  recognition.setObjectModels ({scene.figurine});
+  recognition.setSceneParts (scene.parts);
+  recognition.setInputCloud (scene.cloud);
+  sq::SearchOptions options;
+  options.chain_matches = chain;
+  recognition.setSearchOptions (options);
+  std::vector<sq::RecognitionHypothesis> detections;
+  EXPECT_TRUE (recognition.recognize (detections));
+  return detections;
+}
+
+/** The model parts a detection matches to scene label \a label. */
+std::vector<int>
+partsMatchedTo (const sq::RecognitionHypothesis &h, std::uint32_t label)
+{
+  std::vector<int> parts;
+  for (std::size_t p = 0; p < h.matches.size (); ++p)
+    if (h.matches[p].scene_label && *h.matches[p].scene_label == label)
+      parts.push_back (static_cast<int> (p));
+  return parts;
+}
+} // namespace
+
+TEST (ChainMatches, AStraightLegRecoveredAsOnePartMatchesThighAndShank)
+{
+  const MergedLegScene scene = mergedLegScene ();
+  const sq::ObjectModel &figurine = scene.figurine;
+  const auto merged = std::find_if (scene.parts.begin (), scene.parts.end (),
+                                    [&scene] (const sq::SuperquadricPart &p) { return p.label == scene.thigh; });
+  ASSERT_NE (merged, scene.parts.end ());
+  // One superquadric much longer than a thigh (Table 2: a_3 = 17), as a segmentation would recover the straight leg.
+  ASSERT_GT (merged->model.getSize ().maxCoeff (), 17.0 + 8.5);
+  const auto true_centre = [&scene] (std::uint32_t label) {
+    for (const auto &p : scene.truth)
+      if (p.label == label)
+        return Vector3d (p.model.getTranslation ());
+    return Vector3d (Vector3d::Constant (std::numeric_limits<double>::quiet_NaN ()));
+  };
+
+  const std::vector<sq::RecognitionHypothesis> chained = recognizeMergedLeg (scene, true);
+  const sq::RecognitionHypothesis *h = nullptr;
+  for (const auto &d : chained)
+    if (!partsMatchedTo (d, scene.thigh).empty ())
+      h = &d;
+  ASSERT_NE (h, nullptr) << "no detection matches the merged leg";
+  // The merged part is both parts of one leg (thigh_1 and shank_1 or, mirrored, thigh_2 and shank_2).
+  const std::vector<int> both = partsMatchedTo (*h, scene.thigh);
+  ASSERT_EQ (both.size (), 2u);
+  const std::string thigh_name = figurine.parts[both[0]].name, shank_name = figurine.parts[both[1]].name;
+  ASSERT_EQ (thigh_name.substr (0, 6), "thigh_");
+  EXPECT_EQ (shank_name, "shank_" + thigh_name.substr (6));
+  // Each refitted to its own side of the knee: where the simulator put that part.
+  EXPECT_LT ((h->parts[both[0]].getTranslation () - true_centre (scene.thigh)).norm (), 4.0);
+  EXPECT_LT ((h->parts[both[1]].getTranslation () - true_centre (scene.shank)).norm (), 4.0);
+  // Real matches count model parts; the score counts the merged scene part once.
+  std::set<std::uint32_t> labels;
+  int matched = 0;
+  for (const auto &m : h->matches)
+    if (m.scene_label)
+    {
+      labels.insert (*m.scene_label);
+      ++matched;
+    }
+  EXPECT_EQ (h->real_matches, matched);
+  EXPECT_EQ (static_cast<int> (labels.size ()), matched - 1);
+  EXPECT_LE (h->score, static_cast<double> (labels.size ()));
+  EXPECT_GT (h->score, static_cast<double> (labels.size ()) - 1.0);
+  // Deterministic.
+  const std::vector<sq::RecognitionHypothesis> again = recognizeMergedLeg (scene, true);
+  ASSERT_EQ (again.size (), chained.size ());
+  for (std::size_t d = 0; d < again.size (); ++d)
+  {
+    EXPECT_EQ (again[d].score, chained[d].score);
+    EXPECT_TRUE (again[d].pose == chained[d].pose);
+  }
+
+  // Without chain matches (the paper), no scene part is matched twice.
+  const std::vector<sq::RecognitionHypothesis> plain = recognizeMergedLeg (scene, false);
+  for (const auto &d : plain)
+  {
+    std::set<std::uint32_t> seen;
+    for (const auto &m : d.matches)
+      if (m.scene_label)
+        EXPECT_TRUE (seen.insert (*m.scene_label).second) << "label " << *m.scene_label << " matched twice";
+  }
 }
 
 TEST (FigurineRecognition, Deterministic)

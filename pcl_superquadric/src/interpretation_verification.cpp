@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <sstream>
 
 namespace pcl
@@ -395,7 +396,24 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
         Eigen::Vector3d axis = Eigen::Vector3d::Zero ();
         Eigen::Vector3d target = Eigen::Vector3d::Zero ();
         const Joint *grandchild_joint = nullptr;
-        if (assignment[j] >= 0)
+        const bool chain = assignment[j] >= 0 && assignment[j] == assignment[i];
+        if (chain)
+        {
+          // A chain match: straight on along the parent's main axis, away from the parent.
+          const Eigen::Vector3d along = r_i.col (main_axis_[i]);
+          double farthest = -1.0;
+          for (const double sigma : {1.0, -1.0})
+          {
+            const Eigen::Matrix3d candidate = r_i * alignAxis (main_axis_[j], r_i.transpose () * (sigma * along));
+            const double reach = (p - candidate * joint.child_offset - c_i).norm ();
+            if (reach > farthest + 1e-12)
+            {
+              farthest = reach;
+              r_j = candidate;
+            }
+          }
+        }
+        else if (assignment[j] >= 0)
         {
           axis = scene_axis_[assignment[j]];
           target = sceneCentre (j, assignment[j]);
@@ -454,18 +472,36 @@ InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, 
     return std::to_string (scene_[assignment[part]].label);
   };
   result.configured = configure (assignment);
-  // Configuration: each matched part near where the configured model puts it.
+  // Configuration: each matched part near where the configured model puts it; a chain match (a part and its child
+  // in one scene part) as one: the configured chain's centre (the parts' centres weighted by their main-axis
+  // lengths) near the scene part's.
   for (std::size_t j = 0; j < n; ++j)
   {
     if (assignment[j] < 0)
       continue;
-    const double offset =
-        (result.configured[j].getTranslation () - sceneCentre (static_cast<int> (j), assignment[j])).norm ();
-    const double tolerance = options_.centre_tolerance_factor * model_.parts[j].size.maxCoeff ();
+    const int k = chainJoint (static_cast<int> (j), assignment);
+    if (k >= 0 && joint_parent_[k] == static_cast<int> (j))
+      continue; // judged with its child
+    Eigen::Vector3d configured = result.configured[j].getTranslation ();
+    double tolerance = options_.centre_tolerance_factor * model_.parts[j].size.maxCoeff ();
+    std::string what = "part '" + model_.parts[j].name + "' (scene " + label (j) + ") lies ", whose = " from its";
+    int centre_part = static_cast<int> (j);
+    if (k >= 0)
+    {
+      const int i = joint_parent_[k];
+      const double li = model_.parts[i].size[main_axis_[i]], lj = model_.parts[j].size[main_axis_[j]];
+      configured = (li * result.configured[i].getTranslation () + lj * configured) / (li + lj);
+      tolerance = options_.centre_tolerance_factor *
+                  std::max (model_.parts[i].size.maxCoeff (), model_.parts[j].size.maxCoeff ());
+      what = "parts '" + model_.parts[i].name + "' and '" + model_.parts[j].name + "' (one scene part, " + label (j) +
+             ") lie ";
+      whose = " from their";
+      centre_part = i;
+    }
+    const double offset = (configured - sceneCentre (centre_part, assignment[j])).norm ();
     if (offset > tolerance)
       return reject (VerificationStage::CONFIGURATION,
-                     "part '" + model_.parts[j].name + "' (scene " + label (j) + ") lies " + fmt (offset) +
-                         " from its configured position (tolerance " + fmt (tolerance) + ")");
+                     what + fmt (offset) + whose + " configured position (tolerance " + fmt (tolerance) + ")");
   }
   // Rigid joints: angle between the main axes of the matched parts against the model's.
   for (std::size_t k = 0; k < model_.joints.size (); ++k)
@@ -564,8 +600,55 @@ InterpretationVerifier::refitter () const
   return SuperquadricFitter (fit_options);
 }
 
+int
+InterpretationVerifier::chainJoint (int part, const std::vector<int> &assignment) const
+{
+  const int s = assignment[static_cast<std::size_t> (part)];
+  if (s < 0)
+    return -1;
+  const auto chained = [&] (int k) {
+    return model_.joints[static_cast<std::size_t> (k)].type == JointType::FLEXIBLE &&
+           joint_parent_[k] >= 0 && joint_child_[k] >= 0 &&
+           assignment[static_cast<std::size_t> (joint_parent_[k])] == s &&
+           assignment[static_cast<std::size_t> (joint_child_[k])] == s;
+  };
+  const int up = parent_joint_[static_cast<std::size_t> (part)];
+  if (up >= 0 && chained (up))
+    return up;
+  for (const int k : child_joints_[static_cast<std::size_t> (part)])
+    if (chained (k))
+      return k;
+  return -1;
+}
+
+Eigen::Matrix3Xd
+InterpretationVerifier::chainSidePoints (int part, int joint, int scene_index,
+                                         const std::vector<Superquadric> &configured) const
+{
+  const int parent = joint_parent_[static_cast<std::size_t> (joint)];
+  const int child = joint_child_[static_cast<std::size_t> (joint)];
+  const Superquadric &frame = configured[static_cast<std::size_t> (parent)];
+  const Eigen::Vector3d at =
+      frame.getRotation () * model_.joints[static_cast<std::size_t> (joint)].parent_offset + frame.getTranslation ();
+  // The child's side: along the child's configured main axis, oriented from the joint towards the child.
+  Eigen::Vector3d u = configured[static_cast<std::size_t> (child)].getRotation ().col (main_axis_[child]);
+  if ((configured[static_cast<std::size_t> (child)].getTranslation () - at).dot (u) < 0.0)
+    u = -u;
+  const bool child_side = part == child;
+  const Eigen::Matrix3Xd &all = regionPoints (scene_index);
+  std::vector<Eigen::Index> keep;
+  for (Eigen::Index c = 0; c < all.cols (); ++c)
+    if (((all.col (c) - at).dot (u) >= 0.0) == child_side)
+      keep.push_back (c);
+  const Eigen::Index m = std::min<Eigen::Index> (static_cast<Eigen::Index> (keep.size ()), options_.max_region_points);
+  Eigen::Matrix3Xd points (3, m);
+  for (Eigen::Index c = 0; c < m; ++c)
+    points.col (c) = all.col (keep[static_cast<std::size_t> (c * static_cast<Eigen::Index> (keep.size ()) / m)]);
+  return points;
+}
+
 bool
-InterpretationVerifier::refitPart (int j, int scene_index, const SuperquadricFitter &fitter,
+InterpretationVerifier::refitPart (int j, const std::vector<int> &assignment, const SuperquadricFitter &fitter,
                                    VerificationResult &result, double &normalised,
                                    FreeSpaceCounts &judged) const
 {
@@ -574,12 +657,19 @@ InterpretationVerifier::refitPart (int j, int scene_index, const SuperquadricFit
     result.reason = reason;
     return false;
   };
+  const int scene_index = assignment[static_cast<std::size_t> (j)];
   const std::string what = "part '" + model_.parts[j].name + "' (scene " + std::to_string (scene_[scene_index].label) + ")";
-  const Eigen::Index available = regionPoints (scene_index).cols ();
+  // A chain match refits each of its two model parts to the region's points on its side of the joint.
+  const int chain = chainJoint (j, assignment);
+  const Eigen::Matrix3Xd points =
+      chain >= 0 ? chainSidePoints (j, chain, scene_index, result.configured) : refitPoints (scene_index);
+  const Eigen::Index available = chain >= 0 ? points.cols () : regionPoints (scene_index).cols ();
   if (available < options_.min_region_points)
-    return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (available) + " points");
-  const Eigen::Matrix3Xd points = refitPoints (scene_index);
-  const FitResult fit = refit (j, scene_index, points, result.configured[j], fitter);
+    return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (available) + " points" +
+                                                     (chain >= 0 ? " on its side of the joint" : ""));
+  // The refit cache is keyed by the part: a chain's side is another point set than the whole region.
+  const int key = chain >= 0 ? j + static_cast<int> (model_.parts.size ()) : j;
+  const FitResult fit = refit (key, scene_index, points, result.configured[j], fitter);
   if (!fit.success)
     return reject (VerificationStage::NO_POINTS, what + ": refit failed: " + fit.message);
   result.refitted[j] = fit.model;
@@ -699,6 +789,16 @@ InterpretationVerifier::countConnected (const std::vector<int> &assignment, bool
     }
   }
   return connected;
+}
+
+int
+InterpretationVerifier::distinctMatches (const std::vector<int> &assignment)
+{
+  std::set<int> scene;
+  for (const int s : assignment)
+    if (s >= 0)
+      scene.insert (s);
+  return static_cast<int> (scene.size ());
 }
 
 bool
@@ -826,7 +926,7 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
     if (assignment[j] < 0)
       continue;
     double normalised = 0.0;
-    if (!refitPart (static_cast<int> (j), assignment[j], fitter, result, normalised, judged))
+    if (!refitPart (static_cast<int> (j), assignment, fitter, result, normalised, judged))
       return result;
     normalised_sum += normalised;
     judged_parts += result.part_free_space[j] >= 0.0;
@@ -841,7 +941,7 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
                          " visible surface samples of its parts (" + fmt (result.free_space) + " > " +
                          fmt (options_.max_object_free_space_fraction) + ") lie where the sensor saw through");
   }
-  result.score = result.real_matches - normalised_sum / result.real_matches;
+  result.score = distinctMatches (assignment) - normalised_sum / result.real_matches;
   const double margin = options_.scoreMargin (model_.verification);
   const double min_score = model_.verification.min_real_matches - margin;
   // Only where one more part could pay for the error: a model of P parts (a one-part model) is left to E and D_i.

@@ -134,10 +134,11 @@ struct VerificationResult
   VerificationStage stage {VerificationStage::ACCEPTED};
   /** Why it was rejected (empty when accepted). */
   std::string reason;
-  /** Real (non-wildcard) matches. */
+  /** Real (non-wildcard) matches: matched model parts (a chain match, SearchOptions::chain_matches, is two). */
   int real_matches {0};
-  /** Score: real matches minus the mean normalised refit error of the matched parts (error / E or pole
-    * displacement / D_i, each in [0, 1]); in (real - 1, real]. */
+  /** Score: the distinct scene parts matched (without chain matches: the real matches) minus the mean normalised
+    * refit error of the matched parts (error / E or pole displacement / D_i, each in [0, 1]); in (distinct - 1,
+    * distinct]. */
   double score {0.0};
   /** The configured model (Eq. 3), index-aligned with model.parts. */
   std::vector<Superquadric> configured;
@@ -270,8 +271,16 @@ private:
   static constexpr std::size_t kMaxCachedRejections = 200000;
   VerificationResult verifyUncached (const std::vector<int> &assignment) const;
   SuperquadricFitter refitter () const;
-  bool refitPart (int part, int scene_index, const SuperquadricFitter &fitter, VerificationResult &result,
-                  double &normalised, FreeSpaceCounts &judged) const;
+  bool refitPart (int part, const std::vector<int> &assignment, const SuperquadricFitter &fitter,
+                  VerificationResult &result, double &normalised, FreeSpaceCounts &judged) const;
+  // Chain matches (SearchOptions::chain_matches): a part and its child across a flexible joint matched to one scene
+  // part. The joint linking \a part with the other part of its chain, or -1.
+  int chainJoint (int part, const std::vector<int> &assignment) const;
+  // Real matches: the distinct scene parts matched (a chain match's one scene part is one match).
+  static int distinctMatches (const std::vector<int> &assignment);
+  // The points of the part's region on its side of the chain's joint (configured), strided as refitPoints().
+  Eigen::Matrix3Xd chainSidePoints (int part, int joint, int scene_index,
+                                    const std::vector<Superquadric> &configured) const;
   FitResult refit (int part, int scene_index, const Eigen::Matrix3Xd &points, const Superquadric &initial,
                    const SuperquadricFitter &fitter) const;
   bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
