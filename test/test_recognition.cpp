@@ -1039,7 +1039,7 @@ TEST (ChainMatches, AStraightLegRecoveredAsOnePartMatchesThighAndShank)
   // Each refitted to its own side of the knee: where the simulator put that part.
   EXPECT_LT ((h->parts[both[0]].getTranslation () - true_centre (scene.thigh)).norm (), 4.0);
   EXPECT_LT ((h->parts[both[1]].getTranslation () - true_centre (scene.shank)).norm (), 4.0);
-  // Real matches count model parts; the score counts the merged scene part once.
+  // The merged scene part is one real match (for P, P_c and the score).
   std::set<std::uint32_t> labels;
   int matched = 0;
   for (const auto &m : h->matches)
@@ -1048,7 +1048,7 @@ TEST (ChainMatches, AStraightLegRecoveredAsOnePartMatchesThighAndShank)
       labels.insert (*m.scene_label);
       ++matched;
     }
-  EXPECT_EQ (h->real_matches, matched);
+  EXPECT_EQ (h->real_matches, static_cast<int> (labels.size ()));
   EXPECT_EQ (static_cast<int> (labels.size ()), matched - 1);
   EXPECT_LE (h->score, static_cast<double> (labels.size ()));
   EXPECT_GT (h->score, static_cast<double> (labels.size ()) - 1.0);

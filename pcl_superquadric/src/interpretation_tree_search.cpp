@@ -33,6 +33,7 @@ struct InterpretationTreeSearch::State
 {
   std::vector<std::vector<int>> candidates; // per level: unary-consistent scene parts
   std::vector<std::vector<std::vector<int>>> chain_candidates; // per level, per chain child: scene parts for both
+  std::vector<double> slack; // per level: how far its part's centre may lie from its scene part's (chain matches)
   std::vector<int> remaining;               // per level: levels >= it with any candidate
   std::vector<int> level_scene;             // per level: the matched scene part or -1
   std::vector<int> assignment;              // per model part: the matched scene part or -1
@@ -62,9 +63,10 @@ sameCrossSection (const InertiaOrderedDescriptor &a, const InertiaOrderedDescrip
 /** The constraints of a chain match: a parent and its child across a flexible joint recovered as one scene part. Its
   * volume and its size along the main axis are the sums of the two parts' intervals, its cross-section sizes and
   * shapes their hulls (absent when either part lacks them); no extended volume (that is for a part split in pieces).
-  * Its centre lies about the child's main semi-axis beyond the parent's, so the parent's distances widen by that. */
+  * Distances are the search's (widened there by the other part's main semi-axis: the scene part's centre is the
+  * chain's, neither part's). */
 PartConstraints
-chainConstraints (const PartConstraints &parent, const PartConstraints &child, double child_half_length)
+chainConstraints (const PartConstraints &parent, const PartConstraints &child)
 {
   using Range = std::optional<Interval>;
   const auto sum = [] (const Range &a, const Range &b) -> Range {
@@ -84,12 +86,6 @@ chainConstraints (const PartConstraints &parent, const PartConstraints &child, d
     chain.size[l] = hull (parent.size[l], child.size[l]);
   for (int m = 0; m < 2; ++m)
     chain.shape[m] = hull (parent.shape[m], child.shape[m]);
-  for (DistanceConstraint d : parent.distances)
-  {
-    d.distance.min = std::max (0.0, d.distance.min - child_half_length);
-    d.distance.max += child_half_length;
-    chain.distances.push_back (d);
-  }
   return chain;
 }
 } // namespace
@@ -110,7 +106,7 @@ InterpretationTreeSearch::setModel (const ObjectModel &model)
   chainable_.assign (level_part_.size (), false);
   for (std::size_t level = 0; level < level_part_.size (); ++level)
     for (const Joint &joint : model_.joints)
-      if (level_part_[level] >= 0 && joint.type == JointType::FLEXIBLE &&
+      if (level_part_[level] >= 0 && level_part_[level] != central_ && joint.type == JointType::FLEXIBLE &&
           joint.parent == model_.parts[level_part_[level]].name)
         for (std::size_t l = level + 1; l < level_part_.size (); ++l)
           if (level_part_[l] >= 0 && model_.parts[level_part_[l]].name == joint.child &&
@@ -134,10 +130,8 @@ InterpretationTreeSearch::setModel (const ObjectModel &model)
         level_distances_[level].push_back ({other_level, d});
     }
   }
-  // Chain matches: per level and chain child, the two parts' constraints as one part, and the parent's distances
-  // to earlier levels widened as chainConstraints() widens them.
+  // Chain matches: per level and chain child, the two parts' constraints as one part.
   chain_constraints_.assign (level_part_.size (), {});
-  chain_distances_.assign (level_part_.size (), {});
   const PartConstraints none;
   const auto constraints_of = [this, &none] (int part) -> const PartConstraints & {
     const auto c = model_.constraints.find (model_.parts[part].name);
@@ -145,18 +139,8 @@ InterpretationTreeSearch::setModel (const ObjectModel &model)
   };
   for (std::size_t level = 0; level < level_part_.size (); ++level)
     for (const int child_level : chain_children_[level])
-    {
-      const double child_half = model_descriptors_[level_part_[child_level]].size[0];
-      chain_constraints_[level].push_back (chainConstraints (constraints_of (level_part_[level]),
-                                                             constraints_of (level_part_[child_level]), child_half));
-      std::vector<LevelDistance> widened = level_distances_[level];
-      for (LevelDistance &ld : widened)
-      {
-        ld.constraint.distance.min = std::max (0.0, ld.constraint.distance.min - child_half);
-        ld.constraint.distance.max += child_half;
-      }
-      chain_distances_[level].push_back (widened);
-    }
+      chain_constraints_[level].push_back (
+          chainConstraints (constraints_of (level_part_[level]), constraints_of (level_part_[child_level])));
 
   // Object-size bound: the joint-chain length between two part centres (|r_ij| + |r_ji| per joint on the
   // path) plus both parts' largest semi-axes.
@@ -337,6 +321,7 @@ InterpretationTreeSearch::search (const std::vector<bool> &excluded) const
     for (const auto &entry : list)
       state.candidates[level].push_back (entry.second);
   }
+  state.slack.assign (levels, 0.0);
   state.chain_candidates.assign (levels, {});
   if (options_.chain_matches)
     for (std::size_t level = 0; level < levels; ++level)
@@ -387,14 +372,6 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
     return;
   }
   const int part = level_part_[level];
-  if (state.assignment[part] >= 0)
-  {
-    // The child of a chain match made at its parent's level: already matched.
-    state.level_scene.push_back (state.assignment[part]);
-    expand (state, level + 1, real + 1);
-    state.level_scene.pop_back ();
-    return;
-  }
   const double bound_if_matched = real + 1 + state.remaining[level + 1];
   const double bound_if_wildcard = real + state.remaining[level + 1];
   const auto can_beat = [&state] (double bound) { return bound > state.best_score && bound >= state.min_real; };
@@ -408,15 +385,21 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
   };
   std::vector<Entry> entries;
   const bool explain = state.tracing && options_.trace_inconsistent;
-  const auto binary = [&] (int s, double &misfit, const std::vector<LevelDistance> &distances) -> ConstraintCheck {
+  // own_slack, and each earlier level's slack: a chain match's scene part centre is neither part's centre, so the
+  // distances to and from it widen by the other part's main semi-axis; a chain's two parts have none between them.
+  const auto binary = [&] (int s, double &misfit, double own_slack) -> ConstraintCheck {
     misfit = 0.0;
-    for (const LevelDistance &ld : distances)
+    for (const LevelDistance &ld : level_distances_[level])
     {
       const int other = state.level_scene[ld.level];
-      if (other < 0)
+      if (other < 0 || other == s)
         continue;
       const double d = (centres_[s] - centres_[other]).norm ();
-      ConstraintCheck check = checkDistanceConstraint (ld.constraint, d, explain);
+      DistanceConstraint widened = ld.constraint;
+      const double w = own_slack + state.slack[ld.level];
+      widened.distance.min = std::max (0.0, widened.distance.min - w);
+      widened.distance.max += w;
+      ConstraintCheck check = checkDistanceConstraint (widened, d, explain);
       if (!check.ok ())
         return check;
       const double half = 0.5 * (ld.constraint.distance.max - ld.constraint.distance.min);
@@ -427,10 +410,10 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       for (std::size_t l = 0; l < level; ++l)
       {
         const int other = state.level_scene[l];
-        if (other < 0)
+        if (other < 0 || other == s)
           continue;
         const double d = (centres_[s] - centres_[other]).norm ();
-        const double bound = pair_bound_[part][level_part_[l]];
+        const double bound = pair_bound_[part][level_part_[l]] + own_slack + state.slack[l];
         if (d > bound)
         {
           ConstraintCheck check;
@@ -443,6 +426,21 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       }
     return {};
   };
+
+  if (state.assignment[part] >= 0)
+  {
+    // The child of a chain match made at its parent's level: already matched; its distances to earlier levels.
+    const int s = state.assignment[part];
+    double misfit = 0.0;
+    const ConstraintCheck check = binary (s, misfit, state.slack[level]);
+    state.level_scene.push_back (s);
+    if (check.ok ())
+      expand (state, level + 1, real + 1);
+    else
+      emit (state, SearchEvent::INCONSISTENT, check.reason, VerificationStage::ACCEPTED, 0.0);
+    state.level_scene.pop_back ();
+    return;
+  }
 
   if (explain)
   {
@@ -470,7 +468,7 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       else
       {
         double misfit = 0.0;
-        entry.check = binary (static_cast<int> (s), misfit, level_distances_[level]);
+        entry.check = binary (static_cast<int> (s), misfit, 0.0);
         entry.key = !entry.check.ok () ? (options_.best_first ? -1.0 : static_cast<double> (s))
                     : (options_.best_first
                            ? partDissimilarity (model_descriptors_[part], features_[s].descriptor) + misfit
@@ -488,7 +486,7 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       if (!isFree (state.used, s))
         continue;
       double misfit = 0.0;
-      if (!binary (s, misfit, level_distances_[level]).ok ())
+      if (!binary (s, misfit, 0.0).ok ())
         continue;
       // Best first: unary dissimilarity plus the normalised misfit of the distance constraints; otherwise the
       // scene order (the candidates are in scene order then).
@@ -546,18 +544,27 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
   }
   // Chain matches: one scene part for this part and one of its later children at once (after this part's own
   // candidates; scene order).
-  for (std::size_t c = 0; c < state.chain_candidates[level].size () && can_beat (bound_if_matched); ++c)
+  for (std::size_t c = 0; c < state.chain_candidates[level].size (); ++c)
+  {
+    const int child_level = chain_children_[level][c];
+    const double child_half = model_descriptors_[level_part_[static_cast<std::size_t> (child_level)]].size[0];
     for (const int s : state.chain_candidates[level][c])
     {
+      if (!can_beat (bound_if_matched))
+        break;
       double misfit = 0.0;
-      if (!isFree (state.used, s) || !binary (s, misfit, chain_distances_[level][c]).ok ())
+      if (!isFree (state.used, s) || !binary (s, misfit, child_half).ok ())
         continue;
       setUsed (state.used, s, true);
-      descend (s, chain_children_[level][c]);
+      state.slack[level] = child_half;
+      state.slack[static_cast<std::size_t> (child_level)] = model_descriptors_[part].size[0];
+      descend (s, child_level);
+      state.slack[level] = state.slack[static_cast<std::size_t> (child_level)] = 0.0;
       setUsed (state.used, s, false);
       if (state.stop)
         return;
     }
+  }
   // A wildcard for the central part can never be verified (the object pose cannot be configured).
   if (can_beat (bound_if_wildcard) && part != central_)
   {
@@ -587,8 +594,12 @@ InterpretationTreeSearch::leaf (State &state, int real) const
     verification = verifier_->verify (assignment);
   else
   {
-    verification.real_matches = real;
-    verification.score = real;
+    // A chain match's one scene part is one real match.
+    std::vector<int> scene (assignment);
+    scene.erase (std::remove (scene.begin (), scene.end (), -1), scene.end ());
+    std::sort (scene.begin (), scene.end ());
+    verification.real_matches = static_cast<int> (std::unique (scene.begin (), scene.end ()) - scene.begin ());
+    verification.score = verification.real_matches;
   }
   if (!verification.accepted ())
   {

@@ -577,8 +577,7 @@ InterpretationVerifier::verify (const std::vector<int> &assignment) const
   if (cached != rejected_cache_.end ())
   {
     VerificationResult result;
-    for (const int s : assignment)
-      result.real_matches += s >= 0;
+    result.real_matches = distinctMatches (assignment);
     result.stage = cached->second.stage;
     result.reason = cached->second.reason;
     return result;
@@ -667,8 +666,9 @@ InterpretationVerifier::refitPart (int j, const std::vector<int> &assignment, co
   if (available < options_.min_region_points)
     return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (available) + " points" +
                                                      (chain >= 0 ? " on its side of the joint" : ""));
-  // The refit cache is keyed by the part: a chain's side is another point set than the whole region.
-  const int key = chain >= 0 ? j + static_cast<int> (model_.parts.size ()) : j;
+  // The refit cache is keyed by the part: a chain's side (of which joint, which side) is another point set than the
+  // whole region.
+  const int key = chain >= 0 ? static_cast<int> (model_.parts.size ()) + 2 * chain + (joint_child_[chain] == j) : j;
   const FitResult fit = refit (key, scene_index, points, result.configured[j], fitter);
   if (!fit.success)
     return reject (VerificationStage::NO_POINTS, what + ": refit failed: " + fit.message);
@@ -768,12 +768,12 @@ InterpretationVerifier::countConnected (const std::vector<int> &assignment, bool
   const std::vector<Superquadric> configured = judge ? configure (assignment) : std::vector<Superquadric> ();
   // The joints form a tree rooted at the central part (loadObjectModel checks it): walk the matched subtree.
   std::vector<int> stack {central_};
-  int connected = 0;
+  std::set<int> connected; // scene parts: a chain match's one scene part counts once
   while (!stack.empty ())
   {
     const int p = stack.back ();
     stack.pop_back ();
-    ++connected;
+    connected.insert (assignment[static_cast<std::size_t> (p)]);
     for (const int k : child_joints_[static_cast<std::size_t> (p)])
     {
       const int child = joint_child_[k];
@@ -788,7 +788,7 @@ InterpretationVerifier::countConnected (const std::vector<int> &assignment, bool
       stack.push_back (child);
     }
   }
-  return connected;
+  return static_cast<int> (connected.size ());
 }
 
 int
@@ -879,8 +879,7 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
     result.reason = "assignment does not cover the model's parts";
     return result;
   }
-  for (const int s : assignment)
-    result.real_matches += s >= 0;
+  result.real_matches = distinctMatches (assignment);
   const auto reject = [&result] (VerificationStage stage, const std::string &reason) -> VerificationResult & {
     result.stage = stage;
     result.reason = reason;
@@ -941,7 +940,8 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
                          " visible surface samples of its parts (" + fmt (result.free_space) + " > " +
                          fmt (options_.max_object_free_space_fraction) + ") lie where the sensor saw through");
   }
-  result.score = distinctMatches (assignment) - normalised_sum / result.real_matches;
+  const auto matched = std::count_if (assignment.begin (), assignment.end (), [] (int s) { return s >= 0; });
+  result.score = result.real_matches - normalised_sum / static_cast<double> (matched);
   const double margin = options_.scoreMargin (model_.verification);
   const double min_score = model_.verification.min_real_matches - margin;
   // Only where one more part could pay for the error: a model of P parts (a one-part model) is left to E and D_i.

@@ -42,8 +42,9 @@ struct RecognitionHypothesis
   /** The model's name and its index in setObjectModels(). */
   std::string model_name;
   int model_index {0};
-  /** The distinct scene parts matched minus the mean normalised refit error (see VerificationResult::score). */
+  /** Real matches minus the mean normalised refit error (see VerificationResult::score). */
   double score {0.0};
+  /** Real matches: the distinct scene parts matched (VerificationResult::real_matches). */
   int real_matches {0};
   /** One per model part, in the model's part order. */
   std::vector<PartMatch> matches;

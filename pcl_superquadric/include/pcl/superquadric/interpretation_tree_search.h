@@ -79,8 +79,10 @@ struct SearchOptions
     * parts' constraints as one (volume and main-axis size: sums of the intervals; cross-section sizes and shapes:
     * hulls; the upper part's distances widened by the child's main semi-axis). The verifier configures the child
     * straight on from its parent, checks the chain's centre against the scene part's and refits each model part to
-    * the region's points on its side of the joint. Both count as real matches (P, P_c); the score counts the scene
-    * part once. Tried after the part's own candidates, in scene order. README, Recognition, "Chain matches". */
+    * the region's points on its side of the joint. The scene part is one real match (P, P_c, the score); distances
+    * to and from it widen by the other part's main semi-axis (its centre is the chain's). The central part is no
+    * chain's upper part. Tried after the part's own candidates, in scene order. README, Recognition, "Chain
+    * matches". */
   bool chain_matches {false};
   /** Largest number of tree nodes expanded per search. */
   std::uint64_t max_nodes {20000000};
@@ -185,7 +187,6 @@ private:
     DistanceConstraint constraint;
   };
   std::vector<std::vector<LevelDistance>> level_distances_;
-  std::vector<std::vector<std::vector<LevelDistance>>> chain_distances_; // per level, per chain child
 };
 
 } // namespace superquadric

@@ -134,11 +134,11 @@ struct VerificationResult
   VerificationStage stage {VerificationStage::ACCEPTED};
   /** Why it was rejected (empty when accepted). */
   std::string reason;
-  /** Real (non-wildcard) matches: matched model parts (a chain match, SearchOptions::chain_matches, is two). */
+  /** Real (non-wildcard) matches: the distinct scene parts matched (a chain match, SearchOptions::chain_matches,
+    * matches one scene part to two model parts: one real match). */
   int real_matches {0};
-  /** Score: the distinct scene parts matched (without chain matches: the real matches) minus the mean normalised
-    * refit error of the matched parts (error / E or pole displacement / D_i, each in [0, 1]); in (distinct - 1,
-    * distinct]. */
+  /** Score: real matches minus the mean normalised refit error of the matched model parts (error / E or pole
+    * displacement / D_i, each in [0, 1]); in (real - 1, real]. */
   double score {0.0};
   /** The configured model (Eq. 3), index-aligned with model.parts. */
   std::vector<Superquadric> configured;
