@@ -132,15 +132,10 @@ InterpretationTreeSearch::setModel (const ObjectModel &model)
   }
   // Chain matches: per level and chain child, the two parts' constraints as one part.
   chain_constraints_.assign (level_part_.size (), {});
-  const PartConstraints none;
-  const auto constraints_of = [this, &none] (int part) -> const PartConstraints & {
-    const auto c = model_.constraints.find (model_.parts[part].name);
-    return c != model_.constraints.end () ? c->second : none;
-  };
   for (std::size_t level = 0; level < level_part_.size (); ++level)
     for (const int child_level : chain_children_[level])
       chain_constraints_[level].push_back (
-          chainConstraints (constraints_of (level_part_[level]), constraints_of (level_part_[child_level])));
+          chainConstraints (constraintsOf (level_part_[level]), constraintsOf (level_part_[child_level])));
 
   // Object-size bound: the joint-chain length between two part centres (|r_ij| + |r_ji| per joint on the
   // path) plus both parts' largest semi-axes.
@@ -299,9 +294,7 @@ InterpretationTreeSearch::search (const std::vector<bool> &excluded) const
   for (std::size_t level = 0; level < levels; ++level)
   {
     const int part = level_part_[level];
-    const auto c = model_.constraints.find (model_.parts[part].name);
-    const PartConstraints none;
-    const PartConstraints &constraints = c != model_.constraints.end () ? c->second : none;
+    const PartConstraints &constraints = constraintsOf (part);
     std::vector<std::pair<double, int>> list;
     for (std::size_t s = 0; s < n; ++s)
     {
@@ -344,6 +337,13 @@ InterpretationTreeSearch::search (const std::vector<bool> &excluded) const
   state.assignment.assign (model_.parts.size (), -1);
   expand (state, 0, 0);
   return state.result;
+}
+
+const PartConstraints &
+InterpretationTreeSearch::constraintsOf (int part) const
+{
+  const auto c = model_.constraints.find (model_.parts[part].name);
+  return c != model_.constraints.end () ? c->second : no_constraints_;
 }
 
 bool
@@ -445,9 +445,7 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
   if (explain)
   {
     // Every scene part, so that the trace shows why each one was not expanded.
-    const auto c = model_.constraints.find (model_.parts[part].name);
-    const PartConstraints none;
-    const PartConstraints &constraints = c != model_.constraints.end () ? c->second : none;
+    const PartConstraints &constraints = constraintsOf (part);
     const auto &candidates = state.candidates[level];
     for (std::size_t s = 0; s < scene_.size (); ++s)
     {
@@ -594,11 +592,7 @@ InterpretationTreeSearch::leaf (State &state, int real) const
     verification = verifier_->verify (assignment);
   else
   {
-    // A chain match's one scene part is one real match.
-    std::vector<int> scene (assignment);
-    scene.erase (std::remove (scene.begin (), scene.end (), -1), scene.end ());
-    std::sort (scene.begin (), scene.end ());
-    verification.real_matches = static_cast<int> (std::unique (scene.begin (), scene.end ()) - scene.begin ());
+    verification.real_matches = distinctSceneParts (assignment); // a chain match's one scene part is one match
     verification.score = verification.real_matches;
   }
   if (!verification.accepted ())

@@ -28,6 +28,18 @@ axisAngle (const Eigen::Vector3d &a, const Eigen::Vector3d &b)
   return std::acos (std::min (1.0, c));
 }
 
+/** At most \a m columns of \a points, evenly strided: deterministic, and spread over all of them. */
+Eigen::Matrix3Xd
+stridedSubset (const Eigen::Matrix3Xd &points, Eigen::Index m)
+{
+  if (points.cols () <= m)
+    return points;
+  Eigen::Matrix3Xd subset (3, m);
+  for (Eigen::Index c = 0; c < m; ++c)
+    subset.col (c) = points.col (c * points.cols () / m);
+  return subset;
+}
+
 /** Rotation taking the unit local axis \a k to the unit direction \a s: for the z axis the paper's Eq. 3
   * (phi = atan2 (s_y, s_x), theta = atan2 (sqrt (s_x^2 + s_y^2), s_z), psi = 0); for x and y the minimal
   * rotation (identity when s is the axis itself). */
@@ -251,15 +263,7 @@ InterpretationVerifier::sceneCentre (int part, int scene_index) const
 Eigen::Matrix3Xd
 InterpretationVerifier::refitPoints (int scene_index) const
 {
-  const Eigen::Matrix3Xd &all = regionPoints (scene_index);
-  if (all.cols () <= options_.max_region_points)
-    return all;
-  // An evenly strided subset: deterministic, and spread over the whole region.
-  const Eigen::Index m = options_.max_region_points;
-  Eigen::Matrix3Xd points (3, m);
-  for (Eigen::Index c = 0; c < m; ++c)
-    points.col (c) = all.col (c * all.cols () / m);
-  return points;
+  return stridedSubset (regionPoints (scene_index), options_.max_region_points);
 }
 
 const Eigen::Matrix3Xd &
@@ -577,7 +581,7 @@ InterpretationVerifier::verify (const std::vector<int> &assignment) const
   if (cached != rejected_cache_.end ())
   {
     VerificationResult result;
-    result.real_matches = distinctMatches (assignment);
+    result.real_matches = distinctSceneParts (assignment);
     result.stage = cached->second.stage;
     result.reason = cached->second.reason;
     return result;
@@ -620,30 +624,31 @@ InterpretationVerifier::chainJoint (int part, const std::vector<int> &assignment
   return -1;
 }
 
+Eigen::Vector3d
+InterpretationVerifier::jointPoint (int joint, const std::vector<Superquadric> &configured) const
+{
+  const Superquadric &frame = configured[static_cast<std::size_t> (joint_parent_[static_cast<std::size_t> (joint)])];
+  return frame.getRotation () * model_.joints[static_cast<std::size_t> (joint)].parent_offset + frame.getTranslation ();
+}
+
 Eigen::Matrix3Xd
 InterpretationVerifier::chainSidePoints (int part, int joint, int scene_index,
                                          const std::vector<Superquadric> &configured) const
 {
-  const int parent = joint_parent_[static_cast<std::size_t> (joint)];
   const int child = joint_child_[static_cast<std::size_t> (joint)];
-  const Superquadric &frame = configured[static_cast<std::size_t> (parent)];
-  const Eigen::Vector3d at =
-      frame.getRotation () * model_.joints[static_cast<std::size_t> (joint)].parent_offset + frame.getTranslation ();
+  const Eigen::Vector3d at = jointPoint (joint, configured);
   // The child's side: along the child's configured main axis, oriented from the joint towards the child.
   Eigen::Vector3d u = configured[static_cast<std::size_t> (child)].getRotation ().col (main_axis_[child]);
   if ((configured[static_cast<std::size_t> (child)].getTranslation () - at).dot (u) < 0.0)
     u = -u;
   const bool child_side = part == child;
   const Eigen::Matrix3Xd &all = regionPoints (scene_index);
-  std::vector<Eigen::Index> keep;
+  Eigen::Matrix3Xd side (3, all.cols ());
+  Eigen::Index kept = 0;
   for (Eigen::Index c = 0; c < all.cols (); ++c)
     if (((all.col (c) - at).dot (u) >= 0.0) == child_side)
-      keep.push_back (c);
-  const Eigen::Index m = std::min<Eigen::Index> (static_cast<Eigen::Index> (keep.size ()), options_.max_region_points);
-  Eigen::Matrix3Xd points (3, m);
-  for (Eigen::Index c = 0; c < m; ++c)
-    points.col (c) = all.col (keep[static_cast<std::size_t> (c * static_cast<Eigen::Index> (keep.size ()) / m)]);
-  return points;
+      side.col (kept++) = all.col (c);
+  return stridedSubset (side.leftCols (kept), options_.max_region_points);
 }
 
 bool
@@ -792,7 +797,7 @@ InterpretationVerifier::countConnected (const std::vector<int> &assignment, bool
 }
 
 int
-InterpretationVerifier::distinctMatches (const std::vector<int> &assignment)
+distinctSceneParts (const std::vector<int> &assignment)
 {
   std::set<int> scene;
   for (const int s : assignment)
@@ -824,10 +829,7 @@ InterpretationVerifier::jointOpen (int joint, const std::vector<int> &assignment
   if (parent_scene < 0 || child_scene < 0 || parent_scene >= static_cast<int> (regions_.size ()) ||
       child_scene >= static_cast<int> (regions_.size ()))
     return false;
-  // Where the configured model puts the joint (the parent's end of it).
-  const Superquadric &frame = configured[static_cast<std::size_t> (parent)];
-  const Eigen::Vector3d at =
-      frame.getRotation () * model_.joints[static_cast<std::size_t> (joint)].parent_offset + frame.getTranslation ();
+  const Eigen::Vector3d at = jointPoint (joint, configured);
   // Each region's point nearest the joint, over an evenly strided subset of at most 300 points.
   const auto nearest = [&at] (const Eigen::Matrix3Xd &region, Eigen::Vector3d &point) {
     double best = std::numeric_limits<double>::infinity ();
@@ -879,7 +881,7 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
     result.reason = "assignment does not cover the model's parts";
     return result;
   }
-  result.real_matches = distinctMatches (assignment);
+  result.real_matches = distinctSceneParts (assignment);
   const auto reject = [&result] (VerificationStage stage, const std::string &reason) -> VerificationResult & {
     result.stage = stage;
     result.reason = reason;

@@ -155,6 +155,7 @@ private:
   void expand (State &state, std::size_t level, int real) const;
   void leaf (State &state, int real) const;
   bool canChain (std::size_t level, std::size_t child_level, int scene) const; // scene part long enough for both
+  const PartConstraints &constraintsOf (int part) const; // the model's, or none
   bool isSingle (int s) const;                                     // s covers itself only
   bool isFree (const std::vector<bool> &used, int s) const;        // none of s's members used
   void setUsed (std::vector<bool> &used, int s, bool value) const; // s's members
@@ -172,6 +173,7 @@ private:
   std::vector<std::vector<int>> chain_children_; // per level: later levels of the part's children across flexible joints
   std::vector<bool> chainable_;                  // per level: a child that a chain match at an earlier level may fill
   std::vector<std::vector<PartConstraints>> chain_constraints_; // per level, per chain child: the two parts as one
+  PartConstraints no_constraints_;               // a part without constraints (constraintsOf())
   int central_ {-1};
   std::vector<InertiaOrderedDescriptor> model_descriptors_;
   std::vector<ScenePartFeatures> features_;
