@@ -51,7 +51,7 @@ struct SplitScene
 };
 
 std::vector<SuperquadricPart>
-fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud);
+fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::set<std::uint32_t> &as_planes = {});
 
 /** Scans kScene, splits the cylinder's pixels in two labels and fits every region with the segmenter's family. */
 SplitScene
@@ -81,9 +81,10 @@ makeSplitScene ()
   return scene;
 }
 
-/** Every labelled region of \a cloud fitted with the segmenter's family, as a segmenter would give the parts. */
+/** Every labelled region of \a cloud fitted with the segmenter's family, as a segmenter would give the parts (the
+  * regions labelled \a as_planes with the plane family). */
 std::vector<SuperquadricPart>
-fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud)
+fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::set<std::uint32_t> &as_planes)
 {
   std::map<std::uint32_t, std::vector<Eigen::Vector3d>> regions;
   for (const auto &p : cloud)
@@ -97,11 +98,14 @@ fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud)
     Eigen::Matrix3Xd points (3, static_cast<Eigen::Index> (region.second.size ()));
     for (std::size_t i = 0; i < region.second.size (); ++i)
       points.col (static_cast<Eigen::Index> (i)) = region.second[i];
-    const auto coarse = family.fit (points, nullptr);
-    EXPECT_TRUE (coarse) << "label " << region.first;
-    if (!coarse)
+    std::unique_ptr<PartModel> model;
+    if (as_planes.count (region.first))
+      model = PlaneFamily ().fit (points, nullptr);
+    else if (const auto coarse = family.fit (points, nullptr))
+      model = family.refine (points, *coarse, view);
+    EXPECT_TRUE (model) << "label " << region.first;
+    if (!model)
       continue;
-    const auto model = family.refine (points, *coarse, view);
     SuperquadricPart part = model->toPart ();
     part.label = region.first;
     part.support = static_cast<std::uint32_t> (points.cols ());
@@ -321,27 +325,10 @@ TEST (PartGrouping, ACurvedSurfaceTakenForAPlaneIsOfferedAsASuperquadricAFlatFac
   for (auto &p : cloud)
     if (std::isfinite (p.x) && p.label == scene.cube_label && p.z > 29.5f)
       p.label = kTopLabel;
-  std::vector<SuperquadricPart> parts = fitRegions (cloud);
-  const PlaneFamily planes;
-  for (SuperquadricPart &part : parts)
-  {
-    if (part.label != kSplitLabel && part.label != kTopLabel)
-      continue;
-    std::vector<Eigen::Vector3d> region;
-    for (const auto &p : cloud)
-      if (std::isfinite (p.x) && p.label == part.label)
-        region.push_back (p.getVector3fMap ().cast<double> ());
-    Eigen::Matrix3Xd points (3, static_cast<Eigen::Index> (region.size ()));
-    for (std::size_t i = 0; i < region.size (); ++i)
-      points.col (static_cast<Eigen::Index> (i)) = region[i];
-    const auto plane = planes.fit (points, nullptr);
-    ASSERT_TRUE (plane);
-    const std::uint32_t label = part.label;
-    part = plane->toPart ();
-    part.label = label;
-    part.support = static_cast<std::uint32_t> (points.cols ());
-    ASSERT_EQ (part.type, PartModelType::PLANE);
-  }
+  const std::vector<SuperquadricPart> parts = fitRegions (cloud, {kSplitLabel, kTopLabel});
+  for (const SuperquadricPart &part : parts)
+    if (part.label == kSplitLabel || part.label == kTopLabel)
+      ASSERT_EQ (part.type, PartModelType::PLANE);
   const auto singles = [] (const std::vector<ScenePartGroup> &groups) {
     std::vector<const ScenePartGroup *> found;
     for (const ScenePartGroup &g : groups)

@@ -153,12 +153,13 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
         largest = regions[m].size ();
         warm = std::make_unique<SuperquadricPartModel> (parts[m].model);
       }
+    const bool recast = members.size () == 1; // groups have two members or more
+    const double bound = recast ? members_rms / options.min_plane_recast_gain
+                                : options.max_rms_ratio * std::max (members_rms, options.min_rms);
     const std::unique_ptr<PartModel> coarse = family.fit (sample, warm.get ());
-    const double bound = members.size () == 1 ? members_rms / options.min_plane_recast_gain
-                                              : options.max_rms_ratio * std::max (members_rms, options.min_rms);
     // The final fit (restarts, depth prior) costs most of the time: only for a coarse fit within twice the bound (a
     // recast plane: within twice the plane's own RMS; the coarse fit of a curved strip is far from its final one).
-    const double coarse_bound = kCoarseRmsFactor * (members.size () == 1 ? members_rms : bound);
+    const double coarse_bound = kCoarseRmsFactor * (recast ? members_rms : bound);
     if (!coarse || !(rmsOf (*coarse, sample) <= coarse_bound))
       return std::nullopt;
     const std::unique_ptr<PartModel> model = family.refine (sample, *coarse, view_point);
