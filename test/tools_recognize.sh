@@ -144,6 +144,18 @@ recast_groups_with () {
 p0=$(recast_groups_with 0); p11=$(recast_groups_with 1.1)
 echo "groups of the segmented scan: plane recast off: $p0, G = 1.1: $p11"
 [ -n "$p0" ] && [ -n "$p11" ] && [ "$p0" -lt "$p11" ]
+# -wildcard_fold 1 (default 0): interpretations whose unmatched part could only reach its matched child folded into
+# its parent are rejected, and said so in the trace (measured on this segmentation: 3 at 1, none at 0); the
+# figurines found stay the same.
+folds_with () {
+  "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -o "$work/det_wf$1.json" -cloud "$work/s02.labels.pcd" \
+    -trace -wildcard_fold "$1" 2>&1 | grep -c "without folding into" || true
+}
+w0=$(folds_with 0); w1=$(folds_with 1)
+echo "folded-wildcard rejections on the segmented scan: off $w0, on $w1"
+[ "$w0" -eq 0 ] && [ "$w1" -gt 0 ]
+grep -c '"model": "figurine"' "$work/det_wf0.json" | grep -qx 2
+grep -c '"model": "figurine"' "$work/det_wf1.json" | grep -qx 2
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
 grep -c '"model": "figurine"' "$work/det4.json" | grep -qx 1
@@ -188,6 +200,8 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain 2
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -anchor_depth 2
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -wildcard_fold 2
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -wildcard_fold nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts -1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts 101
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts nan

@@ -97,6 +97,8 @@ printHelp (const char *name)
               o.verification.centre_tolerance_factor);
   print_info ("  -anchor_depth 0|1    E/D_i: depth anchoring, as pcl_sq_recognize's      (default: %d)\n",
               o.verification.anchor_depth ? 1 : 0);
+  print_info ("  -wildcard_fold 0|1   E/D_i: the folded-wildcard check, as pcl_sq_recognize's (default: %d)\n",
+              o.verification.reject_folded_wildcards ? 1 : 0);
   print_info ("  -all_constraints     also learn S and H for every part and D to each joint parent\n");
   print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");
   print_info ("  -smooth R            segmentation: smooth quantised depth first over radius R pixels, 0 = off\n"
@@ -210,6 +212,7 @@ main (int argc, char **argv)
   options.all_constraints = find_switch (argc, argv, "-all_constraints");
   int object = -1, verification = 1, connected = 1, threads = 0;
   int anchor_depth = options.verification.anchor_depth ? 1 : 0;
+  int wildcard_fold = options.verification.reject_folded_wildcards ? 1 : 0;
   pcl_sq_tools::SensorPreset sensor;
   if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
     return 1;
@@ -231,6 +234,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-verification", verification) ||
       !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-wildcard_fold", wildcard_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threads", threads))
@@ -269,6 +273,9 @@ main (int argc, char **argv)
   if (anchor_depth != 0 && anchor_depth != 1)
     return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
   options.verification.anchor_depth = anchor_depth == 1;
+  if (wildcard_fold != 0 && wildcard_fold != 1)
+    return pcl_sq_tools::fail (kTool, "-wildcard_fold must be 0 or 1");
+  options.verification.reject_folded_wildcards = wildcard_fold == 1;
   if (!inRange (threshold, 0.0, 1e15))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (smooth < 0 || smooth > 50)
@@ -290,7 +297,7 @@ main (int argc, char **argv)
   std::vector<std::string> scans, models;
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
-                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-anchor_depth", "-threshold",
+                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-anchor_depth", "-wildcard_fold", "-threshold",
                                       "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-silhouette",
                                       "-fit_free_space", "-sensor"};
   std::string unexpected;

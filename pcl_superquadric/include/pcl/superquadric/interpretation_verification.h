@@ -32,7 +32,8 @@ enum class VerificationStage
   CENTRAL_PART,   ///< the central part is a wildcard (the object pose cannot be configured)
   CONFIGURATION,  ///< a matched scene part is too far from where the configured model puts its part
   RIGID_JOINT,    ///< the angle between the main axes of rigidly joined parts differs from the model's
-  JOINT_LIMITS,   ///< a flexible joint's configured angles are outside the model's limits
+  JOINT_LIMITS,   ///< a flexible joint's configured angles are outside the model's limits, or a wildcard cannot
+                  ///< reach its matched child without folding into its parent (reject_folded_wildcards)
   FIT_ERROR,      ///< pose-only refit error above E (reliable parts)
   POLE_DISPLACEMENT, ///< pose-only refit moved a pole more than D_i (unreliable parts)
   FREE_SPACE,     ///< a refitted part's visible surface lies where the sensor saw through it (setFreeSpaceCheck())
@@ -66,6 +67,16 @@ struct VerificationOptions
     * (LearningOptions::verification): the poles move less from an anchored configuration. On the benchmark sets
     * it gives more good fits and fewer detections end to end (README, "Recognition"), so it is not the default. */
   bool anchor_depth {false};
+  /** Folded wildcards (beyond the paper): Eq. 3 configures a wildcard whose child is matched along the line from
+    * its joint towards that child. The interpretation fails (JOINT_LIMITS) when no bend of the wildcard that
+    * reaches its matched child keeps the wildcard's far end (the end of its main axis away from its parent) out of
+    * its parent: an unseen part cannot pass through the part it hangs from. The bends tried are those that put the
+    * wildcard's far joint at the child's joint distance from the child's scene centre (24 on that circle; the
+    * nearest one where there is none). Without it a thigh the segmentation missed is configured up through the
+    * torso to a head taken for a shank. On the benchmark and held-out sets it gives more good fits and fewer
+    * misread heads, but on the held-out sets fewer figurines found and more false positives (a misread refused, another
+    * takes its place), so it is off by default; README, "Folded wildcards", has the counts. */
+  bool reject_folded_wildcards {false};
   /** Refit: at most this many points of a region are used (an evenly strided subset, deterministic). */
   int max_region_points {200};
   /** Without a range image: about this many points on a regular (eta, omega) grid of the scene superquadric. */
@@ -290,6 +301,9 @@ private:
   FitResult refit (int part, int scene_index, const Eigen::Matrix3Xd &points, const Superquadric &initial,
                    const SuperquadricFitter &fitter) const;
   bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
+  // VerificationOptions::reject_folded_wildcards: true when the joint's child is a wildcard configured towards a
+  // matched grandchild and every bend that reaches it folds the wildcard into its parent.
+  bool wildcardFolds (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;
   const Eigen::Matrix3Xd &regionPoints (int scene_index) const;
   Eigen::Matrix3Xd refitPoints (int scene_index) const;
   void forgetInterpretations (); // everything remembered per interpretation or (part, scene part) pair
