@@ -304,6 +304,8 @@ private:
   // VerificationOptions::reject_folded_wildcards: true when the joint's child is a wildcard configured towards a
   // matched grandchild and every bend that reaches it folds the wildcard into its parent.
   bool wildcardFolds (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;
+  // The first joint (model order) from \a part to a matched child, or -1: the child a wildcard is turned towards.
+  int firstMatchedChildJoint (int part, const std::vector<int> &assignment) const;
   const Eigen::Matrix3Xd &regionPoints (int scene_index) const;
   Eigen::Matrix3Xd refitPoints (int scene_index) const;
   void forgetInterpretations (); // everything remembered per interpretation or (part, scene part) pair
