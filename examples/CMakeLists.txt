@@ -2,7 +2,7 @@
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
              make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring
              smooth_quantised_depth depth_prior silhouette_prior part_grouping part_seams chain_matches
-             folded_wildcards)
+             folded_wildcards unseen_wildcards)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -58,6 +58,11 @@ if(PCL_SQ_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.gt.pcd)
   set_tests_properties(example_folded_wildcards PROPERTIES PASS_REGULAR_EXPRESSION
                        "shank_1 its own part: off: accepted, on: accepted\nthigh_1 a wildcard, shank_1 the head's part: off: accepted, on: joint_limits")
+  add_test(NAME example_unseen_wildcards
+           COMMAND example_unseen_wildcards ${PROJECT_SOURCE_DIR}/data/models/figurine.json
+                   ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.pcd)
+  set_tests_properties(example_unseen_wildcards PROPERTIES PASS_REGULAR_EXPRESSION
+                       "as scanned: on: accepted, off: accepted\nsomething in front of the head: on: accepted, off: accepted\nthe sensor saw past the head: on: free_space \\(wildcard 'head'[^\n]*\\), off: accepted")
   add_test(NAME example_smooth_quantised_depth
            COMMAND example_smooth_quantised_depth ${PROJECT_SOURCE_DIR}/data/scenes/person_kinect.json)
   set_tests_properties(example_smooth_quantised_depth PROPERTIES PASS_REGULAR_EXPRESSION

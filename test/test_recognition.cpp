@@ -615,10 +615,11 @@ TEST (FigurineRecognition, FreeSpaceRejectsPartsTheSensorLookedThrough)
   EXPECT_EQ (looked_through.stage, sq::VerificationStage::FREE_SPACE) << looked_through.reason;
   EXPECT_NE (looked_through.reason.find ("saw through"), std::string::npos) << looked_through.reason;
 
-  // The check off: accepted whatever the free space says; no check set: accepted too.
+  // The checks off: accepted whatever the free space says; no check set: accepted too.
   sq::VerificationOptions off;
   off.max_free_space_fraction = 1.0;
   off.max_object_free_space_fraction = 1.0;
+  off.max_unseen_free_space_fraction = 1.0; // (the correct interpretation's hidden forearm, seen through as well)
   verifier.setOptions (off);
   EXPECT_TRUE (verifier.verify (assignment).accepted ());
   verifier.setOptions (sq::VerificationOptions ());
@@ -634,8 +635,9 @@ TEST (FigurineRecognition, TheWholeObjectIsJudgedAgainstFreeSpaceAndByItsScore)
   const sq::ScanResult &scan = scene.scan, &empty = scene.empty;
   const std::vector<Eigen::Matrix3Xd> &regions = scene.regions;
   const std::vector<int> &assignment = scene.assignment;
-  sq::VerificationOptions object_only; // the per-part check off, the object check on
+  sq::VerificationOptions object_only; // the per-part and unseen-part checks off, the object check on
   object_only.max_free_space_fraction = 1.0;
+  object_only.max_unseen_free_space_fraction = 1.0;
   object_only.max_object_free_space_fraction = 0.1;
   sq::InterpretationVerifier verifier;
   verifier.setModel (figurine);
@@ -901,6 +903,68 @@ TEST (FigurineRecognition, AWildcardFoldedIntoItsParentIsInfeasible)
   verifier.setSceneParts (scene (hip + Vector3d (0, 0, 30)));
   const sq::VerificationResult sideways = verifier.checkStructure (assignment);
   EXPECT_TRUE (sideways.accepted ()) << sideways.reason;
+}
+
+// A wildcard hanging from a matched part is hidden or missing from the view, so somewhere it could hang lies out of
+// sight; where the sensor saw through every such place, the interpretation is not a view of the object.
+TEST (FigurineRecognition, AWildcardSeenThroughWhereverItCouldHangRejectsTheInterpretation)
+{
+  const LookedThroughScene scene = lookedThroughScene ();
+  const sq::ObjectModel &figurine = scene.figurine;
+  const int head = figurine.partIndex ("head");
+  std::vector<int> assignment = scene.assignment;
+  ASSERT_GE (assignment[head], 0);
+  const std::uint32_t head_label = scene.scan.parts[static_cast<std::size_t> (assignment[head])].label;
+  assignment[head] = -1; // the head a wildcard
+  // The scan with the head's pixels as the sensor saw them without the figurine (what lies behind the head), and
+  // with them 40 mm nearer the sensor (something in front of the head).
+  const pcl::PointCloud<pcl::PointXYZL> &cloud = scene.scan.cloud;
+  ASSERT_EQ (cloud.size (), scene.empty.cloud.size ());
+  pcl::PointCloud<pcl::PointXYZL> headless = cloud, hidden = cloud;
+  const Eigen::Vector3f origin = cloud.sensor_origin_.head<3> ();
+  std::size_t head_pixels = 0, seen_behind = 0;
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+    if (cloud[i].label == head_label && std::isfinite (cloud[i].z))
+    {
+      ++head_pixels;
+      headless[i] = scene.empty.cloud[i];
+      seen_behind += std::isfinite (headless[i].z);
+      const Eigen::Vector3f p = cloud[i].getVector3fMap ();
+      hidden[i].getVector3fMap () = p + 40.0f * (origin - p).normalized ();
+    }
+  ASSERT_GE (head_pixels, 100u);
+  ASSERT_GE (seen_behind, head_pixels * 9 / 10); // the sensor saw the table behind the head
+  sq::VerificationOptions on, off;
+  ASSERT_EQ (on.max_unseen_free_space_fraction, 0.3); // the default
+  off.max_unseen_free_space_fraction = 1.0;
+  sq::InterpretationVerifier verifier;
+  verifier.setModel (figurine);
+  verifier.setSceneParts (scene.scan.parts);
+  verifier.setRegions (scene.regions);
+  verifier.setOptions (on);
+
+  // The head there but unmatched (its segment given to no part, or to another): its own pose is explained.
+  verifier.setFreeSpaceCheck (freeSpace (cloud));
+  const sq::VerificationResult present = verifier.verify (assignment);
+  EXPECT_TRUE (present.accepted ()) << present.reason;
+  // The head hidden behind something: accepted.
+  verifier.setFreeSpaceCheck (freeSpace (hidden));
+  const sq::VerificationResult occluded = verifier.verify (assignment);
+  EXPECT_TRUE (occluded.accepted ()) << occluded.reason;
+  // The sensor saw the table where the head would be: no head can hang from that torso unseen.
+  verifier.setFreeSpaceCheck (freeSpace (headless));
+  const sq::VerificationResult missing = verifier.verify (assignment);
+  EXPECT_EQ (missing.stage, sq::VerificationStage::FREE_SPACE) << missing.reason;
+  EXPECT_NE (missing.reason.find ("wildcard 'head'"), std::string::npos) << missing.reason;
+  EXPECT_NE (missing.reason.find ("'torso'"), std::string::npos) << missing.reason;
+  // Matched, the head itself is what the sensor looked through (the part's own free-space check).
+  const sq::VerificationResult claimed = verifier.verify (scene.assignment);
+  EXPECT_EQ (claimed.stage, sq::VerificationStage::FREE_SPACE) << claimed.reason;
+  EXPECT_NE (claimed.reason.find ("part 'head'"), std::string::npos) << claimed.reason;
+  // The check off: accepted.
+  verifier.setOptions (off);
+  const sq::VerificationResult unchecked = verifier.verify (assignment);
+  EXPECT_TRUE (unchecked.accepted ()) << unchecked.reason;
 }
 
 // The parts of one object touch at their joints, or the gap between them is hidden; a gap the sensor looked
@@ -1202,6 +1266,10 @@ TEST (FigurineRecognition, BadInput)
     EXPECT_FALSE (recognition.recognize (detections)) << bad;
     options = sq::VerificationOptions ();
     options.max_object_free_space_fraction = bad;
+    recognition.setVerificationOptions (options);
+    EXPECT_FALSE (recognition.recognize (detections)) << bad;
+    options = sq::VerificationOptions ();
+    options.max_unseen_free_space_fraction = bad;
     recognition.setVerificationOptions (options);
     EXPECT_FALSE (recognition.recognize (detections)) << bad;
   }

@@ -168,7 +168,7 @@ for m in $bad_models; do expect_fail "recognize: $m" "$t" "$ok_sq" "$c/$m.json" 
 for f in $bad_clouds; do
   expect_fail "recognize: -cloud $f" "$t" "$ok_sq" "$model" -cloud "$c/$f.pcd" -o "$out/new.json"
 done
-for o in "-max_detections 0" "-max_detections many" "-tolerance -1" "-tolerance nan" "-paper_order 2" "-anchor_depth 2" "-anchor_depth yes" "-wildcard_fold 2" "-wildcard_fold yes" "-smooth -1" "-smooth 1.5" "-smooth 99" "-threshold -1" "-threshold nan"; do
+for o in "-max_detections 0" "-max_detections many" "-tolerance -1" "-tolerance nan" "-paper_order 2" "-anchor_depth 2" "-anchor_depth yes" "-wildcard_fold 2" "-wildcard_fold yes" "-unseen_free_space -1" "-unseen_free_space nan" "-smooth -1" "-smooth 1.5" "-smooth 99" "-threshold -1" "-threshold nan"; do
   # shellcheck disable=SC2086
   expect_fail "recognize: $o" "$t" "$ok_sq" "$model" -o "$out/new.json" $o
 done

@@ -144,18 +144,30 @@ recast_groups_with () {
 p0=$(recast_groups_with 0); p11=$(recast_groups_with 1.1)
 echo "groups of the segmented scan: plane recast off: $p0, G = 1.1: $p11"
 [ -n "$p0" ] && [ -n "$p11" ] && [ "$p0" -lt "$p11" ]
+# rejections_with NAME PHRASE OPTION VALUE: on the segmented scan, the trace's rejections saying PHRASE with OPTION
+# VALUE (detections in $work/NAME.json).
+rejections_with () {
+  "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -o "$work/$1.json" -cloud "$work/s02.labels.pcd" \
+    -trace "$3" "$4" 2>&1 | grep -c "$2" || true
+}
 # -wildcard_fold 1 (default 0): interpretations whose unmatched part could only reach its matched child folded into
 # its parent are rejected, and said so in the trace (measured on this segmentation: 3 at 1, none at 0); the
 # figurines found stay the same.
-folds_with () {
-  "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -o "$work/det_wf$1.json" -cloud "$work/s02.labels.pcd" \
-    -trace -wildcard_fold "$1" 2>&1 | grep -c "without folding into" || true
-}
-w0=$(folds_with 0); w1=$(folds_with 1)
+w0=$(rejections_with det_wf0 "without folding into" -wildcard_fold 0)
+w1=$(rejections_with det_wf1 "without folding into" -wildcard_fold 1)
 echo "folded-wildcard rejections on the segmented scan: off $w0, on $w1"
 [ "$w0" -eq 0 ] && [ "$w1" -gt 0 ]
 grep -c '"model": "figurine"' "$work/det_wf0.json" | grep -qx 2
 grep -c '"model": "figurine"' "$work/det_wf1.json" | grep -qx 2
+# -unseen_free_space F (default 0.3): an interpretation whose unmatched part hanging from a matched one would lie
+# where the sensor saw through wherever it could hang is rejected, and said so in the trace (measured on this
+# segmentation: none at 1 and at the default, 13 at 0, which allows no seen-through sample at all); the figurines
+# found stay the same.
+u1=$(rejections_with det_un1 "wherever it could hang" -unseen_free_space 1)
+u0=$(rejections_with det_un0 "wherever it could hang" -unseen_free_space 0)
+echo "unseen-wildcard rejections on the segmented scan: off $u1, at 0 $u0"
+[ "$u1" -eq 0 ] && [ "$u0" -gt 0 ]
+grep -c '"model": "figurine"' "$work/det_un0.json" | grep -qx 2
 "$tool" "$scans/isolated_walking_view1.gt.pcd" "$models/figurine.json" -o "$work/det4.json" -paper_order 1 > /dev/null 2>&1
 json_ok "import json,sys; d=json.load(open(sys.argv[1])); assert len(d['detections']) == 1, d" "$work/det4.json"
 grep -c '"model": "figurine"' "$work/det4.json" | grep -qx 1
@@ -190,6 +202,8 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -free_space nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -object_free_space -0.5
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -object_free_space nan
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -unseen_free_space -0.5
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -unseen_free_space nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -score_margin -0.1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -score_margin 1.5
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -score_margin nan

@@ -73,6 +73,11 @@ printHelp (const char *name)
               "                     fraction of the visible surface of all its judged parts together lies\n"
               "                     where the sensor saw through it; 1 = off             (default: %g)\n",
               v.max_object_free_space_fraction);
+  print_info ("  -unseen_free_space F  with a range image: an interpretation fails when a wildcard (an unmatched\n"
+              "                     part) hanging from a matched part has more than this fraction of its\n"
+              "                     visible surface where the sensor saw through it wherever it could hang\n"
+              "                     (a missing head where the sensor saw the table); 1 = off (default: %g)\n",
+              v.max_unseen_free_space_fraction);
   print_info ("  -open_joint N      with a range image and a model with P_c: a matched joint whose regions do\n"
               "                     not touch is open when N or more samples of the bridge between them lie\n"
               "                     where the sensor saw through; a child across an open joint does not count\n"
@@ -185,6 +190,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
       !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-object_free_space", verification.max_object_free_space_fraction) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-unseen_free_space", verification.max_unseen_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-score_margin", score_margin) ||
       !pcl_sq_tools::parseOption (argc, argv, "-open_joint", open_joint) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
@@ -212,6 +218,8 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-free_space must be a number >= 0 (1 or more: no free-space check)");
   if (!(verification.max_object_free_space_fraction >= 0) || !std::isfinite (verification.max_object_free_space_fraction))
     return pcl_sq_tools::fail (kTool, "-object_free_space must be a number >= 0 (1 or more: no object check)");
+  if (!(verification.max_unseen_free_space_fraction >= 0) || !std::isfinite (verification.max_unseen_free_space_fraction))
+    return pcl_sq_tools::fail (kTool, "-unseen_free_space must be a number >= 0 (1 or more: no unseen-part check)");
   if (find_argument (argc, argv, "-open_joint") >= 0)
   {
     if (!(open_joint >= 0 && open_joint <= 1000) || std::floor (open_joint) != open_joint)
@@ -250,7 +258,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-chain", "-tolerance",
-                                                   "-free_space", "-object_free_space", "-score_margin", "-open_joint", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-group_planes", "-threshold", "-smooth",
+                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-group_planes", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))

@@ -135,6 +135,7 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
   }
   const VerificationOptions &v = verification_options_;
   if (!(v.max_free_space_fraction >= 0.0) || !(v.max_object_free_space_fraction >= 0.0) ||
+      !(v.max_unseen_free_space_fraction >= 0.0) ||
       !(v.free_space_margin_factor >= 0.0) || (v.score_margin && !(*v.score_margin >= 0.0 && *v.score_margin <= 1.0)) ||
       !std::isfinite (v.free_space_margin_factor) || v.free_space_samples < 0 || v.min_free_space_samples < 0 ||
       (v.open_joint_samples && *v.open_joint_samples < 0))

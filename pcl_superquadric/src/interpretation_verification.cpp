@@ -122,6 +122,7 @@ InterpretationVerifier::setModel (const ObjectModel &model)
   model_ = model;
   local_samples_.clear ();
   free_space_cache_.clear ();
+  unseen_cache_.clear ();
   forgetInterpretations ();
   const std::size_t n = model_.parts.size ();
   central_ = model_.partIndex (model_.central_part);
@@ -171,6 +172,7 @@ InterpretationVerifier::setFreeSpaceCheck (const std::shared_ptr<const FreeSpace
 {
   free_space_ = check;
   free_space_cache_.clear ();
+  unseen_cache_.clear ();
   rejected_cache_.clear ();
 }
 
@@ -180,6 +182,7 @@ InterpretationVerifier::setOptions (const VerificationOptions &options)
   options_ = options;
   local_samples_.clear ();
   free_space_cache_.clear ();
+  unseen_cache_.clear ();
   // Everything remembered depends on the options.
   sampled_.assign (scene_.size (), Eigen::Matrix3Xd ());
   sampled_ready_.assign (scene_.size (), false);
@@ -615,6 +618,87 @@ InterpretationVerifier::wildcardFolds (int joint, const std::vector<int> &assign
   return true;
 }
 
+bool
+InterpretationVerifier::wildcardSeenThrough (int joint, const std::vector<int> &assignment,
+                                             const std::vector<Superquadric> &placed, double &least) const
+{
+  const Joint &to_parent = model_.joints[static_cast<std::size_t> (joint)];
+  const int i = joint_parent_[joint];
+  const int j = joint_child_[joint];
+  if (i < 0 || j < 0 || assignment[static_cast<std::size_t> (i)] < 0 || assignment[static_cast<std::size_t> (j)] >= 0)
+    return false;
+  const Superquadric &parent = placed[static_cast<std::size_t> (i)];
+  // The verdict depends only on the wildcard, the parent's pose and the observation: interpretations that differ
+  // elsewhere share it.
+  const int parent_scene = assignment[static_cast<std::size_t> (i)];
+  if (const UnseenVerdict *cached = unseen_cache_.find (j, parent_scene, parent))
+  {
+    least = cached->least;
+    return cached->seen_through;
+  }
+  const bool seen_through = wildcardSeenThroughUncached (to_parent, parent, j, least);
+  unseen_cache_.insert (j, parent_scene, parent, {seen_through, least});
+  return seen_through;
+}
+
+bool
+InterpretationVerifier::wildcardSeenThroughUncached (const Joint &to_parent, const Superquadric &parent, int j,
+                                                     double &least) const
+{
+  const Eigen::Matrix3d r_i = parent.getRotation ();
+  const Eigen::Vector3d p = parent.getTranslation () + r_i * to_parent.parent_offset;
+  const ModelPart &mp = model_.parts[static_cast<std::size_t> (j)];
+  if (local_samples_.size () != model_.parts.size ())
+    local_samples_.assign (model_.parts.size (), {});
+  std::vector<SurfaceSample> &local = local_samples_[static_cast<std::size_t> (j)];
+  if (local.empty () && options_.free_space_samples > 0)
+    local = sampleSurfaceUniform (Superquadric (mp.size, mp.e1, mp.e2), options_.free_space_samples,
+                                  static_cast<std::uint32_t> (1000 + j));
+  // The configuration places a part within its tolerance (centre_tolerance_factor times its largest semi-axis): only
+  // space seen through farther behind the wildcard than that contradicts it.
+  const double margin = options_.centre_tolerance_factor * mp.size.maxCoeff ();
+  const Eigen::Vector3d down = -to_parent.child_offset; // in the wildcard's frame: from its joint to its centre
+  if (down.norm () < 1e-9)
+    return false;
+  least = 1.0;
+  // True when the wildcard, turned so that its joint-to-centre direction points along \a u (world), is out of
+  // sight or mostly explained.
+  const auto possible = [&] (const Eigen::Vector3d &u) {
+    const Eigen::Matrix3d r_j = r_i * Eigen::Quaterniond::FromTwoVectors (down, r_i.transpose () * u).toRotationMatrix ();
+    const Eigen::Vector3d centre = p - r_j * to_parent.child_offset;
+    if (parent.insideOutside (centre) < 1.0)
+      return false; // folded into its parent: not a pose
+    std::vector<SurfaceSample> world = local;
+    for (SurfaceSample &s : world)
+    {
+      s.point = r_j * s.point + centre;
+      s.normal = r_j * s.normal;
+    }
+    const FreeSpaceCounts counts = free_space_->evaluate (world, margin);
+    if (static_cast<int> (counts.observed ()) < options_.min_free_space_samples)
+    {
+      least = 0.0;
+      return true;
+    }
+    least = std::min (least, counts.violatingFraction ());
+    return counts.violatingFraction () <= options_.max_unseen_free_space_fraction;
+  };
+  // The rest pose first (the wildcard along its parent's orientation), then 64 directions (a Fibonacci sphere).
+  if (possible (r_i * (to_parent.parent_offset.norm () > 1e-9 ? Eigen::Vector3d (to_parent.parent_offset.normalized ())
+                                                            : Eigen::Vector3d (down.normalized ()))))
+    return false;
+  constexpr int kDirections = 64;
+  for (int s = 0; s < kDirections; ++s)
+  {
+    const double z = 1.0 - (2.0 * s + 1.0) / kDirections;
+    const double r = std::sqrt (std::max (0.0, 1.0 - z * z));
+    const double phi = s * M_PI * (3.0 - std::sqrt (5.0));
+    if (possible (Eigen::Vector3d (r * std::cos (phi), r * std::sin (phi), z)))
+      return false;
+  }
+  return true;
+}
+
 VerificationResult
 InterpretationVerifier::checkStructure (const std::vector<int> &assignment) const
 {
@@ -1014,6 +1098,17 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
                          " visible surface samples of its parts (" + fmt (result.free_space) + " > " +
                          fmt (options_.max_object_free_space_fraction) + ") lie where the sensor saw through");
   }
+  if (options_.max_unseen_free_space_fraction < 1.0 && free_space_ && free_space_->isReady ())
+    for (std::size_t k = 0; k < model_.joints.size (); ++k)
+    {
+      double least = 0.0;
+      if (wildcardSeenThrough (static_cast<int> (k), assignment, result.refitted, least))
+        return reject (VerificationStage::FREE_SPACE,
+                       "wildcard '" + model_.joints[k].child + "': wherever it could hang from '" +
+                           model_.joints[k].parent + "', at least " + fmt (least) +
+                           " of its visible surface samples lie where the sensor saw through (> " +
+                           fmt (options_.max_unseen_free_space_fraction) + ")");
+    }
   const auto matched = std::count_if (assignment.begin (), assignment.end (), [] (int s) { return s >= 0; });
   result.score = result.real_matches - normalised_sum / static_cast<double> (matched);
   const double margin = options_.scoreMargin (model_.verification);

@@ -77,6 +77,17 @@ struct VerificationOptions
     * misread heads, but on the held-out sets fewer figurines found and more false positives (a misread refused, another
     * takes its place), so it is off by default; README, "Folded wildcards", has the counts. */
   bool reject_folded_wildcards {false};
+  /** Unseen wildcards (beyond the paper; only with a FreeSpaceCheck): a wildcard hanging from a matched part is
+    * hidden or missing from the view, so somewhere it could hang must be out of sight. The interpretation fails
+    * (FREE_SPACE) when every pose tried for it puts more than this fraction of its observed surface samples facing
+    * the sensor where the sensor saw through. Poses tried: the wildcard's joint on its refitted parent, the part
+    * along the parent's rest orientation first, then turned about the joint in 64 directions (those that put its
+    * centre inside the parent are no poses). The margin is the configuration's tolerance (centre_tolerance_factor
+    * times the wildcard's largest semi-axis: a configured joint may be that far off), and a pose with fewer than
+    * min_free_space_samples observed samples is out of sight. At 0.3 it changes two detections of the five
+    * figurine sets' 430 scans, one of them a false positive removed (README, "Unseen wildcards"). 1 or more turns
+    * the check off. */
+  double max_unseen_free_space_fraction {0.3};
   /** Refit: at most this many points of a region are used (an evenly strided subset, deterministic). */
   int max_region_points {200};
   /** Without a range image: about this many points on a regular (eta, omega) grid of the scene superquadric. */
@@ -304,6 +315,11 @@ private:
   // VerificationOptions::reject_folded_wildcards: true when the joint's child is a wildcard configured towards a
   // matched grandchild and every bend that reaches it folds the wildcard into its parent.
   bool wildcardFolds (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;
+  // VerificationOptions::max_unseen_free_space_fraction: true when every pose tried for the wildcard child of the
+  // joint lies where the sensor saw through; \a least gets the least violating fraction over those poses.
+  bool wildcardSeenThrough (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &placed,
+                            double &least) const;
+  bool wildcardSeenThroughUncached (const Joint &to_parent, const Superquadric &parent, int part, double &least) const;
   // The first joint (model order) from \a part to a matched child, or -1: the child a wildcard is turned towards.
   int firstMatchedChildJoint (int part, const std::vector<int> &assignment) const;
   const Eigen::Matrix3Xd &regionPoints (int scene_index) const;
@@ -362,6 +378,12 @@ private:
     std::map<std::pair<int, int>, std::vector<Entry>> entries_;
   };
   mutable PoseCache<FreeSpaceCounts> free_space_cache_; // by refitted pose
+  struct UnseenVerdict
+  {
+    bool seen_through;
+    double least;
+  };
+  mutable PoseCache<UnseenVerdict> unseen_cache_; // by (wildcard, its parent's scene part) and the parent's pose
   mutable PoseCache<FitResult> refit_cache_;            // by initial (configured) pose
   // Rejections by assignment (verification is a pure function of it): the searches run again after a detection
   // revisit the same interpretations. Only the stage and the reason are kept.
