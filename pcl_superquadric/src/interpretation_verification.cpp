@@ -664,7 +664,8 @@ InterpretationVerifier::wildcardSeenThroughUncached (const Joint &to_parent, con
   // True when the wildcard, turned so that its joint-to-centre direction points along \a u (world), is out of
   // sight or mostly explained.
   const auto possible = [&] (const Eigen::Vector3d &u) {
-    const Eigen::Matrix3d r_j = r_i * Eigen::Quaterniond::FromTwoVectors (down, r_i.transpose () * u).toRotationMatrix ();
+    const Eigen::Matrix3d r_j =
+        r_i * Eigen::Quaterniond::FromTwoVectors (down, r_i.transpose () * u).toRotationMatrix ();
     const Eigen::Vector3d centre = p - r_j * to_parent.child_offset;
     if (parent.insideOutside (centre) < 1.0)
       return false; // folded into its parent: not a pose
@@ -683,7 +684,7 @@ InterpretationVerifier::wildcardSeenThroughUncached (const Joint &to_parent, con
     least = std::min (least, counts.violatingFraction ());
     return counts.violatingFraction () <= options_.max_unseen_free_space_fraction;
   };
-  // The rest pose first (the wildcard along its parent's orientation), then 64 directions (a Fibonacci sphere).
+  // Pointing from the parent's centre through the joint first, then 64 directions (a Fibonacci sphere).
   if (possible (r_i * (to_parent.parent_offset.norm () > 1e-9 ? Eigen::Vector3d (to_parent.parent_offset.normalized ())
                                                             : Eigen::Vector3d (down.normalized ()))))
     return false;

@@ -81,12 +81,12 @@ struct VerificationOptions
     * hidden or missing from the view, so somewhere it could hang must be out of sight. The interpretation fails
     * (FREE_SPACE) when every pose tried for it puts more than this fraction of its observed surface samples facing
     * the sensor where the sensor saw through. Poses tried: the wildcard's joint on its refitted parent, the part
-    * along the parent's rest orientation first, then turned about the joint in 64 directions (those that put its
-    * centre inside the parent are no poses). The margin is the configuration's tolerance (centre_tolerance_factor
-    * times the wildcard's largest semi-axis: a configured joint may be that far off), and a pose with fewer than
-    * min_free_space_samples observed samples is out of sight. At 0.3 it changes two detections of the five
-    * figurine sets' 430 scans, one of them a false positive removed (README, "Unseen wildcards"). 1 or more turns
-    * the check off. */
+    * pointing from the parent's centre through the joint first, then turned about it in 64 directions (those that
+    * put its centre inside the parent are no poses). The margin is the configuration's tolerance
+    * (centre_tolerance_factor times the wildcard's largest semi-axis: a configured joint may be that far off), and a
+    * pose with fewer than min_free_space_samples observed samples is out of sight. At 0.3 it changes two
+    * detections of the five figurine sets' 430 scans, one of them a false positive removed (README, "Unseen
+    * wildcards"). 1 or more turns the check off. */
   double max_unseen_free_space_fraction {0.3};
   /** Refit: at most this many points of a region are used (an evenly strided subset, deterministic). */
   int max_region_points {200};
