@@ -648,12 +648,6 @@ InterpretationVerifier::wildcardSeenThroughUncached (const Joint &to_parent, con
   const Eigen::Matrix3d r_i = parent.getRotation ();
   const Eigen::Vector3d p = parent.getTranslation () + r_i * to_parent.parent_offset;
   const ModelPart &mp = model_.parts[static_cast<std::size_t> (j)];
-  if (local_samples_.size () != model_.parts.size ())
-    local_samples_.assign (model_.parts.size (), {});
-  std::vector<SurfaceSample> &local = local_samples_[static_cast<std::size_t> (j)];
-  if (local.empty () && options_.free_space_samples > 0)
-    local = sampleSurfaceUniform (Superquadric (mp.size, mp.e1, mp.e2), options_.free_space_samples,
-                                  static_cast<std::uint32_t> (1000 + j));
   // The configuration places a part within its tolerance (centre_tolerance_factor times its largest semi-axis): only
   // space seen through farther behind the wildcard than that contradicts it.
   const double margin = options_.centre_tolerance_factor * mp.size.maxCoeff ();
@@ -669,13 +663,7 @@ InterpretationVerifier::wildcardSeenThroughUncached (const Joint &to_parent, con
     const Eigen::Vector3d centre = p - r_j * to_parent.child_offset;
     if (parent.insideOutside (centre) < 1.0)
       return false; // folded into its parent: not a pose
-    std::vector<SurfaceSample> world = local;
-    for (SurfaceSample &s : world)
-    {
-      s.point = r_j * s.point + centre;
-      s.normal = r_j * s.normal;
-    }
-    const FreeSpaceCounts counts = free_space_->evaluate (world, margin);
+    const FreeSpaceCounts counts = freeSpaceAt (j, r_j, centre, margin);
     if (static_cast<int> (counts.observed ()) < options_.min_free_space_samples)
     {
       least = 0.0;
@@ -881,29 +869,35 @@ InterpretationVerifier::freeSpaceFraction (int part, int scene_index, const Supe
     counts = *cached;
   else
   {
-    if (local_samples_.size () != model_.parts.size ())
-      local_samples_.assign (model_.parts.size (), {});
-    std::vector<SurfaceSample> &local = local_samples_[part];
-    if (local.empty () && options_.free_space_samples > 0)
-    {
-      const ModelPart &mp = model_.parts[part];
-      local = sampleSurfaceUniform (Superquadric (mp.size, mp.e1, mp.e2), options_.free_space_samples,
-                                    static_cast<std::uint32_t> (1000 + part));
-    }
-    std::vector<SurfaceSample> world = local;
-    const Eigen::Matrix3d &r = refitted.getRotation ();
-    const Eigen::Vector3d &t = refitted.getTranslation ();
-    for (SurfaceSample &s : world)
-    {
-      s.point = r * s.point + t;
-      s.normal = r * s.normal;
-    }
-    counts = free_space_->evaluate (world, options_.free_space_margin_factor * refitted.getSize ().minCoeff ());
+    counts = freeSpaceAt (part, refitted.getRotation (), refitted.getTranslation (),
+                          options_.free_space_margin_factor * refitted.getSize ().minCoeff ());
     free_space_cache_.insert (part, scene_index, refitted, counts);
   }
   if (static_cast<int> (counts.observed ()) < options_.min_free_space_samples)
     return -1.0;
   return counts.violatingFraction ();
+}
+
+FreeSpaceCounts
+InterpretationVerifier::freeSpaceAt (int part, const Eigen::Matrix3d &rotation, const Eigen::Vector3d &translation,
+                                     double margin) const
+{
+  if (local_samples_.size () != model_.parts.size ())
+    local_samples_.assign (model_.parts.size (), {});
+  std::vector<SurfaceSample> &local = local_samples_[static_cast<std::size_t> (part)];
+  if (local.empty () && options_.free_space_samples > 0)
+  {
+    const ModelPart &mp = model_.parts[static_cast<std::size_t> (part)];
+    local = sampleSurfaceUniform (Superquadric (mp.size, mp.e1, mp.e2), options_.free_space_samples,
+                                  static_cast<std::uint32_t> (1000 + part));
+  }
+  std::vector<SurfaceSample> world = local;
+  for (SurfaceSample &s : world)
+  {
+    s.point = rotation * s.point + translation;
+    s.normal = rotation * s.normal;
+  }
+  return free_space_->evaluate (world, margin);
 }
 
 int

@@ -328,6 +328,10 @@ private:
   Eigen::Matrix3d alignedRotation (int part, int scene_index) const; // the scene part's rotation, the model part's
                                                                      // main axis turned onto the scene part's
   double freeSpaceFraction (int part, int scene_index, const Superquadric &refitted, FreeSpaceCounts &counts) const;
+  // What the sensor saw along the rays to model part \a part's surface samples (local_samples_, drawn on first use)
+  // placed at (rotation, translation), with \a margin.
+  FreeSpaceCounts freeSpaceAt (int part, const Eigen::Matrix3d &rotation, const Eigen::Vector3d &translation,
+                               double margin) const;
 
   ObjectModel model_;
   std::vector<SuperquadricPart> scene_;
