@@ -7,12 +7,18 @@
  * +-10% (like the simulator's realistic parts), among clutter: random superquadrics of figurine-part scale
  * (semi-axes 4-18 mm, e in [0.1, 1]) — a third of them limb-like cylinders of the figurine's own sizes —
  * scattered over 400 x 400 mm. Verification uses points on the scene superquadrics' surfaces (no range image).
+ *
+ * The free-space check of the range-image verification (FreeSpaceCheck): setting a 450 x 450 observation (the
+ * simulator's image size: a plane 100 mm from the sensor with a 10 mm ball in front, 60 degrees field of view),
+ * and judging one model part's 400 surface samples (VerificationOptions::free_space_samples) against it.
  */
 #include "test_paths.h"
 
 #include <pcl/superquadric/euler_zyz.h>
+#include <pcl/superquadric/free_space_check.h>
 #include <pcl/superquadric/interpretation_tree_recognition.h>
 #include <pcl/superquadric/interpretation_tree_search.h>
+#include <pcl/superquadric/surface_sampling.h>
 
 #include <benchmark/benchmark.h>
 
@@ -126,8 +132,66 @@ recognition (benchmark::State &state)
   state.counters["detections"] = static_cast<double> (found);
   state.counters["real_matches"] = real;
 }
+
+/** A 450 x 450 range image from the origin: a plane at z = 100 and a ball of radius 10 at (0, 0, 60). */
+Eigen::Matrix3Xd
+observation ()
+{
+  const int side = 450;
+  const double half_angle = 0.5236; // 30 degrees
+  const Vector3d centre (0, 0, 60);
+  Eigen::Matrix3Xd points (3, side * side);
+  for (int v = 0; v < side; ++v)
+    for (int u = 0; u < side; ++u)
+    {
+      const Vector3d d = Vector3d (std::tan (-half_angle + 2.0 * half_angle * u / (side - 1)),
+                                   std::tan (-half_angle + 2.0 * half_angle * v / (side - 1)), 1.0)
+                             .normalized ();
+      double t = 100.0 / d.z ();
+      const double b = d.dot (centre), disc = b * b - (centre.squaredNorm () - 100.0);
+      if (disc >= 0.0)
+        t = std::min (t, b - std::sqrt (disc));
+      points.col (v * side + u) = t * d;
+    }
+  return points;
+}
+
+/** Setting the observation (the rays' spacing and their lookup). */
+void
+freeSpaceObservation (benchmark::State &state)
+{
+  const Eigen::Matrix3Xd points = observation ();
+  for (auto _ : state)
+  {
+    sq::FreeSpaceCheck check;
+    std::string error;
+    benchmark::DoNotOptimize (check.setObservation (points, Vector3d::Zero (), error));
+  }
+}
+
+/** One part's 400 surface samples judged against the observation (a ball half in front of the seen one). */
+void
+freeSpaceEvaluate (benchmark::State &state)
+{
+  sq::FreeSpaceCheck check;
+  std::string error;
+  if (!check.setObservation (observation (), Vector3d::Zero (), error))
+    throw std::runtime_error (error);
+  const sq::Superquadric ball (Vector3d::Constant (10.0), 1.0, 1.0, Vector3d (8, 0, 60), Eigen::Matrix3d::Identity ());
+  const std::vector<sq::SurfaceSample> samples = sq::sampleSurfaceUniform (ball, 400, 3);
+  std::size_t violating = 0;
+  for (auto _ : state)
+  {
+    const sq::FreeSpaceCounts c = check.evaluate (samples, 2.0);
+    violating = c.violating;
+    benchmark::DoNotOptimize (violating);
+  }
+  state.counters["violating"] = static_cast<double> (violating);
+}
 } // namespace
 
+BENCHMARK (freeSpaceObservation)->Unit (benchmark::kMillisecond);
+BENCHMARK (freeSpaceEvaluate)->Unit (benchmark::kMicrosecond);
 BENCHMARK (searchOnly)->Arg (183)->Unit (benchmark::kMillisecond);
 BENCHMARK (searchOnly)->Arg (50)->Arg (100)->Arg (200)->Arg (400)->Unit (benchmark::kMillisecond);
 BENCHMARK (recognition)->Arg (183)->Unit (benchmark::kMillisecond);

@@ -5,6 +5,9 @@
 #include <pcl/superquadric/free_space_check.h>
 #include <pcl/superquadric/surface_sampling.h>
 
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -59,6 +62,41 @@ observe (const Eigen::Matrix3Xd &points)
   std::string error;
   EXPECT_TRUE (check.setObservation (points, Vector3d::Zero (), error)) << error;
   return check;
+}
+
+/** The rule of FreeSpaceCheck::evaluate for one sample, its rays found by a k-d tree over every ray (its earlier
+  * implementation): 0 violating, 1 explained, 2 occluded, 3 no data, 4 back-facing. */
+int
+classifyByKdTree (const pcl::KdTreeFLANN<pcl::PointXYZ> &tree, const std::vector<float> &range,
+                  const sq::SurfaceSample &s, double max_chord, int k, double margin)
+{
+  const Vector3d ray = s.point;
+  const double r = ray.norm ();
+  const Vector3d u = ray / r;
+  if (!(-u.dot (s.normal) >= 0.5))
+    return 4;
+  std::vector<int> index (k);
+  std::vector<float> sqr (k);
+  const int found = tree.nearestKSearch (
+      pcl::PointXYZ (static_cast<float> (u.x ()), static_cast<float> (u.y ()), static_cast<float> (u.z ())), k, index,
+      sqr);
+  if (found < 1 || std::sqrt (static_cast<double> (sqr[0])) > max_chord)
+    return 3;
+  const double seen = range[index[0]];
+  double low = seen, high = seen;
+  for (int i = 1; i < found && std::sqrt (static_cast<double> (sqr[i])) <= 2.0 * max_chord; ++i)
+  {
+    low = std::min (low, static_cast<double> (range[index[i]]));
+    high = std::max (high, static_cast<double> (range[index[i]]));
+  }
+  const double local = std::max (margin, high - low);
+  return seen > r + local ? 0 : seen < r - local ? 2 : 1;
+}
+
+int
+classOf (const sq::FreeSpaceCounts &c)
+{
+  return c.violating ? 0 : c.explained ? 1 : c.occluded ? 2 : c.no_data ? 3 : 4;
 }
 } // namespace
 
@@ -189,4 +227,63 @@ TEST (FreeSpaceCheck, BadObservationsAreRefusedWithAReason)
   Eigen::Matrix3Xd mixed = scan (true);
   mixed.col (17) = Vector3d::Constant (nan);
   EXPECT_TRUE (check.setObservation (mixed, Vector3d::Zero (), error)) << error;
+}
+
+TEST (FreeSpaceCheck, FindsTheSameRaysAsASearchOverEveryRay)
+{
+  // An unorganized observation: rays in random directions within a cone, ranges from a wavy surface with depth
+  // steps; samples at random ranges with random normals. Every sample is classified as a k-d tree over all the rays
+  // classifies it, for several tolerances (the grid is rebuilt when the tolerance changes) and neighbour counts.
+  std::mt19937 rng (11);
+  std::uniform_real_distribution<double> unit (-1.0, 1.0);
+  const int n = 20000;
+  Eigen::Matrix3Xd points (3, n);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr directions (new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<float> range;
+  for (int i = 0; i < n; ++i)
+  {
+    const Vector3d d = Vector3d (0.5 * unit (rng), 0.5 * unit (rng), 1.0).normalized ();
+    const double r = 100.0 + 10.0 * std::sin (20.0 * d.x ()) + (d.y () > 0.1 ? 15.0 : 0.0) + 0.5 * unit (rng);
+    points.col (i) = r * d;
+    const Vector3d u = points.col (i).normalized ();
+    directions->push_back (pcl::PointXYZ (static_cast<float> (u.x ()), static_cast<float> (u.y ()),
+                                          static_cast<float> (u.z ())));
+    range.push_back (static_cast<float> (points.col (i).norm ()));
+  }
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setSortedResults (true);
+  tree.setInputCloud (directions);
+  std::vector<sq::SurfaceSample> samples;
+  for (int i = 0; i < 2000; ++i)
+  {
+    sq::SurfaceSample s;
+    // Some beyond the cone (no data), most within it, at ranges around the surface's.
+    const Vector3d d = Vector3d (0.6 * unit (rng), 0.6 * unit (rng), 1.0).normalized ();
+    s.point = (105.0 + 20.0 * unit (rng)) * d;
+    s.normal = (-d + 0.8 * Vector3d (unit (rng), unit (rng), unit (rng))).normalized ();
+    samples.push_back (s);
+  }
+  sq::FreeSpaceCheck check = observe (points);
+  ASSERT_TRUE (check.isReady ());
+  int compared = 0;
+  int seen[5] = {0, 0, 0, 0, 0};
+  for (const double tolerance : {1.5, 0.5, 6.0})
+    for (const int neighbours : {9, 1, 25})
+    {
+      check.setAngularTolerance (tolerance);
+      check.setNeighbours (neighbours);
+      const double max_chord = tolerance * check.getAngularSpacing ();
+      for (const sq::SurfaceSample &s : samples)
+      {
+        const int expected = classifyByKdTree (tree, range, s, max_chord, neighbours, 0.3);
+        ASSERT_EQ (classOf (check.evaluate ({s}, 0.3)), expected)
+            << "tolerance " << tolerance << ", neighbours " << neighbours << ", sample " << s.point.transpose ();
+        ++seen[expected];
+        ++compared;
+      }
+    }
+  EXPECT_EQ (compared, 9 * 2000);
+  // Every class occurs, so the comparison covers each branch.
+  for (const int count : seen)
+    EXPECT_GT (count, 100);
 }

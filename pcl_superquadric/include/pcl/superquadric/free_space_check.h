@@ -6,13 +6,13 @@
 
 #include <pcl/superquadric/surface_sampling.h>
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
-
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <unordered_map>
+#include <utility>
 #include <vector>
 
 namespace pcl
@@ -46,10 +46,15 @@ struct FreeSpaceCounts
   * through it (it saw something farther along the same ray) contradicts the data, whatever else fits.
   *
   * The observation is the set of measured points and the sensor origin. For each surface sample facing the sensor
-  * the observed point whose ray is nearest the sample's ray (a k-d tree over the unit ray directions, so no camera
-  * model is needed and unorganized clouds work too) is compared with the sample's range, when that ray lies within
-  * the angular tolerance (in units of the observation's own angular point spacing, estimated from nearest-neighbour
+  * the observed point whose ray is nearest the sample's ray (over the unit ray directions, so no camera model is
+  * needed and unorganized clouds work too) is compared with the sample's range, when that ray lies within the
+  * angular tolerance (in units of the observation's own angular point spacing, estimated from nearest-neighbour
   * ray angles). The margin is given per query, in the cloud's units. Const queries may run concurrently.
+  *
+  * The rays are looked up in a uniform grid over the unit directions whose cells are as wide as the farthest ray
+  * a query uses (twice the angular tolerance; a hash from cell to rays): a query reads the 27 cells around its own, so its cost does not
+  * grow with the image, and it finds exactly the rays a nearest-neighbour search over all of them would (ties in
+  * distance go to the lower point index).
   */
 class FreeSpaceCheck
 {
@@ -74,7 +79,8 @@ public:
   double getAngularSpacing () const { return spacing_; }
 
   /** \brief Set the angular tolerance, in units of the angular spacing (default 1.5). */
-  void setAngularTolerance (double spacings) { tolerance_ = spacings; }
+  void
+  setAngularTolerance (double spacings);
   /** \brief Get the angular tolerance, in units of the angular spacing. */
   double getAngularTolerance () const { return tolerance_; }
 
@@ -109,8 +115,18 @@ private:
   double tolerance_ {1.5};
   double min_facing_cosine_ {0.5};
   int neighbours_ {9};
-  std::vector<float> range_; // per tree point: its range from the origin
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree_; // unit ray directions
+  /** \brief Sort the rays into grid cells as wide as the farthest ray a query uses. */
+  void
+  buildGrid ();
+  /** \brief The grid cell of a unit direction, one coordinate. */
+  std::int64_t
+  cellOf (float coordinate) const;
+
+  std::vector<Eigen::Vector3f> direction_; // per observed point: its unit ray direction
+  std::vector<float> range_;               // per observed point: its range from the origin
+  double cell_ {1.0};                      // grid cell width (chord between unit directions)
+  std::vector<std::pair<std::int64_t, int>> cells_; // (cell key, point index), sorted
+  std::unordered_map<std::int64_t, std::pair<std::size_t, std::size_t>> cell_range_; // key -> [begin, end) in cells_
 };
 
 } // namespace superquadric
