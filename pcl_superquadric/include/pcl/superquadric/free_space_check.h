@@ -52,9 +52,9 @@ struct FreeSpaceCounts
   * ray angles). The margin is given per query, in the cloud's units. Const queries may run concurrently.
   *
   * The rays are looked up in a uniform grid over the unit directions whose cells are as wide as the farthest ray
-  * a query uses (twice the angular tolerance; a hash from cell to rays): a query reads the 27 cells around its own, so its cost does not
-  * grow with the image, and it finds exactly the rays a nearest-neighbour search over all of them would (ties in
-  * distance go to the lower point index).
+  * a query uses (twice the angular tolerance; a hash from cell to rays): a query reads the 27 cells around its
+  * own, so its cost does not grow with the image, and it finds exactly the rays a nearest-neighbour search over all
+  * of them would (ties in distance go to the lower point index).
   */
 class FreeSpaceCheck
 {
@@ -78,7 +78,8 @@ public:
     * neighbour's, over an evenly strided subset of at most 4000 rays. */
   double getAngularSpacing () const { return spacing_; }
 
-  /** \brief Set the angular tolerance, in units of the angular spacing (default 1.5). */
+  /** \brief Set the angular tolerance, in units of the angular spacing (default 1.5); with an observation set, its
+    * ray grid is redone for the new tolerance. */
   void
   setAngularTolerance (double spacings);
   /** \brief Get the angular tolerance, in units of the angular spacing. */
@@ -109,12 +110,6 @@ public:
   evaluate (const std::vector<SurfaceSample> &samples, double margin) const;
 
 private:
-  bool ready_ {false};
-  Eigen::Vector3d origin_ {Eigen::Vector3d::Zero ()};
-  double spacing_ {0.0};
-  double tolerance_ {1.5};
-  double min_facing_cosine_ {0.5};
-  int neighbours_ {9};
   /** \brief Sort the rays into grid cells as wide as the farthest ray a query uses. */
   void
   buildGrid ();
@@ -122,6 +117,12 @@ private:
   std::int64_t
   cellOf (float coordinate) const;
 
+  bool ready_ {false};
+  Eigen::Vector3d origin_ {Eigen::Vector3d::Zero ()};
+  double spacing_ {0.0};
+  double tolerance_ {1.5};
+  double min_facing_cosine_ {0.5};
+  int neighbours_ {9};
   std::vector<Eigen::Vector3f> direction_; // per observed point: its unit ray direction
   std::vector<float> range_;               // per observed point: its range from the origin
   double cell_ {1.0};                      // grid cell width (chord between unit directions)
