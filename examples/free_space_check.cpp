@@ -31,11 +31,8 @@ main (int argc, char **argv)
     std::cerr << "cannot read the inputs " << error << "\n";
     return 1;
   }
-  Eigen::Matrix3Xd points (3, scan.size ());
-  for (std::size_t i = 0; i < scan.size (); ++i)
-    points.col (static_cast<Eigen::Index> (i)) = scan[i].getVector3fMap ().cast<double> ();
   sq::FreeSpaceCheck check;
-  if (!check.setObservation (points, scan.sensor_origin_.head<3> ().cast<double> (), error))
+  if (!check.setObservation (scan, error))
   {
     std::cerr << error << "\n";
     return 1;

@@ -34,12 +34,9 @@ namespace
 std::shared_ptr<sq::FreeSpaceCheck>
 observe (const pcl::PointCloud<pcl::PointXYZL> &scan)
 {
-  Eigen::Matrix3Xd points (3, scan.size ());
-  for (std::size_t i = 0; i < scan.size (); ++i)
-    points.col (static_cast<Eigen::Index> (i)) = scan[i].getVector3fMap ().cast<double> ();
   auto check = std::make_shared<sq::FreeSpaceCheck> ();
   std::string error;
-  if (!check->setObservation (points, scan.sensor_origin_.head<3> ().cast<double> (), error))
+  if (!check->setObservation (scan, error))
     std::cerr << error << "\n";
   return check;
 }

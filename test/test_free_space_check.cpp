@@ -287,3 +287,38 @@ TEST (FreeSpaceCheck, FindsTheSameRaysAsASearchOverEveryRay)
   for (const int count : seen)
     EXPECT_GT (count, 100);
 }
+
+TEST (FreeSpaceCheck, ACloudGivesTheSameObservationAsItsPoints)
+{
+  // A PointCloud, its sensor origin away from (0, 0, 0) and a NaN point among the others, against the matrix of its
+  // points and that origin.
+  const Vector3d origin (3, -2, 1);
+  const Eigen::Matrix3Xd points = scan (true).colwise () + origin;
+  pcl::PointCloud<pcl::PointXYZ> cloud;
+  for (Eigen::Index i = 0; i < points.cols (); ++i)
+    cloud.push_back (pcl::PointXYZ (static_cast<float> (points (0, i)), static_cast<float> (points (1, i)),
+                                    static_cast<float> (points (2, i))));
+  cloud[17].x = cloud[17].y = cloud[17].z = std::numeric_limits<float>::quiet_NaN ();
+  cloud.sensor_origin_ = Eigen::Vector4f (3, -2, 1, 0);
+  Eigen::Matrix3Xd as_points (3, cloud.size ());
+  for (std::size_t i = 0; i < cloud.size (); ++i)
+    as_points.col (static_cast<Eigen::Index> (i)) = cloud[i].getVector3fMap ().cast<double> ();
+  sq::FreeSpaceCheck from_cloud, from_points;
+  std::string error;
+  ASSERT_TRUE (from_cloud.setObservation (cloud, error)) << error;
+  ASSERT_TRUE (from_points.setObservation (as_points, origin, error)) << error;
+  EXPECT_EQ (from_cloud.getOrigin (), origin);
+  EXPECT_EQ (from_cloud.getAngularSpacing (), from_points.getAngularSpacing ());
+  auto samples = sphereSamples (Vector3d (5, 0, 50), 5.0);
+  for (sq::SurfaceSample &s : samples)
+    s.point += origin;
+  const sq::FreeSpaceCounts a = from_cloud.evaluate (samples, 2.5), b = from_points.evaluate (samples, 2.5);
+  EXPECT_EQ (a.violating, b.violating);
+  EXPECT_EQ (a.explained, b.explained);
+  EXPECT_EQ (a.occluded, b.occluded);
+  EXPECT_GT (a.violating, 0u);
+  EXPECT_GT (a.explained, 0u);
+  // An empty cloud is refused with a reason.
+  EXPECT_FALSE (from_cloud.setObservation (pcl::PointCloud<pcl::PointXYZ> (), error));
+  EXPECT_FALSE (error.empty ());
+}

@@ -532,12 +532,9 @@ correctInterpretation (const sq::ObjectModel &figurine, const sq::ScanResult &sc
 std::shared_ptr<sq::FreeSpaceCheck>
 freeSpace (const pcl::PointCloud<pcl::PointXYZL> &cloud)
 {
-  Eigen::Matrix3Xd points (3, cloud.size ());
-  for (std::size_t i = 0; i < cloud.size (); ++i)
-    points.col (static_cast<Eigen::Index> (i)) = cloud[i].getVector3fMap ().cast<double> ();
   auto check = std::make_shared<sq::FreeSpaceCheck> ();
   std::string error;
-  EXPECT_TRUE (check->setObservation (points, cloud.sensor_origin_.head<3> ().cast<double> (), error)) << error;
+  EXPECT_TRUE (check->setObservation (cloud, error)) << error;
   return check;
 }
 

@@ -188,12 +188,9 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     // Free space needs one viewpoint: an organized cloud (a range image); an unorganized one may merge views.
     if (verification_options_.judgesFreeSpace () && cloud_->isOrganized ())
     {
-      Eigen::Matrix3Xd points (3, cloud_->size ());
-      for (std::size_t i = 0; i < cloud_->size (); ++i)
-        points.col (i) = (*cloud_)[i].getVector3fMap ().cast<double> ();
       free_space = std::make_shared<FreeSpaceCheck> ();
       std::string error;
-      if (!free_space->setObservation (points, cloud_->sensor_origin_.head<3> ().cast<double> (), error))
+      if (!free_space->setObservation (*cloud_, error))
       {
         PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] no free-space check: %s\n",
                   error.c_str ());

@@ -6,6 +6,8 @@
 
 #include <pcl/superquadric/surface_sampling.h>
 
+#include <pcl/point_cloud.h>
+
 #include <Eigen/Core>
 
 #include <cstddef>
@@ -67,6 +69,22 @@ public:
     */
   bool
   setObservation (const Eigen::Matrix3Xd &points, const Eigen::Vector3d &origin, std::string &error);
+
+  /** \brief Set the observation from a cloud: its points and its sensor origin (\c sensor_origin_, a PCD's
+    * VIEWPOINT); NaN points are skipped, so an organized range image can be given as it is.
+    * \param[in] cloud the measured points (any point type with x, y, z)
+    * \param[out] error why it failed (see the other overload)
+    * \return true when the observation is usable
+    */
+  template <typename PointT>
+  bool
+  setObservation (const pcl::PointCloud<PointT> &cloud, std::string &error)
+  {
+    Eigen::Matrix3Xd points (3, cloud.size ());
+    for (std::size_t i = 0; i < cloud.size (); ++i)
+      points.col (static_cast<Eigen::Index> (i)) = cloud[i].getVector3fMap ().template cast<double> ();
+    return setObservation (points, cloud.sensor_origin_.template head<3> ().template cast<double> (), error);
+  }
 
   /** \brief True after a successful setObservation(). */
   bool isReady () const { return ready_; }
