@@ -120,11 +120,14 @@ def main():
           "scan (`-cloud scan.pcd`); `segmented`: the raw scan is segmented first (recover-and-select, "
           "`SuperquadricSegmentation` defaults) and its parts and labels are used; detections are then scored by "
           "geometry (central part within 15 mm of the truth; good fit: every matched part within 10 mm of its "
-          "true part); `segmented_learned`: the raw scan segmented as in `segmented` (by `pcl_sq_segment`, then "
-          "`X.parts.pcd -cloud X.labels.pcd`) and searched with the figurine model learned (`pcl_sq_learn_model -segmented`) from a separate learning set "
+          "true part); `segmented_learned`: the raw scan segmented by `pcl_sq_segment` with the pipeline's options "
+          "(below), then `X.parts.pcd -cloud X.labels.pcd` searched with the figurine model learned (`pcl_sq_learn_model -segmented`) from a separate learning set "
           "of segmented scans (`pcl_sq_make_sets -sets isolated -seed 7`: other orientations and part deformations, "
           "the same seven postures), `figurine_learned.json` beside this report; the simple set keeps "
           "`h_object.json`.\n")
+    pipeline = os.path.join(results_dir, "segmented_learned", "pipeline.txt")
+    if "segmented_learned" in modes and os.path.exists(pipeline):
+        print("`segmented_learned` pipeline (`run_experiments.sh` PIPELINE): `%s`.\n" % open(pipeline).read().strip())
     print("Good fit: every real match names the right part (up to the left/right symmetry) and the refitted torso "
           "is within 5 mm of the truth. Not detected: *verification* = consistent interpretations with >= P real "
           "matches were all rejected; *too few* = none reached P = 5.\n")

@@ -4,16 +4,19 @@
 # on the superquadrics' surfaces, and on the labelled scan), and writes out/experiments/report.md (the analogue of
 # Table 5 of Krivic & Solina 2004). Usage: scripts/run_experiments.sh [-segmented] [-learned] [out_dir]   (about
 # 1.5 minutes on 2 cores; -segmented adds a mode that segments every raw scan first (pcl_sq_recognize scan.pcd ...),
-# about 10 minutes more; -learned adds the mode segmented_learned, about 10 minutes more: as the paper set Table 3
+# about 10 minutes more; -learned adds the mode segmented_learned, about 10 minutes more (15 with PIPELINE=silhouette): as the paper set Table 3
 # "on the basis of thirty superquadric reconstructions", the figurine's constraints are learned
 # (pcl_sq_learn_model -segmented -margin 0.4 -score_margin 0.5 -open_joint 3) from the segmentations of a separate learning set (pcl_sq_make_sets -sets
 # isolated -seed 7: other orientations and part deformations, the same seven postures; out_dir/learning_set) and
 # every raw scan of the isolated, complex and negatives sets is segmented (out_dir/segmentations) and searched
-# with that model, out_dir/figurine_learned.json). Environment: RECOGNIZE_OPTIONS, extra options of every
-# pcl_sq_recognize run; LEARN_OPTIONS, of pcl_sq_learn_model (e.g. "-anchor_depth 1" in both); SEGMENT_OPTIONS, of
-# the pcl_sq_segment runs of the learned mode (e.g. "-silhouette 1 -fit_free_space 1", with the same in
-# RECOGNIZE_OPTIONS for the segmented mode); FIGURINE_LEARN_OPTIONS, the figurine learning's margins (default
-# "-margin 0.4 -score_margin 0.5 -open_joint 3", the committed model's; "" = the learner's defaults); SETS_SEED, the benchmark sets' base seed (pcl_sq_make_sets -seed; default
+# with that model, out_dir/figurine_learned.json. PIPELINE selects the learned mode's segmentation and recognition
+# (README, "Held-out sets"): plain (default) uses the tools' defaults throughout (relearning gives
+# data/models/figurine_segmented.json, the demo's model); silhouette segments with "-silhouette 1 -fit_free_space 1",
+# learns and recognises with "-anchor_depth 1" and recognises with "-chain 1 -group_planes 1.2 -wildcard_fold 1" as
+# well (relearning gives data/models/figurine_silhouette.json). Environment: RECOGNIZE_OPTIONS, extra options of every
+# pcl_sq_recognize run; LEARN_OPTIONS, of pcl_sq_learn_model; SEGMENT_OPTIONS, of the pcl_sq_segment runs of the
+# learned mode (in place of the pipeline's); FIGURINE_LEARN_OPTIONS, the figurine learning's margins (default
+# "-margin 0.4 -score_margin 0.5 -open_joint 3", the committed models'; "" = the learner's defaults); SETS_SEED, the benchmark sets' base seed (pcl_sq_make_sets -seed; default
 # 2004, the sets of out/benchmark_sets; another seed makes out/benchmark_sets_seedS, a held-out set of the same kind:
 # other poses' deformations, viewpoints, clutter and scenes).
 set -euo pipefail
@@ -30,6 +33,17 @@ while [ $# -gt 0 ]; do
   shift
 done
 out="${1:-$root/out/experiments}"
+case "${PIPELINE:-plain}" in
+  plain)
+    pipeline_segment="" pipeline_learn="" pipeline_recognize=""
+    reference_model="$root/data/models/figurine_segmented.json" ;;
+  silhouette)
+    pipeline_segment="-silhouette 1 -fit_free_space 1"
+    pipeline_learn="-anchor_depth 1"
+    pipeline_recognize="-anchor_depth 1 -chain 1 -group_planes 1.2 -wildcard_fold 1"
+    reference_model="$root/data/models/figurine_silhouette.json" ;;
+  *) echo "run_experiments.sh: PIPELINE must be plain or silhouette, not '$PIPELINE'" >&2; exit 1 ;;
+esac
 sets="$root/out/benchmark_sets"
 seed_option=()
 if [ -n "${SETS_SEED:-}" ] && [ "$SETS_SEED" != 2004 ]; then
@@ -70,11 +84,11 @@ if [ "$learned" = 1 ]; then
   # Everything is made again on every run (nothing stale from an older build).
   rm -rf "$learning" "$out/segmentations" "$out/segmented_learned"
   "$bin/pcl_sq_make_sets" "$learning" -sets isolated -seed 7 -models "$root/data/models" > "$out/learning_set.log"
-  segment() { # scan out_dir: pcl_sq_segment's defaults
+  segment() { # scan out_dir: pcl_sq_segment with the pipeline's options
     local name; name="$(basename "$1" .pcd)"
     mkdir -p "$2"
     # shellcheck disable=SC2086 # SEGMENT_OPTIONS: extra options, word-split on purpose
-    "$bin/pcl_sq_segment" "$1" "$2/$name.labels.pcd" "$2/$name.parts.pcd" ${SEGMENT_OPTIONS:-} > "$2/$name.segment.log" 2>&1
+    "$bin/pcl_sq_segment" "$1" "$2/$name.labels.pcd" "$2/$name.parts.pcd" ${SEGMENT_OPTIONS-$pipeline_segment} > "$2/$name.segment.log" 2>&1
   }
   learn_scans=()
   for scan in "$learning"/isolated/*.pcd; do
@@ -87,12 +101,12 @@ if [ "$learned" = 1 ]; then
   # learner's defaults, margin 0.2, no score margin, no open-joint check).
   # shellcheck disable=SC2086 # word-split on purpose
   "$bin/pcl_sq_learn_model" "$root/data/models/figurine.json" "${learn_scans[@]}" -segmented "$learning/segmentations" \
-    ${FIGURINE_LEARN_OPTIONS--margin 0.4 -score_margin 0.5 -open_joint 3} ${LEARN_OPTIONS:-} \
+    ${FIGURINE_LEARN_OPTIONS--margin 0.4 -score_margin 0.5 -open_joint 3} $pipeline_learn ${LEARN_OPTIONS:-} \
     -o "$out/figurine_learned.json" > "$out/figurine_learned.log"
   echo "learned $out/figurine_learned.json from ${#learn_scans[@]} scans" >&2
-  # Without LEARN_OPTIONS this is data/models/figurine_segmented.json (the demo's model for segmented parts).
-  same="$(python3 "$root/scripts/same_model.py" "$root/data/models/figurine_segmented.json" "$out/figurine_learned.json")"
-  echo "relearning reproduces data/models/figurine_segmented.json: $same" | tee "$out/figurine_learned.check" >&2
+  # Without LEARN_OPTIONS and SEGMENT_OPTIONS this is the pipeline's committed model.
+  same="$(python3 "$root/scripts/same_model.py" "$reference_model" "$out/figurine_learned.json")"
+  echo "relearning reproduces data/models/$(basename "$reference_model"): $same" | tee "$out/figurine_learned.check" >&2
   for set in isolated complex negatives simple; do
     model="$(model_for "$set" "$out/figurine_learned.json")"
     mkdir -p "$out/segmented_learned/$set"
@@ -100,12 +114,21 @@ if [ "$learned" = 1 ]; then
     for gt in "$sets/$set"/*.gt.pcd; do
       name="$(basename "$gt" .gt.pcd)"
       segment "$sets/$set/$name.pcd" "$seg"
-      recognise "$out/segmented_learned/$set/$name" "$seg/$name.parts.pcd" "$model" -cloud "$seg/$name.labels.pcd"
+      # shellcheck disable=SC2086 # the pipeline's options, word-split on purpose
+      recognise "$out/segmented_learned/$set/$name" "$seg/$name.parts.pcd" "$model" -cloud "$seg/$name.labels.pcd" $pipeline_recognize
     done
     echo "segmented_learned/$set done" >&2
   done
   modes="$modes segmented_learned"
 fi
+if [ "$learned" = 1 ]; then
+  # The learned mode's pipeline, for the report (each tool's extra options; RECOGNIZE_OPTIONS go to every mode).
+  # shellcheck disable=SC2086 # word-split on purpose: one space between options
+  echo "PIPELINE=${PIPELINE:-plain}:" "pcl_sq_segment" ${SEGMENT_OPTIONS-$pipeline_segment} ";" "pcl_sq_learn_model" \
+    $pipeline_learn ${LEARN_OPTIONS:-} ";" "pcl_sq_recognize" $pipeline_recognize ${RECOGNIZE_OPTIONS:-} |
+    sed 's/ ;/;/g' > "$out/segmented_learned/pipeline.txt"
+fi
+# shellcheck disable=SC2086 # the modes, word-split on purpose
 python3 "$root/scripts/recognition_report.py" "$sets" "$out" $modes > "$out/report.md.tmp"
 mv "$out/report.md.tmp" "$out/report.md"
 echo "report: $out/report.md"

@@ -114,17 +114,29 @@ json_ok "import json,sys; d=json.load(open(sys.argv[1])); x=d['detections']; ass
 # End to end with the committed model learned from the segmentation (figurine_segmented.json, the demo's): the
 # bundled complex scan segmented by pcl_sq_segment's defaults, both figurines found (torso within 15 mm of the truth,
 # scripts/recognition_report.py's rule) and no false positive.
-"$bin/pcl_sq_segment" "$scans/complex_scene02.pcd" "$work/s02.labels.pcd" "$work/s02.parts.pcd" > /dev/null 2>&1
-"$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -cloud "$work/s02.labels.pcd" -o "$work/det_s02.json" > /dev/null 2>&1
-if command -v python3 > /dev/null; then
-python3 - "$data/../scripts" "$scans/complex_scene02.gt.json" "$work/det_s02.json" <<'PY'
+# both_found DETECTIONS: both figurines of the bundled complex scan found, no false positive.
+both_found () {
+  if command -v python3 > /dev/null; then
+    python3 - "$data/../scripts" "$scans/complex_scene02.gt.json" "$1" <<'PY'
 import json, sys
 sys.path.insert(0, sys.argv[1])
 import recognition_report as rr
 objects, results, claimed, false_positives = rr.evaluate_geometric(json.load(open(sys.argv[2])), json.load(open(sys.argv[3])), "figurine")
 assert len(objects) == 2 and len(claimed) == 2 and false_positives == 0, (results, false_positives)
 PY
-else grep -c '"model": "figurine"' "$work/det_s02.json" | grep -qx 2; fi
+  else grep -c '"model": "figurine"' "$1" | grep -qx 2; fi
+}
+"$bin/pcl_sq_segment" "$scans/complex_scene02.pcd" "$work/s02.labels.pcd" "$work/s02.parts.pcd" > /dev/null 2>&1
+"$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -cloud "$work/s02.labels.pcd" -o "$work/det_s02.json" > /dev/null 2>&1
+both_found "$work/det_s02.json"
+# The same with the silhouette pipeline (run_experiments.sh PIPELINE=silhouette, README "Held-out sets"): the scan segmented with
+# the silhouette prior and the free-space term, searched with figurine_silhouette.json, depth anchoring, chain
+# matches, curved planes and the folded-wildcard check.
+"$bin/pcl_sq_segment" "$scans/complex_scene02.pcd" "$work/s02s.labels.pcd" "$work/s02s.parts.pcd" -silhouette 1 \
+  -fit_free_space 1 > /dev/null 2>&1
+"$tool" "$work/s02s.parts.pcd" "$models/figurine_silhouette.json" -cloud "$work/s02s.labels.pcd" -o "$work/det_s02s.json" \
+  -anchor_depth 1 -chain 1 -group_planes 1.2 -wildcard_fold 1 > /dev/null 2>&1
+both_found "$work/det_s02s.json"
 # -group_convex likewise for ridges (outward folds; two faces of a box), on the segmented scan (the ground-truth parts
 # have no piece of one part beside another), at R = 3 with the inward check off: 0 keeps fewer groups than 180, the
 # default lies between (measured: 1, 7, 8; at R = 100 over 500 groups, a minute a run).
