@@ -33,17 +33,11 @@ while [ $# -gt 0 ]; do
   shift
 done
 out="${1:-$root/out/experiments}"
-case "${PIPELINE:-plain}" in
-  plain)
-    pipeline_segment="" pipeline_learn="" pipeline_recognize=""
-    reference_model="$root/data/models/figurine_segmented.json" ;;
-  silhouette)
-    pipeline_segment="-silhouette 1 -fit_free_space 1"
-    pipeline_learn="-anchor_depth 1"
-    pipeline_recognize="-anchor_depth 1 -chain 1 -group_planes 1.2 -wildcard_fold 1"
-    reference_model="$root/data/models/figurine_silhouette.json" ;;
-  *) echo "run_experiments.sh: PIPELINE must be plain or silhouette, not '$PIPELINE'" >&2; exit 1 ;;
-esac
+# shellcheck source=scripts/pipelines.sh
+. "$root/scripts/pipelines.sh"
+pipeline_options "${PIPELINE:-plain}" ||
+  { echo "run_experiments.sh: PIPELINE must be plain or silhouette, not '$PIPELINE'" >&2; exit 1; }
+reference_model="$root/data/models/$pipeline_model"
 sets="$root/out/benchmark_sets"
 seed_option=()
 if [ -n "${SETS_SEED:-}" ] && [ "$SETS_SEED" != 2004 ]; then
@@ -119,14 +113,12 @@ if [ "$learned" = 1 ]; then
     done
     echo "segmented_learned/$set done" >&2
   done
-  modes="$modes segmented_learned"
-fi
-if [ "$learned" = 1 ]; then
   # The learned mode's pipeline, for the report (each tool's extra options; RECOGNIZE_OPTIONS go to every mode).
   # shellcheck disable=SC2086 # word-split on purpose: one space between options
   echo "PIPELINE=${PIPELINE:-plain}:" "pcl_sq_segment" ${SEGMENT_OPTIONS-$pipeline_segment} ";" "pcl_sq_learn_model" \
     $pipeline_learn ${LEARN_OPTIONS:-} ";" "pcl_sq_recognize" $pipeline_recognize ${RECOGNIZE_OPTIONS:-} |
     sed 's/ ;/;/g' > "$out/segmented_learned/pipeline.txt"
+  modes="$modes segmented_learned"
 fi
 # shellcheck disable=SC2086 # the modes, word-split on purpose
 python3 "$root/scripts/recognition_report.py" "$sets" "$out" $modes > "$out/report.md.tmp"
