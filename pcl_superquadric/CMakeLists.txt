@@ -35,6 +35,7 @@ add_library(pcl_superquadric
   src/interpretation_tree_search.cpp
   src/part_seam.cpp
   src/scene_part_grouping.cpp
+  src/support_plane.cpp
   src/interpretation_tree_recognition.cpp
   src/recognition_io.cpp
   # learning a model's constraints from labelled examples

@@ -7,8 +7,8 @@
 # shellcheck disable=SC2034 # the variables are the callers'
 pipeline_options() {
   case "$1" in
-    plain) # the tools' defaults
-      pipeline_segment="" pipeline_learn="" pipeline_recognize=""
+    plain) # the tools' defaults; the model learned with its up axis and P at the 5% quantile
+      pipeline_segment="" pipeline_learn="-up_axis 1 -p_quantile 0.05" pipeline_recognize=""
       pipeline_model=figurine_segmented.json ;;
     silhouette) # the silhouette segmentation, depth anchoring, chain matches, curved planes, folded wildcards
       pipeline_segment="-silhouette 1 -fit_free_space 1"

@@ -10,7 +10,8 @@
 # isolated -seed 7: other orientations and part deformations, the same seven postures; out_dir/learning_set) and
 # every raw scan of the isolated, complex and negatives sets is segmented (out_dir/segmentations) and searched
 # with that model, out_dir/figurine_learned.json. PIPELINE selects the learned mode's segmentation and recognition
-# (README, "Held-out sets"): plain (default) uses the tools' defaults throughout (relearning gives
+# (README, "Held-out sets"): plain (default) segments and recognises with the tools' defaults and learns with
+# "-up_axis 1 -p_quantile 0.05" (the up axis to the support plane, P at the 5% quantile; relearning gives
 # data/models/figurine_segmented.json, the demo's model); silhouette segments with "-silhouette 1 -fit_free_space 1",
 # learns and recognises with "-anchor_depth 1" and recognises with "-chain 1 -group_planes 1.2 -wildcard_fold 1" as
 # well (relearning gives data/models/figurine_silhouette.json). Environment: RECOGNIZE_OPTIONS, extra options of every

@@ -94,6 +94,20 @@ toyExamples (const sq::ObjectModel &model, int count, double spread, unsigned se
   return examples;
 }
 
+/** The recognition of \a model in \a example's parts, verified on its points, with the score threshold off. */
+sq::InterpretationTreeRecognition
+withoutScoreThreshold (const sq::ObjectModel &model, const sq::LearningExample &example)
+{
+  sq::InterpretationTreeRecognition recognition;
+  recognition.setObjectModels ({model});
+  recognition.setSceneParts (example.parts);
+  recognition.setInputCloud (example.cloud);
+  sq::VerificationOptions no_score;
+  no_score.score_margin = 1.0;
+  recognition.setVerificationOptions (no_score);
+  return recognition;
+}
+
 /** An example whose points are given directly: labels (recovered part) and truth per point. */
 sq::LearningExample
 handExample (const std::vector<std::pair<std::uint32_t, int>> &points, const std::vector<sq::SuperquadricPart> &parts)
@@ -570,13 +584,7 @@ TEST (ModelLearning, VerificationThresholdsAndTheLearnedModelRecognisesItsExampl
   int refused = 0;
   for (const sq::LearningExample &example : examples)
   {
-    sq::InterpretationTreeRecognition recognition;
-    recognition.setObjectModels ({learned});
-    recognition.setSceneParts (example.parts);
-    recognition.setInputCloud (example.cloud);
-    sq::VerificationOptions no_score;
-    no_score.score_margin = 1.0;
-    recognition.setVerificationOptions (no_score);
+    sq::InterpretationTreeRecognition recognition = withoutScoreThreshold (learned, example);
     std::vector<sq::RecognitionHypothesis> detections;
     ASSERT_TRUE (recognition.recognize (detections));
     ASSERT_EQ (detections.size (), 1u);
@@ -592,6 +600,99 @@ TEST (ModelLearning, VerificationThresholdsAndTheLearnedModelRecognisesItsExampl
     refused += !passes;
   }
   EXPECT_LT (refused, static_cast<int> (examples.size ())); // most fit within half of the limits
+}
+
+TEST (ModelLearning, TheUpAxisIsLearnedFromTheSupportPlaneAndRefusesATiltedObject)
+{
+  // The toy examples stand on a table (yaw only): with a table plane part in each, the learned up axis is the body's
+  // z, within a small angle; the learned model recognises every example and refuses one whose support is turned
+  // by 90 degrees.
+  const sq::ObjectModel model = toyModel ();
+  std::vector<sq::LearningExample> examples = toyExamples (model, 8, 0.08, 11);
+  sq::LearningOptions options;
+  options.min_real_matches = 2;
+  options.learn_up_axis = true;
+  sq::ModelLearning learning;
+  learning.setInputModel (model);
+  learning.setOptions (options);
+  sq::ObjectModel learned;
+  sq::LearningReport report;
+  // No plane in the examples: nothing observed, no up axis written.
+  ASSERT_TRUE (learning.learn (examples, learned, report));
+  EXPECT_EQ (report.up_observations, 0);
+  EXPECT_FALSE (learned.verification.up_axis.has_value ());
+  EXPECT_EQ (sq::toJson (learned).find ("up_axis"), std::string::npos);
+
+  for (sq::LearningExample &example : examples)
+  {
+    sq::SuperquadricPart table;
+    table.type = sq::PartModelType::PLANE;
+    table.label = 99;
+    table.support = 100000;
+    // Stored facing down: findSupportPlane turns it to the objects' side.
+    table.model = sq::Superquadric (Vector3d (300, 300, 0), 0, 0, Vector3d (0, 0, 0),
+                                    Eigen::AngleAxisd (M_PI, Vector3d::UnitX ()).toRotationMatrix ());
+    example.parts.push_back (table);
+  }
+  ASSERT_TRUE (learning.learn (examples, learned, report));
+  EXPECT_EQ (report.up_observations, 8);
+  ASSERT_TRUE (learned.verification.up_axis.has_value ());
+  EXPECT_GT (learned.verification.up_axis->dot (Vector3d::UnitZ ()), std::cos (2.0 * M_PI / 180.0));
+  EXPECT_TRUE (report.up_angle.learned);
+  EXPECT_NEAR (learned.verification.max_up_angle * 180.0 / M_PI, report.up_angle.written.max, 1e-9);
+  EXPECT_GE (report.up_angle.written.max, report.up_angle.observed_max * (1.0 + options.margin) - 1e-9);
+  EXPECT_LT (report.up_angle.written.max, 10.0);
+  EXPECT_NE (sq::toText (report).find ("up axis: 8 observations"), std::string::npos);
+  // Written and read back.
+  sq::ObjectModel back;
+  std::string error;
+  ASSERT_TRUE (sq::parseObjectModel (sq::toJson (learned), back, error)) << error;
+  ASSERT_TRUE (back.verification.up_axis.has_value ());
+  EXPECT_NEAR (back.verification.max_up_angle, learned.verification.max_up_angle, 1e-9);
+
+  int found = 0, refused = 0;
+  for (const sq::LearningExample &example : examples)
+  {
+    sq::InterpretationTreeRecognition recognition = withoutScoreThreshold (learned, example);
+    std::vector<sq::RecognitionHypothesis> detections;
+    ASSERT_TRUE (recognition.recognize (detections));
+    found += detections.size () == 1u && detections[0].up_angle >= 0.0 &&
+             detections[0].up_angle <= learned.verification.max_up_angle;
+    recognition.setSupportNormal (Vector3d::UnitX ());
+    ASSERT_TRUE (recognition.recognize (detections));
+    refused += detections.empty ();
+  }
+  EXPECT_EQ (found, 8);
+  EXPECT_EQ (refused, 8);
+
+  // Examples in every orientation learn a limit that checks (almost) nothing.
+  std::mt19937 rng (5);
+  std::uniform_real_distribution<double> unit (-1.0, 1.0);
+  std::vector<sq::LearningExample> tumbled = examples;
+  for (sq::LearningExample &example : tumbled)
+  {
+    const Eigen::Matrix3d r =
+        Eigen::AngleAxisd (M_PI * unit (rng), Vector3d (unit (rng), unit (rng), unit (rng)).normalized ()).toRotationMatrix ();
+    sq::SuperquadricPart &table = example.parts.back ();
+    table.model.setRotation (r * table.model.getRotation ());
+  }
+  ASSERT_TRUE (learning.learn (tumbled, learned, report));
+  EXPECT_EQ (report.up_observations, 8);
+  EXPECT_GT (learned.verification.max_up_angle * 180.0 / M_PI, 60.0);
+  EXPECT_LE (learned.verification.max_up_angle, M_PI);
+
+  // Off (the default): the input's up axis is kept, nothing learned.
+  options.learn_up_axis = false;
+  learning.setOptions (options);
+  sq::ObjectModel with_axis = model;
+  with_axis.verification.up_axis = Vector3d::UnitY ();
+  with_axis.verification.max_up_angle = 0.5;
+  learning.setInputModel (with_axis);
+  ASSERT_TRUE (learning.learn (examples, learned, report));
+  EXPECT_EQ (report.up_observations, 0);
+  ASSERT_TRUE (learned.verification.up_axis.has_value ());
+  EXPECT_EQ (*learned.verification.up_axis, Vector3d::UnitY ());
+  EXPECT_EQ (learned.verification.max_up_angle, 0.5);
 }
 
 TEST (ModelLearning, AllConstraintsAddsSizeShapeAndParentDistances)

@@ -1068,6 +1068,42 @@ TEST (ObjectModelValidation, OpenJointSamples)
   }
 }
 
+TEST (ObjectModelValidation, UpAxis)
+{
+  // Absent: no up-axis check; present: a non-zero vector (normalised) and optionally the angle limit in degrees.
+  ObjectModel m;
+  std::string error;
+  json j = baseJson ();
+  ASSERT_TRUE (parseObjectModel (j.dump (), m, error)) << error;
+  EXPECT_FALSE (m.verification.up_axis.has_value ());
+  EXPECT_EQ (toJson (m).find ("up_axis"), std::string::npos);
+  j["verification"]["up_axis"] = {0, 0, 2};
+  ASSERT_TRUE (parseObjectModel (j.dump (), m, error)) << error;
+  ASSERT_TRUE (m.verification.up_axis.has_value ());
+  EXPECT_NEAR ((*m.verification.up_axis - Eigen::Vector3d::UnitZ ()).norm (), 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ (m.verification.max_up_angle, M_PI); // no limit given: 180 degrees
+  j["verification"]["max_up_angle_deg"] = 12.5;
+  ASSERT_TRUE (parseObjectModel (j.dump (), m, error)) << error;
+  EXPECT_NEAR (m.verification.max_up_angle, 12.5 * M_PI / 180.0, 1e-12);
+  ObjectModel back;
+  ASSERT_TRUE (parseObjectModel (toJson (m), back, error)) << error;
+  ASSERT_TRUE (back.verification.up_axis.has_value ());
+  EXPECT_NEAR ((*back.verification.up_axis - Eigen::Vector3d::UnitZ ()).norm (), 0.0, 1e-12);
+  EXPECT_NEAR (back.verification.max_up_angle, m.verification.max_up_angle, 1e-12);
+  for (const auto &bad : std::vector<std::pair<json, std::string>> {{-1, "[0, 180]"}, {181, "[0, 180]"}, {"flat", "number"}})
+  {
+    j["verification"]["max_up_angle_deg"] = bad.first;
+    expectJsonError (j, "verification.max_up_angle_deg", bad.second);
+  }
+  j["verification"]["max_up_angle_deg"] = 20;
+  j["verification"]["up_axis"] = {0, 0, 0};
+  expectJsonError (j, "verification.up_axis", "zero");
+  j["verification"]["up_axis"] = {0, 1};
+  expectJsonError (j, "verification.up_axis", "3");
+  j["verification"].erase ("up_axis");
+  expectJsonError (j, "verification.max_up_angle_deg", "needs verification.up_axis");
+}
+
 TEST (ObjectModelValidation, OtherVerificationValues)
 {
   json j = baseJson ();

@@ -58,6 +58,18 @@ part (std::uint32_t label, const Vector3d &a, double e1, double e2, const Vector
   return p;
 }
 
+/** A plane part (a table): normal along local z of \a r, half extents 200 x 200, \a support points. */
+sq::SuperquadricPart
+planePart (std::uint32_t label, const Vector3d &t, const Eigen::Matrix3d &r, std::uint32_t support)
+{
+  sq::SuperquadricPart p;
+  p.label = label;
+  p.type = sq::PartModelType::PLANE;
+  p.support = support;
+  p.model = sq::Superquadric (Vector3d (200.0, 200.0, 0.0), 0.0, 0.0, t, r);
+  return p;
+}
+
 /** The figurine's left/right counterpart of a part index (upper_arm_1 <-> upper_arm_2, ...): the model is
   * symmetric under a half turn of the torso, so swapping every pair is an equally valid interpretation. */
 int
@@ -1181,6 +1193,130 @@ TEST (ChainMatches, AStraightLegRecoveredAsOnePartMatchesThighAndShank)
     for (const auto &m : d.matches)
       if (m.scene_label)
         EXPECT_TRUE (seen.insert (*m.scene_label).second) << "label " << *m.scene_label << " matched twice";
+  }
+}
+
+// ---------------------------------------------------------------------------------------------------------------
+// The support plane and the model's up axis (beyond the paper)
+
+TEST (SupportPlane, TheLargestPlaneIsTheSupportAndItsNormalPointsToTheObjects)
+{
+  const Eigen::Matrix3d down = Eigen::AngleAxisd (M_PI, Vector3d::UnitX ()).toRotationMatrix (); // normal -z
+  std::vector<sq::SuperquadricPart> parts;
+  parts.push_back (part (1, {5, 5, 10}, 0.5, 0.5, {0, 0, 60}));
+  parts.back ().support = 800;
+  parts.push_back (planePart (2, {0, 0, 40}, Eigen::AngleAxisd (M_PI / 2, Vector3d::UnitY ()).toRotationMatrix (), 300));
+  parts.push_back (planePart (3, {0, 0, 0}, down, 9000)); // the table, its stored normal facing down
+  sq::SupportPlane plane;
+  ASSERT_TRUE (sq::findSupportPlane (parts, plane));
+  EXPECT_EQ (plane.label, 3u);
+  EXPECT_EQ (plane.support, 9000u);
+  EXPECT_GT (plane.normal.dot (Vector3d::UnitZ ()), 1.0 - 1e-9); // turned up, to the object's side
+  // The object below the plane (a ceiling seen from below): the normal points down.
+  parts[0].model.setTranslation (Vector3d (0, 0, -60));
+  ASSERT_TRUE (sq::findSupportPlane (parts, plane));
+  EXPECT_LT (plane.normal.dot (Vector3d::UnitZ ()), -1.0 + 1e-9);
+  // Parts without points (built in code) still say which side is up.
+  for (auto &p : parts)
+    if (p.type == sq::PartModelType::SUPERQUADRIC)
+      p.support = 0;
+  parts[0].model.setTranslation (Vector3d (0, 0, 60));
+  ASSERT_TRUE (sq::findSupportPlane (parts, plane));
+  EXPECT_GT (plane.normal.z (), 0.99);
+}
+
+TEST (SupportPlane, NoSupportWithoutALargeEnoughPlaneOrAnObjectOrWithBadOptions)
+{
+  sq::SupportPlane plane;
+  std::vector<sq::SuperquadricPart> parts;
+  EXPECT_FALSE (sq::findSupportPlane (parts, plane)); // empty scene
+  parts.push_back (part (1, {5, 5, 10}, 0.5, 0.5, {0, 0, 60}));
+  parts.back ().support = 5000;
+  EXPECT_FALSE (sq::findSupportPlane (parts, plane)); // no plane
+  parts.push_back (planePart (2, {0, 0, 0}, Eigen::Matrix3d::Identity (), 1000));
+  EXPECT_FALSE (sq::findSupportPlane (parts, plane)); // 1000 of 6000 points: a strip, not a table (< 0.2)
+  EXPECT_TRUE (sq::findSupportPlane (parts, plane, 0.1));
+  for (const double bad : {0.0, -0.5, 1.5, std::numeric_limits<double>::quiet_NaN ()})
+    EXPECT_FALSE (sq::findSupportPlane (parts, plane, bad)) << bad;
+  // Only the plane: nothing says which side is up.
+  EXPECT_FALSE (sq::findSupportPlane ({parts[1]}, plane));
+  // An object in the plane itself: neither side.
+  parts[0].model.setTranslation (Vector3d (10, 0, 0));
+  EXPECT_FALSE (sq::findSupportPlane (parts, plane, 0.1));
+  // A plane whose pose is not finite is no support.
+  parts[0].model.setTranslation (Vector3d (0, 0, 60));
+  parts[1].model.setTranslation (Vector3d (std::numeric_limits<double>::quiet_NaN (), 0, 0));
+  EXPECT_FALSE (sq::findSupportPlane (parts, plane, 0.1));
+}
+
+TEST (FigurineRecognition, TheUpAxisRefusesAFigurineTheSupportPlaneSaysIsUpsideDown)
+{
+  // The bundled isolated scan's ground-truth parts stand on the table (world z up); the table is added as the
+  // scene's largest plane part.
+  sq::ObjectModel figurine = loadModel ("figurine.json");
+  std::vector<sq::SuperquadricPart> parts = loadParts (sourceDir () + "/data/scans/isolated_walking_view1.gt.pcd");
+  std::vector<sq::RecognitionHypothesis> detections;
+  sq::InterpretationTreeRecognition recognition;
+  recognition.setObjectModels ({figurine});
+  recognition.setSceneParts (parts);
+  ASSERT_TRUE (recognition.recognize (detections));
+  ASSERT_EQ (detections.size (), 1u);
+  EXPECT_EQ (detections[0].up_angle, -1.0); // the model has no up axis: not measured
+  const double score = detections[0].score;
+  const int correct = correctMatches (figurine, detections[0], 0);
+
+  figurine.verification.up_axis = Vector3d::UnitZ ();
+  figurine.verification.max_up_angle = 30.0 * M_PI / 180.0;
+  recognition.setObjectModels ({figurine});
+  // No plane in the scene: nothing to check against (a warning), the same detection.
+  ASSERT_TRUE (recognition.recognize (detections));
+  ASSERT_EQ (detections.size (), 1u);
+  Vector3d normal;
+  EXPECT_FALSE (recognition.foundSupport (normal));
+  EXPECT_EQ (detections[0].up_angle, -1.0);
+
+  parts.push_back (planePart (900, {0, 0, 0}, Eigen::Matrix3d::Identity (), 200000));
+  recognition.setSceneParts (parts);
+  ASSERT_TRUE (recognition.recognize (detections));
+  ASSERT_TRUE (recognition.foundSupport (normal));
+  EXPECT_GT (normal.z (), 0.999);
+  ASSERT_EQ (detections.size (), 1u);
+  EXPECT_EQ (correctMatches (figurine, detections[0], 0), correct);
+  EXPECT_DOUBLE_EQ (detections[0].score, score);
+  EXPECT_GE (detections[0].up_angle, 0.0);
+  EXPECT_LT (detections[0].up_angle, 10.0 * M_PI / 180.0); // standing upright
+
+  // The same parts with the support below them turned over (as if the figurine hung upside down from it): every
+  // interpretation with the figurine's own parts is refused at the support stage.
+  int refused = 0;
+  recognition.setTraceCallback ([&refused] (const sq::SearchTraceEntry &e) {
+    refused += e.event == sq::SearchEvent::REJECTED && e.stage == sq::VerificationStage::SUPPORT;
+  });
+  recognition.setSupportNormal (-Vector3d::UnitZ ());
+  ASSERT_TRUE (recognition.recognize (detections));
+  EXPECT_GT (refused, 0);
+  for (const auto &h : detections)
+  {
+    EXPECT_LE (h.up_angle, figurine.verification.max_up_angle);
+    EXPECT_LT (correctMatches (figurine, h, 0), figurine.verification.min_real_matches);
+  }
+  // The option overrides the model's limit: 180 degrees checks nothing.
+  sq::VerificationOptions off;
+  off.max_up_angle = M_PI;
+  recognition.setVerificationOptions (off);
+  ASSERT_TRUE (recognition.recognize (detections));
+  ASSERT_EQ (detections.size (), 1u);
+  EXPECT_EQ (correctMatches (figurine, detections[0], 0), correct);
+  EXPECT_GT (detections[0].up_angle, 170.0 * M_PI / 180.0);
+  // A normal that is not finite clears it (the scene's plane again); out-of-range limits are refused.
+  recognition.setSupportNormal (Vector3d (std::numeric_limits<double>::quiet_NaN (), 0, 1));
+  EXPECT_FALSE (recognition.getSupportNormal ().has_value ());
+  for (const double bad : {-0.1, M_PI + 0.1, std::numeric_limits<double>::quiet_NaN ()})
+  {
+    sq::VerificationOptions options;
+    options.max_up_angle = bad;
+    recognition.setVerificationOptions (options);
+    EXPECT_FALSE (recognition.recognize (detections)) << bad;
   }
 }
 

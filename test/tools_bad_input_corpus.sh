@@ -225,7 +225,7 @@ expect_fail "learn_model: scan without a label field" "$t" "$model" "$work/learn
 expect_fail "learn_model: no instance of the model" "$t" "$model" "$data/scans/simple_h_object_view1.pcd" -gt_parts -o "$out/new.json"
 expect_fail "learn_model: -segmented without the files" "$t" "$model" "$iso" -segmented "$work/nothing" -o "$out/new.json"
 for o in "-margin -1" "-margin nan" "-margin wide" "-trim 0.5" "-min_overlap 0" "-min_overlap 1.5" "-p_quantile 2" \
-         "-min_P 0" "-min_points 0" "-min_observations 0" "-verification 2" "-connected 2" "-anchor_depth 2" "-wildcard_fold 2" "-outlier_factor -1" "-tolerance 0" "-max_centre_offset nan" "-object -1" "-threshold -1" "-smooth -1" "-smooth 99" "-smooth two" "-threads -2" \
+         "-min_P 0" "-min_points 0" "-min_observations 0" "-verification 2" "-connected 2" "-anchor_depth 2" "-up_axis 2" "-wildcard_fold 2" "-outlier_factor -1" "-tolerance 0" "-max_centre_offset nan" "-object -1" "-threshold -1" "-smooth -1" "-smooth 99" "-smooth two" "-threads -2" \
          "-segmented $work -gt_parts"; do
   # shellcheck disable=SC2086
   expect_fail "learn_model: $o" "$t" "$model" "$iso" -gt_parts -o "$out/new.json" $o

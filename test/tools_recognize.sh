@@ -127,8 +127,19 @@ PY
   else grep -c '"model": "figurine"' "$1" | grep -qx 2; fi
 }
 "$bin/pcl_sq_segment" "$scans/complex_scene02.pcd" "$work/s02.labels.pcd" "$work/s02.parts.pcd" > /dev/null 2>&1
-"$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -cloud "$work/s02.labels.pcd" -o "$work/det_s02.json" > /dev/null 2>&1
+"$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -cloud "$work/s02.labels.pcd" -o "$work/det_s02.json" > "$work/log_s02.txt" 2>&1
 both_found "$work/det_s02.json"
+# Its learned up axis (README, "Support plane"): the table is the scan's support plane, both figurines stand within the
+# model's limit of it; -up_angle 0 refuses every interpretation (none is exactly upright), -up_angle 180 checks none.
+grep -q "support plane normal" "$work/log_s02.txt"
+if command -v python3 > /dev/null; then
+  python3 -c "import json,sys; m=json.load(open(sys.argv[2]))['verification']; d=json.load(open(sys.argv[1]))['detections']; assert len(d) >= 2 and all(0 <= x['up_angle_deg'] <= m['max_up_angle_deg'] for x in d), (d, m)" \
+    "$work/det_s02.json" "$models/figurine_segmented.json"
+fi
+"$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -cloud "$work/s02.labels.pcd" -o "$work/det_s02up0.json" -up_angle 0 > /dev/null 2>&1
+grep -q '"detections": \[\]' "$work/det_s02up0.json"
+"$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -cloud "$work/s02.labels.pcd" -o "$work/det_s02up180.json" -up_angle 180 > /dev/null 2>&1
+both_found "$work/det_s02up180.json"
 # The same with the silhouette pipeline (run_experiments.sh PIPELINE=silhouette, README "Held-out sets"; its options
 # and model from scripts/pipelines.sh): the scan segmented with the silhouette prior and the free-space term,
 # searched with figurine_silhouette.json, depth anchoring, chain matches, curved planes and the folded-wildcard check.
@@ -228,6 +239,9 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -open_joint 2.5
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -open_joint 1001
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -open_joint nan
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -up_angle -1
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -up_angle 181
+expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -up_angle nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain 2
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -anchor_depth 2

@@ -93,6 +93,11 @@ printHelp (const char *name)
               "                       (pcl_sq_recognize -open_joint); 0 = none (figurine_segmented.json: 3)\n"
               "                                                                        (default: %d)\n",
               o.open_joint_samples);
+  print_info ("  -up_axis 0|1         with -verification 1: learn the model's up axis, the direction away from\n"
+              "                       the scans' support plane (their largest plane part) in the central part's\n"
+              "                       frame, and the largest angle it may tilt (pcl_sq_recognize -up_angle)\n"
+              "                       (figurine_segmented.json: 1)                      (default: %d)\n",
+              o.learn_up_axis ? 1 : 0);
   print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
               o.verification.centre_tolerance_factor);
   print_info ("  -anchor_depth 0|1    E/D_i: depth anchoring, as pcl_sq_recognize's      (default: %d)\n",
@@ -212,6 +217,7 @@ main (int argc, char **argv)
   options.all_constraints = find_switch (argc, argv, "-all_constraints");
   int object = -1, verification = 1, connected = 1, threads = 0;
   int anchor_depth = options.verification.anchor_depth ? 1 : 0;
+  int up_axis = options.learn_up_axis ? 1 : 0;
   int wildcard_fold = options.verification.reject_folded_wildcards ? 1 : 0;
   pcl_sq_tools::SensorPreset sensor;
   if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
@@ -234,6 +240,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-verification", verification) ||
       !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-up_axis", up_axis) ||
       !pcl_sq_tools::parseOption (argc, argv, "-wildcard_fold", wildcard_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth) ||
@@ -273,6 +280,9 @@ main (int argc, char **argv)
   if (anchor_depth != 0 && anchor_depth != 1)
     return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
   options.verification.anchor_depth = anchor_depth == 1;
+  if (up_axis != 0 && up_axis != 1)
+    return pcl_sq_tools::fail (kTool, "-up_axis must be 0 or 1");
+  options.learn_up_axis = up_axis == 1;
   if (wildcard_fold != 0 && wildcard_fold != 1)
     return pcl_sq_tools::fail (kTool, "-wildcard_fold must be 0 or 1");
   options.verification.reject_folded_wildcards = wildcard_fold == 1;
@@ -297,7 +307,7 @@ main (int argc, char **argv)
   std::vector<std::string> scans, models;
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
-                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-anchor_depth", "-wildcard_fold", "-threshold",
+                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-anchor_depth", "-up_axis", "-wildcard_fold", "-threshold",
                                       "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-silhouette",
                                       "-fit_free_space", "-sensor"};
   std::string unexpected;
@@ -433,6 +443,8 @@ main (int argc, char **argv)
     description << ", score margin " << options.score_margin;
   if (options.learn_verification && options.open_joint_samples > 0)
     description << ", open joints at " << options.open_joint_samples << " samples";
+  if (options.learn_verification && options.learn_up_axis && report.up_angle.learned)
+    description << ", up axis learned";
   description
               << (options.all_constraints ? ", all constraints" : "") << ". Not learned (kept from the input):";
   int kept = 0;

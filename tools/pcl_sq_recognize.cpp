@@ -88,6 +88,11 @@ printHelp (const char *name)
               "                     P: the model's size threshold); [0, 1], 1 = off   (default: the\n"
               "                     model's verification.score_margin, 1 if it has none; figurine_segmented.json:\n"
               "                     0.5)\n");
+  print_info ("  -up_angle A        for a model with an up axis (verification.up_axis): an interpretation\n"
+              "                     fails when that axis is tilted more than A degrees from the normal of the\n"
+              "                     scene's support plane (its largest plane part, the table); [0, 180],\n"
+              "                     180 = off   (default: the model's verification.max_up_angle_deg;\n"
+              "                     figurine_segmented.json's is learned)\n");
   print_info ("  -anchor_depth 0|1  with a range image: 1 = the configuration takes each matched part's centre\n"
               "                     along the line of sight from a pose-only refit of the model part to its\n"
               "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
@@ -184,6 +189,7 @@ main (int argc, char **argv)
   double segment_threshold = sensor.threshold, smooth = sensor.smooth;
   double score_margin = 1.0; // -score_margin: overrides the models' own when given
   double open_joint = 0.0; // -open_joint: overrides the models' own when given
+  double up_angle = 180.0; // -up_angle: overrides the models' own when given
   if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
       !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
       !pcl_sq_tools::parseOption (argc, argv, "-chain", chain) ||
@@ -193,6 +199,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-unseen_free_space", verification.max_unseen_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-score_margin", score_margin) ||
       !pcl_sq_tools::parseOption (argc, argv, "-open_joint", open_joint) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-up_angle", up_angle) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-wildcard_fold", wildcard_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
@@ -232,6 +239,12 @@ main (int argc, char **argv)
       return pcl_sq_tools::fail (kTool, "-score_margin must be a number in [0, 1] (1: no score threshold)");
     verification.score_margin = score_margin;
   }
+  if (find_argument (argc, argv, "-up_angle") >= 0)
+  {
+    if (!(up_angle >= 0 && up_angle <= 180))
+      return pcl_sq_tools::fail (kTool, "-up_angle must be an angle in [0, 180] degrees (180: no up-axis check)");
+    verification.max_up_angle = up_angle * M_PI / 180.0;
+  }
   if (anchor_depth != 0 && anchor_depth != 1)
     return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
   verification.anchor_depth = anchor_depth == 1;
@@ -258,7 +271,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-chain", "-tolerance",
-                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-group_planes", "-threshold", "-smooth",
+                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-group_planes", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
@@ -421,6 +434,9 @@ main (int argc, char **argv)
                     std::to_string (recognition.getVerifications ()) + " verifications" +
                     (recognition.getPartGrouping () ? ", " + std::to_string (recognition.getPartGroups ().size ()) + " part groups"
                                      : std::string ()));
+  if (Eigen::Vector3d up; recognition.foundSupport (up))
+    print_info ("  support plane normal (%.3f, %.3f, %.3f): the models' up axes are checked against it\n", up.x (), up.y (),
+                up.z ());
   for (const auto &h : detections)
   {
     std::string matches;

@@ -138,10 +138,12 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
       !(v.max_unseen_free_space_fraction >= 0.0) ||
       !(v.free_space_margin_factor >= 0.0) || (v.score_margin && !(*v.score_margin >= 0.0 && *v.score_margin <= 1.0)) ||
       !std::isfinite (v.free_space_margin_factor) || v.free_space_samples < 0 || v.min_free_space_samples < 0 ||
-      (v.open_joint_samples && *v.open_joint_samples < 0))
+      (v.open_joint_samples && *v.open_joint_samples < 0) ||
+      (v.max_up_angle && !(*v.max_up_angle >= 0.0 && *v.max_up_angle <= M_PI)))
   {
     PCL_ERROR ("[pcl::superquadric::InterpretationTreeRecognition::recognize] invalid verification options (free-space "
-               "fractions and margin factor must be numbers >= 0, sample counts >= 0, the score margin in [0, 1])\n");
+               "fractions and margin factor must be numbers >= 0, sample counts >= 0, the score margin in [0, 1], the "
+               "up-axis angle in [0, pi])\n");
     return false;
   }
   for (const ObjectModel &model : models_)
@@ -178,6 +180,22 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] the scene has no usable "
               "superquadric parts: nothing to recognise\n");
     return true;
+  }
+
+  // The plane the objects rest on, for models with an up axis: the caller's, else the scene's largest plane.
+  support_found_ = false;
+  if (support_normal_)
+  {
+    support_.normal = *support_normal_;
+    support_found_ = true;
+  }
+  else if (std::any_of (models_.begin (), models_.end (),
+                        [] (const ObjectModel &model) { return model.verification.up_axis.has_value (); }))
+  {
+    support_found_ = findSupportPlane (scene_, support_);
+    if (!support_found_)
+      PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] no support plane in the scene (no "
+                "plane part with 20%% of the points): the models' up axes are not checked\n");
   }
 
   std::vector<Eigen::Matrix3Xd> regions;
@@ -221,6 +239,8 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
       verifier->setSensorOrigin (cloud_->sensor_origin_.head<3> ().cast<double> ());
     verifier->setOptions (verification_options_);
     verifier->setFreeSpaceCheck (free_space);
+    if (support_found_)
+      verifier->setSupportNormal (support_.normal);
     auto search = std::make_unique<InterpretationTreeSearch> ();
     search->setModel (model);
     search->setSceneParts (scene);
@@ -278,6 +298,7 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     h.part_errors = r.verification.part_error;
     h.part_free_space = r.verification.part_free_space;
     h.free_space = r.verification.free_space;
+    h.up_angle = r.verification.up_angle;
     for (std::size_t i = 0; i < model.parts.size (); ++i)
     {
       PartMatch match;

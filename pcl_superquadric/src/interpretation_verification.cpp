@@ -28,6 +28,13 @@ axisAngle (const Eigen::Vector3d &a, const Eigen::Vector3d &b)
   return std::acos (std::min (1.0, c));
 }
 
+/** Angle between two directions, in [0, pi]. */
+double
+directionAngle (const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+{
+  return std::atan2 (a.cross (b).norm (), a.dot (b));
+}
+
 /** At most \a m columns of \a points, evenly strided: deterministic, and spread over all of them. */
 Eigen::Matrix3Xd
 stridedSubset (const Eigen::Matrix3Xd &points, Eigen::Index m)
@@ -109,6 +116,7 @@ toString (VerificationStage stage)
   case VerificationStage::JOINT_LIMITS: return "joint_limits";
   case VerificationStage::FIT_ERROR: return "fit_error";
   case VerificationStage::POLE_DISPLACEMENT: return "pole_displacement";
+  case VerificationStage::SUPPORT: return "support";
   case VerificationStage::FREE_SPACE: return "free_space";
   case VerificationStage::SCORE: return "score";
   case VerificationStage::NO_POINTS: return "no_points";
@@ -217,6 +225,23 @@ void
 InterpretationVerifier::clearSensorOrigin ()
 {
   setSensorOrigin (Eigen::Vector3d::Constant (std::numeric_limits<double>::quiet_NaN ()));
+}
+
+void
+InterpretationVerifier::setSupportNormal (const Eigen::Vector3d &normal)
+{
+  if (normal.allFinite () && normal.norm () > 1e-12)
+    support_normal_ = normal.normalized ();
+  else
+    support_normal_.reset ();
+  forgetInterpretations ();
+}
+
+void
+InterpretationVerifier::clearSupportNormal ()
+{
+  support_normal_.reset ();
+  forgetInterpretations ();
 }
 
 Eigen::Matrix3d
@@ -1082,6 +1107,17 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
       return result;
     normalised_sum += normalised;
     judged_parts += result.part_free_space[j] >= 0.0;
+  }
+  // The object's orientation to the plane it rests on (beyond the paper).
+  if (model_.verification.up_axis && support_normal_)
+  {
+    const Eigen::Vector3d up = result.refitted[central_].getRotation () * *model_.verification.up_axis;
+    result.up_angle = directionAngle (up, *support_normal_);
+    const double limit = options_.maxUpAngle (model_.verification);
+    if (result.up_angle > limit)
+      return reject (VerificationStage::SUPPORT, "the up axis is tilted " + fmt (result.up_angle * 180.0 / M_PI) +
+                                                     " degrees from the support plane's normal (> " +
+                                                     fmt (limit * 180.0 / M_PI) + ")");
   }
   if (judged.observed () > 0)
   {

@@ -5,6 +5,7 @@
 #include <pcl/superquadric/interpretation_verification.h>
 #include <pcl/superquadric/model_learning.h>
 #include <pcl/superquadric/part_match_constraints.h>
+#include <pcl/superquadric/support_plane.h>
 
 #include <pcl/console/print.h>
 
@@ -206,6 +207,38 @@ learnThreshold (const std::string &what, const Samples &samples, const LearningO
   return q;
 }
 
+/** The up axis: the mean direction of the examples' support normals (central part's frame) and the learned limit
+  * on their angle to it; too few observations keep the input's (VerificationParameters::up_axis, max_up_angle). */
+void
+learnUpAxis (const std::vector<Eigen::Vector3d> &normals, const LearningOptions &options,
+             VerificationParameters &verification, LearningReport &report)
+{
+  report.up_observations = static_cast<int> (normals.size ());
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero ();
+  for (const Eigen::Vector3d &u : normals)
+    sum += u;
+  Samples angles;
+  if (sum.norm () > 1e-9)
+  {
+    // Rounded to three decimals before normalising (a value that small changes of the data leave alone); the angles
+    // are measured to the axis as written.
+    Eigen::Vector3d axis = sum.normalized ();
+    axis = (axis * 1000.0).array ().round () / 1000.0;
+    report.up_axis = axis.normalized ();
+    for (const Eigen::Vector3d &u : normals)
+      angles.values.push_back (std::atan2 (u.cross (report.up_axis).norm (), u.dot (report.up_axis)) * 180.0 / M_PI);
+  }
+  double limit_deg = verification.max_up_angle * 180.0 / M_PI;
+  report.up_angle = learnThreshold ("up angle", angles, options, limit_deg);
+  report.up_angle.constrained = report.up_angle.learned || verification.up_axis.has_value ();
+  if (report.up_angle.learned)
+  {
+    verification.up_axis = report.up_axis;
+    verification.max_up_angle = std::min (180.0, limit_deg) * M_PI / 180.0;
+    report.up_angle.written.max = std::min (180.0, limit_deg);
+  }
+}
+
 /** Range points per recovered part (the recognition's rule: finite points carrying the part's label). */
 std::vector<Eigen::Matrix3Xd>
 regions (const LearningExample &example, const Overlaps &overlaps)
@@ -364,6 +397,7 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
   }
 
   std::vector<PartSamples> samples (n);
+  std::vector<Eigen::Vector3d> up_normals; // per verified example: the support normal in the central part's frame
   report = LearningReport ();
   report.examples = static_cast<int> (examples.size ());
   const ObjectModel open = openVerificationModel (model_);
@@ -476,6 +510,9 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
       if (result.accepted ())
       {
         ++report.verified_examples;
+        SupportPlane support;
+        if (o.learn_up_axis && findSupportPlane (example.parts, support))
+          up_normals.push_back (result.pose.rotation ().transpose () * support.normal);
         for (int p = 0; p < n; ++p)
           if (consistent[p] >= 0 && p < static_cast<int> (result.part_error.size ()) && result.part_error[p] >= 0.0)
             samples[p].refit.add (result.part_error[p]);
@@ -543,6 +580,8 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
     if (o.score_margin < 1.0)
       out.verification.score_margin = o.score_margin;
     out.verification.open_joint_samples = o.open_joint_samples;
+    if (o.learn_up_axis)
+      learnUpAxis (up_normals, o, out.verification, report);
   }
   // P.
   out.verification.min_real_matches =
@@ -604,6 +643,17 @@ toText (const LearningReport &report)
       else
         s << "[" << q.written.min << ", " << q.written.max << "]\n";
     }
+  }
+  if (report.up_observations > 0 || report.up_angle.learned)
+  {
+    const LearnedQuantity &q = report.up_angle;
+    s << "  up axis: " << report.up_observations << " observations";
+    if (q.learned)
+      s << ", axis (" << report.up_axis.x () << ", " << report.up_axis.y () << ", " << report.up_axis.z ()
+        << ") in the central part's frame, angle observed [" << q.observed_min << ", " << q.observed_max << "] -> "
+        << q.written.max << " degrees\n";
+    else
+      s << ", too few, " << (q.constrained ? "kept the input's\n" : "not constrained\n");
   }
   s << "P = " << report.min_real_matches << ", P_c = " << report.min_connected_matches << "\n";
   return s.str ();

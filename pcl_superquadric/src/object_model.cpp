@@ -41,7 +41,9 @@
  *       "max_pole_displacement": {"torso": 3},         D_i >= 0 per part name (unreliable parts)
  *       "max_rigid_angle_deg": 20,                     in [0, 180] (default 20.05 = 0.35 rad)
  *       "score_margin": 0.5,                           in [0, 1] (default 1 = no score threshold)
- *       "open_joint_samples": 3}                       integer in [0, 1000] (default 0 = open joints not checked)
+ *       "open_joint_samples": 3,                       integer in [0, 1000] (default 0 = open joints not checked)
+ *       "up_axis": [0, 0, 1],                          non-zero, the central part's frame (normalised; default none)
+ *       "max_up_angle_deg": 30}                        in [0, 180], only with up_axis (default 180)
  *   }
  *
  * An interval is [min, max] with finite numbers and min <= max. Angles are degrees in the file (keys ending
@@ -462,7 +464,7 @@ parseVerification (const json &root, ObjectModel &model, const PartNames &names)
   requireObject (*ver, "verification");
   checkKeys (*ver, "verification",
              {"min_real_matches", "min_connected_matches", "max_fit_error", "max_pole_displacement",
-              "max_rigid_angle_deg", "score_margin", "open_joint_samples"});
+              "max_rigid_angle_deg", "score_margin", "open_joint_samples", "up_axis", "max_up_angle_deg"});
   VerificationParameters &vp = model.verification;
   if (const json *p = optionalKey (*ver, "min_real_matches"))
   {
@@ -518,6 +520,24 @@ parseVerification (const json &root, ObjectModel &model, const PartNames &names)
     if (v < 0 || v > 1000)
       fail ("verification.open_joint_samples", "must be an integer in [0, 1000] (0 = open joints not checked)");
     vp.open_joint_samples = static_cast<int> (v);
+  }
+  const json *up = optionalKey (*ver, "up_axis");
+  const json *up_angle = optionalKey (*ver, "max_up_angle_deg");
+  if (up_angle != nullptr && up == nullptr)
+    fail ("verification.max_up_angle_deg", "needs verification.up_axis");
+  if (up != nullptr)
+  {
+    const Eigen::Vector3d axis = getVector3 (*up, "verification.up_axis");
+    if (!(axis.norm () > 1e-9))
+      fail ("verification.up_axis", "must not be the zero vector");
+    vp.up_axis = axis.normalized ();
+    if (up_angle != nullptr)
+    {
+      const double deg = getNumber (*up_angle, "verification.max_up_angle_deg");
+      if (deg < 0.0 || deg > 180.0)
+        fail ("verification.max_up_angle_deg", "must be in [0, 180] degrees");
+      vp.max_up_angle = deg * kDegToRad;
+    }
   }
 }
 
@@ -829,6 +849,12 @@ toJson (const ObjectModel &model)
       ver["score_margin"] = model.verification.score_margin;
     if (model.verification.open_joint_samples > 0)
       ver["open_joint_samples"] = model.verification.open_joint_samples;
+    if (model.verification.up_axis)
+    {
+      const Eigen::Vector3d &u = *model.verification.up_axis;
+      ver["up_axis"] = ojson::array ({u.x (), u.y (), u.z ()});
+      ver["max_up_angle_deg"] = model.verification.max_up_angle * kRadToDeg;
+    }
     root["verification"] = ver;
     // Non-finite numbers (only possible for a model built in code) would be written as null and rejected
     // when read back; replace invalid UTF-8 instead of throwing.

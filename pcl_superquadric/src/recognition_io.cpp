@@ -5,6 +5,8 @@
 #include <pcl/superquadric/atomic_file.h>
 #include <pcl/superquadric/recognition_io.h>
 
+#include <cmath>
+
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -53,6 +55,7 @@ detectionsToJson (const std::vector<RecognitionHypothesis> &detections)
                      {"score", h.score},
                      {"real_matches", h.real_matches},
                      {"free_space", h.free_space >= 0.0 ? json (h.free_space) : json (nullptr)},
+                     {"up_angle_deg", h.up_angle >= 0.0 ? json (h.up_angle * 180.0 / M_PI) : json (nullptr)},
                      {"matches", matches},
                      {"pose", pose},
                      {"parts", parts}});

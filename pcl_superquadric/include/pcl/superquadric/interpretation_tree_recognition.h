@@ -9,6 +9,7 @@
 #include <pcl/superquadric/object_model.h>
 #include <pcl/superquadric/scene_part_grouping.h>
 #include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/support_plane.h>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -59,6 +60,8 @@ struct RecognitionHypothesis
   std::vector<double> part_free_space;
   /** The whole object's free-space fraction (VerificationResult::free_space); -1 = not judged. */
   double free_space {-1.0};
+  /** The up axis' angle (radians) to the support plane's normal (VerificationResult::up_angle); -1 = not measured. */
+  double up_angle {-1.0};
 };
 
 /** \brief Part-level recognition of articulated objects with interpretation trees (Krivic & Solina, CVIU 2004).
@@ -136,6 +139,28 @@ public:
     * (above every scene label). */
   const std::vector<ScenePartGroup> &getPartGroups () const { return groups_; }
 
+  /** \brief Set the support plane's normal (pointing up, away from the plane the objects rest on), for models
+    * with an up axis (VerificationParameters::up_axis). Unset (the default), recognize() takes the scene's support
+    * plane (findSupportPlane(): its largest plane part, holding at least a fifth of the points) and checks nothing
+    * when there is none. A normal that is not finite or is zero clears it. */
+  void setSupportNormal (const Eigen::Vector3d &normal)
+  {
+    if (normal.allFinite () && normal.norm () > 1e-12)
+      support_normal_ = normal.normalized ();
+    else
+      support_normal_.reset ();
+  }
+  /** \brief Forget the normal set by setSupportNormal() (the scene's support plane is used). */
+  void clearSupportNormal () { support_normal_.reset (); }
+  /** \brief Get the normal set by setSupportNormal(), if any. */
+  const std::optional<Eigen::Vector3d> &getSupportNormal () const { return support_normal_; }
+  /** \brief After recognize (): whether a support normal was used (set, or found in the scene), and which. */
+  bool foundSupport (Eigen::Vector3d &normal) const
+  {
+    normal = support_.normal;
+    return support_found_;
+  }
+
   /** \brief Set the largest number of accepted hypotheses (default 16). */
   void setMaxDetections (int max_detections) { max_detections_ = max_detections; }
   /** \brief Get the largest number of accepted hypotheses. */
@@ -173,6 +198,9 @@ private:
   bool group_parts_ {false};
   PartGroupingOptions grouping_options_;
   std::vector<ScenePartGroup> groups_;
+  std::optional<Eigen::Vector3d> support_normal_;
+  SupportPlane support_;
+  bool support_found_ {false};
   SearchTraceCallback trace_;
   std::uint64_t nodes_ {0};
   std::uint64_t verifications_ {0};

@@ -36,6 +36,7 @@ enum class VerificationStage
                   ///< reach its matched child without folding into its parent (reject_folded_wildcards)
   FIT_ERROR,      ///< pose-only refit error above E (reliable parts)
   POLE_DISPLACEMENT, ///< pose-only refit moved a pole more than D_i (unreliable parts)
+  SUPPORT,        ///< the object's up axis is tilted from the support plane's normal by more than the model allows
   FREE_SPACE,     ///< a refitted part's visible surface lies where the sensor saw through it (setFreeSpaceCheck())
   SCORE,          ///< the score is below P - VerificationOptions::score_margin
   NO_POINTS       ///< a matched part has too few points to refit
@@ -149,6 +150,12 @@ struct VerificationOptions
     * model's (VerificationParameters::open_joint_samples: 0 in a model file without one; 3 in
     * data/models/figurine_segmented.json); set, it overrides the model's. README, "Open joints". */
   std::optional<int> open_joint_samples;
+  /** Support plane (beyond the paper): the largest angle (radians) between the model's up axis
+    * (VerificationParameters::up_axis) in the scene and the support plane's normal. Unset (the default), the
+    * model's max_up_angle; set, it overrides it (pi turns the check off). Range [0, pi]. */
+  std::optional<double> max_up_angle;
+  /** \brief The up-axis angle limit used for \a model: max_up_angle when set, else the model's. */
+  double maxUpAngle (const VerificationParameters &model) const { return max_up_angle.value_or (model.max_up_angle); }
   /** \brief The open-joint sample count used for \a model: open_joint_samples when set, else the model's. */
   int openJointSamples (const VerificationParameters &model) const
   {
@@ -181,6 +188,9 @@ struct VerificationResult
   /** The whole object's free-space fraction: violating over observed samples, summed over the judged parts (-1
     * when none was judged). */
   double free_space {-1.0};
+  /** The angle (radians) between the model's up axis, turned by the refitted central part's pose, and the support
+    * plane's normal; -1 when not measured (no up axis in the model, no support normal, or rejected before). */
+  double up_angle {-1.0};
   /** The object pose: the refitted central part's pose. */
   Eigen::Isometry3d pose {Eigen::Isometry3d::Identity ()};
 
@@ -229,6 +239,13 @@ public:
   void setSensorOrigin (const Eigen::Vector3d &origin);
   /** \brief Forget the sensor origin (centres are the scene superquadrics'). */
   void clearSensorOrigin ();
+  /** \brief The support plane's unit normal, pointing up (findSupportPlane()): with a model up axis
+    * (VerificationParameters::up_axis), interpretations whose up axis is tilted from it by more than the limit fail
+    * (VerificationStage::SUPPORT). Without one (the default, or after clearSupportNormal()) nothing is checked.
+    * A normal that is not finite or is zero is ignored (cleared). */
+  void setSupportNormal (const Eigen::Vector3d &normal);
+  /** \brief Forget the support normal (no up-axis check). */
+  void clearSupportNormal ();
   /** \brief True when a sensor origin is set. */
   bool hasSensorOrigin () const { return has_origin_; }
   /** \brief Get the sensor origin (meaningful when hasSensorOrigin()). */
@@ -344,6 +361,7 @@ private:
   std::shared_ptr<const FreeSpaceCheck> free_space_;
   bool has_origin_ {false};
   Eigen::Vector3d origin_ {Eigen::Vector3d::Zero ()};
+  std::optional<Eigen::Vector3d> support_normal_;
   mutable std::map<std::pair<int, int>, Eigen::Vector3d> centre_cache_; // by (model part, scene part)
   int countConnected (const std::vector<int> &assignment, bool closed_only, int &open_joint) const;
   bool jointOpen (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;

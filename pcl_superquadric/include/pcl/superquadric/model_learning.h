@@ -108,6 +108,12 @@ struct LearningOptions
     * part) plus V for parts without one; true also adds size S and shape H for every part and a distance D to
     * the joint parent where the parent comes earlier in the search order. */
   bool all_constraints {false};
+  /** With learn_verification, beyond the paper: learn the model's up axis (VerificationParameters::up_axis and
+    * max_up_angle). In every verified example whose parts have a support plane (findSupportPlane()), the plane's
+    * normal is taken into the refitted central part's frame; the up axis is their mean direction, and the limit the
+    * trimmed largest angle of an example's normal to it times 1 + margin (at most 180 degrees). Objects seen in
+    * every orientation learn a limit that checks nothing. False (the default) writes none and keeps the input's. */
+  bool learn_up_axis {false};
 };
 
 /** \brief What was learned for one quantity of one part. */
@@ -156,6 +162,11 @@ struct LearningReport
     * observations). */
   int verified_examples {0};
   std::vector<PartLearningReport> parts;
+  /** With LearningOptions::learn_up_axis: the examples that gave an up-axis observation, the learned axis (in the
+    * central part's frame) and the angle quantity ("up angle", degrees). */
+  int up_observations {0};
+  Eigen::Vector3d up_axis {Eigen::Vector3d::Zero ()};
+  LearnedQuantity up_angle;
   /** P as written, and whether it was learned. */
   int min_real_matches {0};
   bool min_real_matches_learned {false};

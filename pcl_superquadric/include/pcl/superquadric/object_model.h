@@ -117,6 +117,15 @@ struct VerificationParameters
     * sensor saw through (VerificationOptions::open_joint_samples overrides it; README, "Open joints").
     * ModelLearning writes LearningOptions::open_joint_samples. */
   int open_joint_samples {0};
+  /** Up axis (beyond the paper; unset = not checked): the unit direction, in the central part's frame, that points
+    * away from the plane the object rests on (the figurine's head side, +z of its torso). With a support plane in
+    * the scene (findSupportPlane(), or InterpretationTreeRecognition::setSupportNormal()), an interpretation fails
+    * (VerificationStage::SUPPORT) when this axis, turned by the refitted central part's pose, is more than
+    * max_up_angle from the plane's normal: a figurine read upside down or lying. ModelLearning learns both with
+    * LearningOptions::learn_up_axis (README, "Support plane"). */
+  std::optional<Eigen::Vector3d> up_axis;
+  /** With up_axis: the largest angle (radians) between it, in the scene, and the support plane's normal. */
+  double max_up_angle {M_PI};
 };
 
 /** \brief A part-level object model: superquadric parts, joints, the central part, the search order, the
