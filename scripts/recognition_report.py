@@ -130,7 +130,7 @@ def main():
         print("`segmented_learned` pipeline (`run_experiments.sh` PIPELINE): `%s`.\n" % open(pipeline).read().strip())
     print("Good fit: every real match names the right part (up to the left/right symmetry) and the refitted torso "
           "is within 5 mm of the truth. Not detected: *verification* = consistent interpretations with >= P real "
-          "matches were all rejected; *too few* = none reached P = 5.\n")
+          "matches were all rejected; *too few* = none reached the model's P (5 for Table 3; the learned model's in `figurine_learned.json`).\n")
     for mode in modes:
         print("## Mode `%s`\n" % mode)
         for set_name in ("isolated", "complex", "negatives", "simple"):

@@ -11,6 +11,7 @@
 #include <pcl/superquadric/recognition_io.h>
 #include <pcl/superquadric/superquadric_fitting.h>
 #include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/support_plane.h>
 
 #include <pcl/io/pcd_io.h>
 

@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl/superquadric/interpretation_tree_recognition.h>
+#include <pcl/superquadric/support_plane.h>
 
 #include <pcl/console/print.h>
 
@@ -183,17 +184,14 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
   }
 
   // The plane the objects rest on, for models with an up axis: the caller's, else the scene's largest plane.
-  support_found_ = false;
-  if (support_normal_)
+  used_support_normal_ = support_normal_;
+  if (!used_support_normal_ && std::any_of (models_.begin (), models_.end (), [] (const ObjectModel &model) {
+        return model.verification.up_axis.has_value ();
+      }))
   {
-    support_.normal = *support_normal_;
-    support_found_ = true;
-  }
-  else if (std::any_of (models_.begin (), models_.end (),
-                        [] (const ObjectModel &model) { return model.verification.up_axis.has_value (); }))
-  {
-    support_found_ = findSupportPlane (scene_, support_);
-    if (!support_found_)
+    if (SupportPlane plane; findSupportPlane (scene_, plane))
+      used_support_normal_ = plane.normal;
+    else
       PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] no support plane in the scene (no "
                 "plane part with 20%% of the points): the models' up axes are not checked\n");
   }
@@ -239,8 +237,8 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
       verifier->setSensorOrigin (cloud_->sensor_origin_.head<3> ().cast<double> ());
     verifier->setOptions (verification_options_);
     verifier->setFreeSpaceCheck (free_space);
-    if (support_found_)
-      verifier->setSupportNormal (support_.normal);
+    if (used_support_normal_)
+      verifier->setSupportNormal (*used_support_normal_);
     auto search = std::make_unique<InterpretationTreeSearch> ();
     search->setModel (model);
     search->setSceneParts (scene);

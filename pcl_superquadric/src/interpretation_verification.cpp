@@ -4,6 +4,7 @@
  */
 #include <pcl/superquadric/euler_zyz.h>
 #include <pcl/superquadric/interpretation_verification.h>
+#include <pcl/superquadric/math_utils.h>
 #include <pcl/superquadric/superquadric_fitting.h>
 
 #include <pcl/console/print.h>
@@ -26,13 +27,6 @@ axisAngle (const Eigen::Vector3d &a, const Eigen::Vector3d &b)
 {
   const double c = std::abs (a.normalized ().dot (b.normalized ()));
   return std::acos (std::min (1.0, c));
-}
-
-/** Angle between two directions, in [0, pi]. */
-double
-directionAngle (const Eigen::Vector3d &a, const Eigen::Vector3d &b)
-{
-  return std::atan2 (a.cross (b).norm (), a.dot (b));
 }
 
 /** At most \a m columns of \a points, evenly strided: deterministic, and spread over all of them. */

@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl/superquadric/interpretation_verification.h>
+#include <pcl/superquadric/math_utils.h>
 #include <pcl/superquadric/model_learning.h>
 #include <pcl/superquadric/part_match_constraints.h>
 #include <pcl/superquadric/support_plane.h>
@@ -226,7 +227,7 @@ learnUpAxis (const std::vector<Eigen::Vector3d> &normals, const LearningOptions 
     axis = (axis * 1000.0).array ().round () / 1000.0;
     report.up_axis = axis.normalized ();
     for (const Eigen::Vector3d &u : normals)
-      angles.values.push_back (std::atan2 (u.cross (report.up_axis).norm (), u.dot (report.up_axis)) * 180.0 / M_PI);
+      angles.values.push_back (directionAngle (u, report.up_axis) * 180.0 / M_PI);
   }
   double limit_deg = verification.max_up_angle * 180.0 / M_PI;
   report.up_angle = learnThreshold ("up angle", angles, options, limit_deg);

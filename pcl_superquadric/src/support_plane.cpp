@@ -30,18 +30,18 @@ findSupportPlane (const std::vector<SuperquadricPart> &parts, SupportPlane &plan
   const SuperquadricPart &found = parts[static_cast<std::size_t> (best)];
   if (found.support < min_fraction * total || found.support == 0)
     return false;
-  const Eigen::Vector3d normal = found.model.getRotation ().col (2);
-  const Eigen::Vector3d point = found.model.getTranslation ();
-  if (!(normal.norm () > 0.5))
+  if (!(found.model.getRotation ().col (2).norm () > 0.5))
     return false;
+  const Eigen::Vector3d normal = found.model.getRotation ().col (2).normalized ();
+  const Eigen::Vector3d point = found.model.getTranslation ();
   // Which side is up: the side of the superquadric parts' centres, weighted by their points.
   double side = 0.0;
   for (const SuperquadricPart &part : parts)
     if (part.type == PartModelType::SUPERQUADRIC && part.model.isValid ())
-      side += std::max<double> (part.support, 1.0) * normal.normalized ().dot (part.model.getTranslation () - point);
+      side += std::max<double> (part.support, 1.0) * normal.dot (part.model.getTranslation () - point);
   if (!(std::abs (side) > 0.0) || !std::isfinite (side))
     return false;
-  plane.normal = (side > 0.0 ? 1.0 : -1.0) * normal.normalized ();
+  plane.normal = (side > 0.0 ? 1.0 : -1.0) * normal;
   plane.point = point;
   plane.label = found.label;
   plane.support = found.support;

@@ -9,7 +9,6 @@
 #include <pcl/superquadric/object_model.h>
 #include <pcl/superquadric/scene_part_grouping.h>
 #include <pcl/superquadric/superquadric_io.h>
-#include <pcl/superquadric/support_plane.h>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -157,8 +156,9 @@ public:
   /** \brief After recognize (): whether a support normal was used (set, or found in the scene), and which. */
   bool foundSupport (Eigen::Vector3d &normal) const
   {
-    normal = support_.normal;
-    return support_found_;
+    if (used_support_normal_)
+      normal = *used_support_normal_;
+    return used_support_normal_.has_value ();
   }
 
   /** \brief Set the largest number of accepted hypotheses (default 16). */
@@ -198,9 +198,8 @@ private:
   bool group_parts_ {false};
   PartGroupingOptions grouping_options_;
   std::vector<ScenePartGroup> groups_;
-  std::optional<Eigen::Vector3d> support_normal_;
-  SupportPlane support_;
-  bool support_found_ {false};
+  std::optional<Eigen::Vector3d> support_normal_;      // setSupportNormal()
+  std::optional<Eigen::Vector3d> used_support_normal_; // the last recognize()'s
   SearchTraceCallback trace_;
   std::uint64_t nodes_ {0};
   std::uint64_t verifications_ {0};

@@ -4,6 +4,9 @@
  */
 #pragma once
 
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -14,6 +17,13 @@ namespace pcl
 {
 namespace superquadric
 {
+/** \brief Angle between two directions (not necessarily unit), radians in [0, pi]; stable near 0 and pi. */
+inline double
+directionAngle (const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+{
+  return std::atan2 (a.cross (b).norm (), a.dot (b));
+}
+
 /** \brief log(exp(a) + exp(b)) without overflow. */
 inline double
 logSumExp (double a, double b)
