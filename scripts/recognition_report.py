@@ -3,7 +3,11 @@
 (the analogue of Table 5 of Krivic & Solina 2004). Used by scripts/run_experiments.sh.
 
 usage: recognition_report.py sets_dir results_dir mode [mode ...] > report.md
-  results_dir/<mode>/<set>/<scan>.det.json, .trace.txt, .time.txt as written by run_experiments.sh.
+       recognition_report.py --pick-figures sets_dir results_dir mode > figures.txt
+  results_dir/<mode>/<set>/<scan>.det.json, .trace.txt, .time.txt as written by run_experiments.sh. The second form
+  chooses the scans to show as the paper's Figs. 9-11 (lines "key mode set scan"); run_experiments.sh renders them
+  into results_dir/figures/<key>.png, .parts.png and .selected.png (pcl_sq_recognize -render_steps 1), and the report
+  shows those it finds.
 
 A detection counts for a figurine when most of its real matches are parts of that figurine. Its fit is "good"
 when every real match names the right part (up to the model's left/right symmetry: swapping every _1/_2 pair is
@@ -16,6 +20,7 @@ import collections
 import json
 import math
 import os
+import re
 import sys
 
 
@@ -106,7 +111,170 @@ def evaluate_scan(gt, det, trace_lines, model="figurine", geometric=False):
     return figurines, results, misses, false_positives, rejected_stages
 
 
+def load_scan(sets_dir, results_dir, mode, set_name, name):
+    """The ground truth, detections and trace lines of one scan of one mode."""
+    base = os.path.join(results_dir, mode, set_name, name)
+    gt = json.load(open(os.path.join(sets_dir, set_name, name + ".gt.json")))
+    det = json.load(open(base + ".det.json"))
+    trace = open(base + ".trace.txt").read().splitlines() if os.path.exists(base + ".trace.txt") else []
+    return gt, det, trace
+
+
+def scan_names(sets_dir, set_name):
+    index_path = os.path.join(sets_dir, set_name, "index.json")
+    if not os.path.exists(index_path):
+        return []
+    return [scan["name"] for scan in json.load(open(index_path))["scans"]]
+
+
+def outcome(sets_dir, results_dir, mode, set_name, name):
+    """(objects, results, misses, false positives) of one scan, scored as in the tables."""
+    gt, det, trace = load_scan(sets_dir, results_dir, mode, set_name, name)
+    objects, results, misses, false_positives, _ = evaluate_scan(
+        gt, det, trace, SET_MODEL[set_name], geometric=mode.startswith("segmented"))
+    return objects, results, misses, false_positives
+
+
+def parse_log(path):
+    """(scene parts, recognition ms) from a pcl_sq_recognize log: the parts loaded ("N scene parts") or segmented
+    ("Segmenting ... N parts"), and the "Recognizing" stage's time; None where the log does not say."""
+    parts = milliseconds = None
+    if os.path.exists(path):
+        for line in open(path).read().splitlines():
+            m = re.search(r"\[done, ([0-9.]+) ms : ([0-9]+) (?:scene )?parts", line)
+            if m and ("scene parts" in line or line.startswith("> Segmenting")):
+                parts = int(m.group(2))
+            m = re.match(r"> Recognizing \[done, ([0-9.]+) ms", line)
+            if m:
+                milliseconds = float(m.group(1))
+    return parts, milliseconds
+
+
+def model_parts(model_name):
+    """The number of parts of a bundled model (data/models/<name>.json beside this script's directory)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "models", model_name + ".json")
+    return len(json.load(open(path))["parts"]) if os.path.exists(path) else None
+
+
+def median_max(values, fmt):
+    if not values:
+        return "-"
+    values = sorted(values)
+    return (fmt + " / " + fmt) % (values[len(values) // 2], values[-1])
+
+
+def print_table1(sets_dir, results_dir, modes):
+    """Table 1's analogue (the paper's processing times): per mode and set, model parts, scene parts, objects,
+    objects found and the recognition time (the tool's "Recognizing" stage: search and verification, without
+    loading or segmentation), next to the paper's inputs."""
+    print("## Processing times (Table 1's analogue)\n")
+    print("Per scan: the scene parts searched and the time of `pcl_sq_recognize`'s \"Recognizing\" stage (search and "
+          "verification; not loading, segmentation or rendering), median / max over the set's scans, one process at "
+          "a time on this machine. Objects: the model's objects in the set; found: detections that are one of them. "
+          "The paper (C++, 2004): H-object 1 (Figs. 5, 6): 3 model parts, 6 scene parts, 1 object, 2.9 s; H-object 2 "
+          "(Fig. 9): 3, 8, 1, 3.4 s; toy figurine 1 (Fig. 11): 10, 183, 2, 48.7 s; toy figurine 2: 10, 121, 2, 42.5 s.\n")
+    print("| mode | set | scans | model parts | scene parts | objects | found | recognition time (ms) |")
+    print("|---|---|---|---|---|---|---|---|")
+    for mode in modes:
+        for set_name in ("simple", "isolated", "complex", "negatives"):
+            names = scan_names(sets_dir, set_name)
+            if not names:
+                continue
+            parts, times, objects, found = [], [], 0, 0
+            for name in names:
+                n, ms = parse_log(os.path.join(results_dir, mode, set_name, name + ".log.txt"))
+                if n is not None:
+                    parts.append(n)
+                if ms is not None:
+                    times.append(ms)
+                o, results, _, _ = outcome(sets_dir, results_dir, mode, set_name, name)
+                objects += len(o)
+                found += len(results)
+            print("| %s | %s | %d | %s | %s | %d | %d | %s |" % (
+                mode, set_name, len(names), model_parts(SET_MODEL[set_name]) or "-", median_max(parts, "%d"),
+                objects, found, median_max(times, "%.0f")))
+    print()
+
+
+# The figures, in the report's order: key, the paper's figure it stands for, and what it shows.
+FIGURES = [
+    ("simple", "Fig. 9", "a simple scene, the H-object recognised"),
+    ("isolated", "Fig. 10", "a single figurine, recognised with a good fit"),
+    ("complex", "Fig. 11", "a complex scene, every figurine recognised with a good fit"),
+    ("miss", None, "a figurine missed"),
+    ("false_positive", None, "a false positive"),
+]
+
+
+def pick_figures(sets_dir, results_dir, mode):
+    """The first scan (in each set's index order) that shows each figure's case; a case no scan shows is left
+    out. The complex figure falls back to the complex scene with the most figurines found."""
+    picks = {}
+    best_complex = None
+    for set_name in ("simple", "isolated", "complex", "negatives"):
+        for name in scan_names(sets_dir, set_name):
+            if not os.path.exists(os.path.join(results_dir, mode, set_name, name + ".det.json")):
+                continue
+            objects, results, misses, false_positives = outcome(sets_dir, results_dir, mode, set_name, name)
+            all_good = objects and not misses and not false_positives and all(r["good"] for r in results)
+            if set_name in ("simple", "isolated") and all_good:
+                picks.setdefault(set_name, (set_name, name))
+            if set_name == "complex":
+                if all_good and len(objects) >= 2:
+                    picks.setdefault("complex", (set_name, name))
+                found = sum(1 for r in results if r["good"]) - false_positives
+                if best_complex is None or found > best_complex[0]:
+                    best_complex = (found, name)
+            if misses and set_name in ("isolated", "complex"):
+                picks.setdefault("miss", (set_name, name))
+            if false_positives:
+                picks.setdefault("false_positive", (set_name, name))
+    if "complex" not in picks and best_complex is not None:
+        picks["complex"] = ("complex", best_complex[1])
+    return [(key, picks[key][0], picks[key][1]) for key, _, _ in FIGURES if key in picks]
+
+
+def print_figures(sets_dir, results_dir):
+    """The figures run_experiments.sh rendered (results_dir/figures/figures.txt and the PNGs beside it)."""
+    listing = os.path.join(results_dir, "figures", "figures.txt")
+    if not os.path.exists(listing):
+        return
+    rows = [line.split() for line in open(listing).read().splitlines() if len(line.split()) == 4]
+    shown = [r for r in rows if all(os.path.exists(os.path.join(results_dir, "figures", r[0] + suffix))
+                                    for suffix in (".png", ".parts.png", ".selected.png"))]
+    print("## Figures\n")
+    if not shown:
+        print("No figure was rendered (pcl_sq_render needs an X display or xvfb-run; see `%s`).\n" %
+              os.path.join("figures", "render.log"))
+        return
+    print("As the paper's Figs. 9-11, each scan in three panels, framed alike (`pcl_sq_recognize -render F.png "
+          "-render_steps 1`): the scan with the scene parts, the scene parts the detections matched, and the "
+          "verification, the model's parts refitted to the range data (panels B, C and D of Figs. 9 and 11, A, B and C "
+          "of Fig. 10). Points and parts are coloured by "
+          "scene label; a wildcard's refitted part gets a colour of its own.\n")
+    what = {key: (paper, text) for key, paper, text in FIGURES}
+    for key, mode, set_name, name in shown:
+        objects, results, misses, false_positives = outcome(sets_dir, results_dir, mode, set_name, name)
+        paper, text = what.get(key, (None, key))
+        found = ", ".join("%d real matches, %s fit" % (r["real"], "good" if r["good"] else "poor") for r in results)
+        summary = "%d of %d %s objects found%s" % (len(results), len(objects), SET_MODEL[set_name],
+                                                     " (" + found + ")" if found else "")
+        if misses:
+            summary += "; missed: " + ", ".join(
+                "rejected at verification" if m == "verification" else "too few real matches" for m in misses)
+        summary += "; %d false positive%s" % (false_positives, "" if false_positives == 1 else "s")
+        print("**%s%s** — mode `%s`, %s/%s: %s.\n" % (
+            text[0].upper() + text[1:], " (the paper's %s)" % paper if paper else "", mode, set_name, name, summary))
+        print("| scene parts | selected for the hypotheses | verification |\n|---|---|---|")
+        print("| %s |\n" % " | ".join("![%s](figures/%s%s)" % (label, key, suffix) for label, suffix in (
+            ("scene parts", ".parts.png"), ("selected", ".selected.png"), ("verification", ".png"))))
+
+
 def main():
+    if len(sys.argv) == 5 and sys.argv[1] == "--pick-figures":
+        for key, set_name, name in pick_figures(sys.argv[2], sys.argv[3], sys.argv[4]):
+            print(key, sys.argv[4], set_name, name)
+        return
     sets_dir, results_dir, modes = sys.argv[1], sys.argv[2], sys.argv[3:]
     print("# Recognition experiments (benchmark sets)\n")
     print("Generated by `scripts/run_experiments.sh`. Scenes: `out/benchmark_sets` (`pcl_sq_make_sets`, default "
@@ -134,20 +302,17 @@ def main():
     for mode in modes:
         print("## Mode `%s`\n" % mode)
         for set_name in ("isolated", "complex", "negatives", "simple"):
-            index_path = os.path.join(sets_dir, set_name, "index.json")
-            if not os.path.exists(index_path):
+            scans = scan_names(sets_dir, set_name)
+            if not scans:
                 continue
-            scans = json.load(open(index_path))["scans"]
             total = detected = good = poor = fp = 0
             causes = collections.Counter()
             stages = collections.Counter()
             reals = []
             times = []
-            for scan in scans:
-                base = os.path.join(results_dir, mode, set_name, scan["name"])
-                gt = json.load(open(os.path.join(sets_dir, set_name, scan["name"] + ".gt.json")))
-                det = json.load(open(base + ".det.json"))
-                trace = open(base + ".trace.txt").read().splitlines() if os.path.exists(base + ".trace.txt") else []
+            for name in scans:
+                base = os.path.join(results_dir, mode, set_name, name)
+                gt, det, trace = load_scan(sets_dir, results_dir, mode, set_name, name)
                 if os.path.exists(base + ".time.txt"):
                     times.append(float(open(base + ".time.txt").read().split()[0]))
                 figurines, results, misses, false_positives, rejected = evaluate_scan(
@@ -178,6 +343,8 @@ def main():
                 times.sort()
                 print("Recognition time per scan (tool wall time incl. loading): median %.0f ms, max %.0f ms.\n" % (
                     times[len(times) // 2], times[-1]))
+    print_table1(sets_dir, results_dir, modes)
+    print_figures(sets_dir, results_dir)
 
 
 if __name__ == "__main__":

@@ -20,6 +20,11 @@
 # "-margin 0.4 -score_margin 0.5 -open_joint 3", the committed models'; "" = the learner's defaults); SETS_SEED, the benchmark sets' base seed (pcl_sq_make_sets -seed; default
 # 2004, the sets of out/benchmark_sets; another seed makes out/benchmark_sets_seedS, a held-out set of the same kind:
 # other poses' deformations, viewpoints, clutter and scenes).
+# The report also has Table 1's analogue (model parts, scene parts, objects, recognition time per set) and, as the
+# paper's Figs. 9-11, the last mode's figures: the scans recognition_report.py --pick-figures chooses (a simple scene,
+# a single figurine and a complex scene recognised, a miss, a false positive), recognised again with -render
+# -render_steps 1 into out_dir/figures (the same detections, checked; without a display or xvfb-run the report says
+# that no figure was rendered).
 set -euo pipefail
 command -v python3 > /dev/null || { echo "run_experiments.sh: the report needs python3 (apt-get install python3)" >&2; exit 1; }
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -58,17 +63,27 @@ recognise() {
 }
 # model_for SET FIGURINE_MODEL: the simple set is searched with the H-object, the others with the figurine model.
 model_for() { if [ "$1" = simple ]; then echo "$root/data/models/h_object.json"; else echo "$2"; fi; }
+# mode_scan MODE SET NAME: sets scan_args to one scan's pcl_sq_recognize arguments in MODE (scene, model, options).
+mode_scan() {
+  local mode="$1" set="$2" name="$3" seg="$out/segmentations/$2"
+  case "$mode" in
+    gt_surface) scan_args=("$sets/$set/$name.gt.pcd" "$(model_for "$set" "$root/data/models/figurine.json")") ;;
+    gt_scan) scan_args=("$sets/$set/$name.gt.pcd" "$(model_for "$set" "$root/data/models/figurine.json")"
+                        -cloud "$sets/$set/$name.pcd") ;;
+    segmented) scan_args=("$sets/$set/$name.pcd" "$(model_for "$set" "$root/data/models/figurine.json")") ;;
+    segmented_learned)
+      # shellcheck disable=SC2206 # the pipeline's options, word-split on purpose
+      scan_args=("$seg/$name.parts.pcd" "$(model_for "$set" "$out/figurine_learned.json")"
+                 -cloud "$seg/$name.labels.pcd" $pipeline_recognize) ;;
+  esac
+}
 for mode in $modes; do
   for set in isolated complex negatives simple; do
-    model="$(model_for "$set" "$root/data/models/figurine.json")"
     mkdir -p "$out/$mode/$set"
     for gt in "$sets/$set"/*.gt.pcd; do
       name="$(basename "$gt" .gt.pcd)"
-      case "$mode" in
-        gt_surface) recognise "$out/$mode/$set/$name" "$gt" "$model" ;;
-        gt_scan) recognise "$out/$mode/$set/$name" "$gt" "$model" -cloud "$sets/$set/$name.pcd" ;;
-        segmented) recognise "$out/$mode/$set/$name" "$sets/$set/$name.pcd" "$model" ;;
-      esac
+      mode_scan "$mode" "$set" "$name"
+      recognise "$out/$mode/$set/$name" "${scan_args[@]}"
     done
     echo "$mode/$set done" >&2
   done
@@ -103,14 +118,12 @@ if [ "$learned" = 1 ]; then
   same="$(python3 "$root/scripts/same_model.py" "$reference_model" "$out/figurine_learned.json")"
   echo "relearning reproduces data/models/$(basename "$reference_model"): $same" | tee "$out/figurine_learned.check" >&2
   for set in isolated complex negatives simple; do
-    model="$(model_for "$set" "$out/figurine_learned.json")"
     mkdir -p "$out/segmented_learned/$set"
-    seg="$out/segmentations/$set"
     for gt in "$sets/$set"/*.gt.pcd; do
       name="$(basename "$gt" .gt.pcd)"
-      segment "$sets/$set/$name.pcd" "$seg"
-      # shellcheck disable=SC2086 # the pipeline's options, word-split on purpose
-      recognise "$out/segmented_learned/$set/$name" "$seg/$name.parts.pcd" "$model" -cloud "$seg/$name.labels.pcd" $pipeline_recognize
+      segment "$sets/$set/$name.pcd" "$out/segmentations/$set"
+      mode_scan segmented_learned "$set" "$name"
+      recognise "$out/segmented_learned/$set/$name" "${scan_args[@]}"
     done
     echo "segmented_learned/$set done" >&2
   done
@@ -121,6 +134,23 @@ if [ "$learned" = 1 ]; then
     sed 's/ ;/;/g' > "$out/segmented_learned/pipeline.txt"
   modes="$modes segmented_learned"
 fi
+# The figures (the paper's Figs. 9-11) from the last mode: the scans recognition_report.py picks, recognised again with
+# -render F.png -render_steps 1 into out_dir/figures (the same detections: the run is deterministic, and checked).
+figure_mode="${modes##* }"
+rm -rf "$out/figures"
+mkdir -p "$out/figures"
+python3 "$root/scripts/recognition_report.py" --pick-figures "$sets" "$out" "$figure_mode" > "$out/figures/figures.txt"
+while read -r key mode set name; do
+  mode_scan "$mode" "$set" "$name"
+  if ! recognise "$out/figures/$key" "${scan_args[@]}" -render "$out/figures/$key.png" -render_steps 1; then
+    cat "$out/figures/$key.log.txt" >> "$out/figures/render.log"
+    echo "run_experiments.sh: figure $key ($mode/$set/$name) not rendered (see $out/figures/render.log)" >&2
+  elif ! cmp -s "$out/figures/$key.det.json" "$out/$mode/$set/$name.det.json"; then
+    echo "run_experiments.sh: figure $key: the detections differ from $out/$mode/$set/$name.det.json" >&2
+    exit 1
+  fi
+done < "$out/figures/figures.txt"
+echo "figures: $(wc -l < "$out/figures/figures.txt") scans of $figure_mode in $out/figures" >&2
 # shellcheck disable=SC2086 # the modes, word-split on purpose
 python3 "$root/scripts/recognition_report.py" "$sets" "$out" $modes > "$out/report.md.tmp"
 mv "$out/report.md.tmp" "$out/report.md"

@@ -38,6 +38,10 @@ set_tests_properties(people_part_structure PROPERTIES SKIP_RETURN_CODE 77)
 add_test(NAME coaxial_part_groups
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/coaxial_part_groups.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(coaxial_part_groups PROPERTIES SKIP_RETURN_CODE 77)
+# The experiments report's figures (scripts/recognition_report.py --pick-figures and its figure section).
+add_test(NAME recognition_report_figures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/recognition_report_figures.sh $<TARGET_FILE_DIR:pcl_sq_recognize> ${PROJECT_SOURCE_DIR})
+set_tests_properties(recognition_report_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 add_test(NAME tools_recognize
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize.sh $<TARGET_FILE_DIR:pcl_sq_recognize> ${PROJECT_SOURCE_DIR}/data)
 set_tests_properties(tools_recognize PROPERTIES TIMEOUT 600)

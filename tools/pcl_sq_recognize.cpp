@@ -55,6 +55,9 @@ printHelp (const char *name)
               "                     verification refit; without it (and for a superquadric scene) verification uses\n"
               "                     points on each scene superquadric's own surface\n");
   print_info ("  -render F.png      snapshot of the scene points with the recognised model parts (pcl_sq_render)\n");
+  print_info ("  -render_steps 0|1  1 = with -render F.png also F.parts.png (the scene's parts) and F.selected.png\n"
+              "                     (the scene parts the detections matched), framed like F.png: the panels of\n"
+              "                     the paper's Figs. 9-11                                     (default: 0)\n");
   print_info ("  -max_detections N  largest number of detections                        (default: 16)\n");
   print_info ("  -paper_order 0|1   1 = scene order and verification at the leaves only (Algorithm 1); 0 = best\n"
               "                     first, object-size bound, interleaved structural checks   (default: 0)\n");
@@ -190,6 +193,7 @@ main (int argc, char **argv)
   double score_margin = 1.0; // -score_margin: overrides the models' own when given
   double open_joint = 0.0; // -open_joint: overrides the models' own when given
   double up_angle = 180.0; // -up_angle: overrides the models' own when given
+  double render_steps = 0;
   if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
       !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
       !pcl_sq_tools::parseOption (argc, argv, "-chain", chain) ||
@@ -200,6 +204,7 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-score_margin", score_margin) ||
       !pcl_sq_tools::parseOption (argc, argv, "-open_joint", open_joint) ||
       !pcl_sq_tools::parseOption (argc, argv, "-up_angle", up_angle) ||
+      !pcl_sq_tools::parseOption (argc, argv, "-render_steps", render_steps) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-wildcard_fold", wildcard_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
@@ -245,6 +250,23 @@ main (int argc, char **argv)
       return pcl_sq_tools::fail (kTool, "-up_angle must be an angle in [0, 180] degrees (180: no up-axis check)");
     verification.max_up_angle = up_angle * M_PI / 180.0;
   }
+  if (render_steps != 0 && render_steps != 1)
+    return pcl_sq_tools::fail (kTool, "-render_steps must be 0 or 1");
+  if (render_steps == 1 && render_path.empty ())
+    return pcl_sq_tools::fail (kTool, "-render_steps 1 needs -render F.png");
+  // The step panels beside F.png: F.parts.png and F.selected.png.
+  const std::string render_base =
+      render_path.size () > 4 && render_path.compare (render_path.size () - 4, 4, ".png") == 0
+          ? render_path.substr (0, render_path.size () - 4)
+          : render_path;
+  std::vector<std::string> render_outputs;
+  if (!render_path.empty ())
+    render_outputs.push_back (render_path);
+  if (render_steps == 1)
+  {
+    render_outputs.push_back (render_base + ".parts.png");
+    render_outputs.push_back (render_base + ".selected.png");
+  }
   if (anchor_depth != 0 && anchor_depth != 1)
     return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
   verification.anchor_depth = anchor_depth == 1;
@@ -271,7 +293,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-chain", "-tolerance",
-                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-group_planes", "-threshold", "-smooth",
+                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-group_planes", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
@@ -285,9 +307,11 @@ main (int argc, char **argv)
   inputs.push_back (scene_path);
   if (!cloud_path.empty ())
     inputs.push_back (cloud_path);
-  if (!pcl_sq_tools::checkNotOverwritingInputs (out_path, inputs) ||
-      (!render_path.empty () && !pcl_sq_tools::checkNotOverwritingInputs (render_path, inputs)))
+  if (!pcl_sq_tools::checkNotOverwritingInputs (out_path, inputs))
     return 1;
+  for (const std::string &png : render_outputs)
+    if (!pcl_sq_tools::checkNotOverwritingInputs (png, inputs))
+      return 1;
 
   pcl_sq_tools::Stage loading_models ("Loading", std::to_string (models.size ()) + " model(s)");
   std::vector<sq::ObjectModel> object_models;
@@ -492,19 +516,48 @@ main (int argc, char **argv)
         p.label = h.matches[i].scene_label ? *h.matches[i].scene_label : next++;
         overlay.push_back (p);
       }
-    if (overlay.empty ())
-    {
-      sq::SuperquadricPart p; // pcl_sq_render needs a part file: an invisible speck far away is not useful, so
-      p.model = parts.empty () ? sq::Superquadric () : parts[0].model; // show the first scene part instead
-      overlay.push_back (p);
-    }
     if (points.empty ())
       return pcl_sq_tools::fail (kTool, "nothing to render (no scene points)");
-    if (pcl::io::savePCDFileBinary (tmp.path + "/cloud.pcd", points) != 0 ||
-        !sq::saveSuperquadricPCD (tmp.path + "/parts.pcd", overlay, error))
+    // The step panels: every scene part, and the scene parts the detections matched (a group: all its members).
+    std::set<std::uint32_t> matched;
+    for (const auto &h : detections)
+      for (const auto &m : h.matches)
+      {
+        if (m.scene_label)
+          matched.insert (*m.scene_label);
+        matched.insert (m.scene_labels.begin (), m.scene_labels.end ());
+      }
+    std::vector<sq::SuperquadricPart> selected;
+    for (const auto &p : parts)
+      if (matched.count (p.label) != 0)
+        selected.push_back (p);
+    // Every panel is framed alike, so that they line up: on the recognised model parts, else (no detection) on the
+    // scene's objects (its superquadrics, not the planes of its table and walls), else on every scene part, else on
+    // the whole cloud.
+    std::vector<sq::SuperquadricPart> framed = overlay;
+    if (framed.empty ())
+      for (const auto &p : parts)
+        if (p.type == sq::PartModelType::SUPERQUADRIC)
+          framed.push_back (p);
+    if (framed.empty ())
+      framed = parts;
+    const std::string cloud_tmp = tmp.path + "/cloud.pcd", overlay_tmp = tmp.path + "/parts.pcd",
+                      scene_tmp = tmp.path + "/scene_parts.pcd", frame_tmp = tmp.path + "/frame.pcd";
+    if (pcl::io::savePCDFileBinary (cloud_tmp, points) != 0 || !sq::saveSuperquadricPCD (overlay_tmp, overlay, error) ||
+        !sq::saveSuperquadricPCD (frame_tmp, framed, error) ||
+        (render_steps == 1 && (!sq::saveSuperquadricPCD (scene_tmp, parts, error) ||
+                               !sq::saveSuperquadricPCD (tmp.path + "/selected.pcd", selected, error))))
       return pcl_sq_tools::fail (kTool, "cannot write the temporary files for rendering " + error);
-    if (pcl_sq_tools::runSiblingRenderer (tmp.path + "/cloud.pcd", tmp.path + "/parts.pcd", render_path, "parts") != 0)
+    const std::vector<std::string> framing =
+        framed.empty () ? std::vector<std::string> {} : std::vector<std::string> {"-frame", frame_tmp};
+    if (pcl_sq_tools::runSiblingRenderer (cloud_tmp, overlay.empty () ? "" : overlay_tmp, render_path, framing) != 0)
       return pcl_sq_tools::fail (kTool, "pcl_sq_render could not write " + render_path + " (detections are written)");
+    if (render_steps == 1 &&
+        (pcl_sq_tools::runSiblingRenderer (cloud_tmp, parts.empty () ? "" : scene_tmp, render_outputs[1], framing) != 0 ||
+         pcl_sq_tools::runSiblingRenderer (cloud_tmp, selected.empty () ? "" : tmp.path + "/selected.pcd",
+                                           render_outputs[2], framing) != 0))
+      return pcl_sq_tools::fail (kTool, "pcl_sq_render could not write the step panels " + render_outputs[1] + ", " +
+                                            render_outputs[2] + " (detections and " + render_path + " are written)");
     rendering.done ();
   }
   return 0;

@@ -67,6 +67,10 @@ printHelp (const char *name)
   print_info ("                     -focus F      = what the view frames: all (cloud and parts) or parts (the parts\n"
               "                                     of sq.pcd, e.g. the objects of a scan rather than its table)\n"
               "                                     (default: all)\n");
+  print_info ("                     -frame F.pcd  = frame the view on the parts of the superquadric PCD F.pcd\n"
+              "                                     instead (same viewing direction), e.g. to render several\n"
+              "                                     images of one scene with one camera; not with -focus parts\n"
+              "                                     (default: none)\n");
   print_info ("                     -h            = this help\n");
   print_info ("  View: from cloud.pcd's sensor origin (VIEWPOINT) towards the cloud, like the range image seen from\n"
               "  the sensor (identity orientation: looking along +z, x to the right, y down), moved back so that\n"
@@ -80,7 +84,7 @@ printHelp (const char *name)
 bool
 isOption (const std::string &arg, std::string &value_name)
 {
-  static const char *const options[] = {"-width", "-height", "-point_size", "-opacity", "-focus"};
+  static const char *const options[] = {"-width", "-height", "-point_size", "-opacity", "-focus", "-frame"};
   for (const char *o : options)
     if (arg == o)
     {
@@ -295,9 +299,11 @@ run (int argc, char **argv)
     return 0;
   }
 
-  // Every argument must be an option with its value, a .pcd input or the .png output.
-  const std::vector<int> pcd_indices = parse_file_extension_argument (argc, argv, ".pcd");
-  const std::vector<int> png_indices = parse_file_extension_argument (argc, argv, ".png");
+  // Every argument must be an option with its value, a .pcd input or the .png output (an option's value, such as
+  // -frame's F.pcd, is not a positional file).
+  const std::vector<int> pcd_files = parse_file_extension_argument (argc, argv, ".pcd");
+  const std::vector<int> png_files = parse_file_extension_argument (argc, argv, ".png");
+  std::vector<int> pcd_indices, png_indices;
   for (int i = 1; i < argc; ++i)
   {
     const std::string arg = argv[i];
@@ -307,9 +313,11 @@ run (int argc, char **argv)
       ++i; // its value, checked below
       continue;
     }
-    const bool is_file = std::find (pcd_indices.begin (), pcd_indices.end (), i) != pcd_indices.end () ||
-                         std::find (png_indices.begin (), png_indices.end (), i) != png_indices.end ();
-    if (!is_file)
+    if (std::find (pcd_files.begin (), pcd_files.end (), i) != pcd_files.end ())
+      pcd_indices.push_back (i);
+    else if (std::find (png_files.begin (), png_files.end (), i) != png_files.end ())
+      png_indices.push_back (i);
+    else
     {
       if (!arg.empty () && arg[0] == '-')
         print_error ("Unknown option '%s'. Use -h for the list of options.\n", arg.c_str ());
@@ -394,8 +402,16 @@ run (int argc, char **argv)
     options.surface_opacity = value;
   }
 
+  std::string frame_path;
+  if (find_argument (argc, argv, "-frame") >= 0 && (parse_argument (argc, argv, "-frame", frame_path) < 0 ||
+                                                    frame_path.empty ()))
+  {
+    print_error ("option -frame needs a superquadric .pcd file.\n");
+    return 1;
+  }
+
   // Cheap checks of the file names before any loading.
-  for (const std::string &in : {cloud_path, sq_path})
+  for (const std::string &in : {cloud_path, sq_path, frame_path})
   {
     if (in.empty ())
       continue;
@@ -486,18 +502,33 @@ run (int argc, char **argv)
     print_error ("-focus must be 'all' or 'parts'.\n");
     return 1;
   }
-  if (focus == "parts")
+  if (focus == "parts" && !frame_path.empty ())
   {
-    if (sq_path.empty () || renderer.getPartCount () == 0)
+    print_error ("-frame and -focus parts both say what the view frames: give one.\n");
+    return 1;
+  }
+  if (focus == "parts" && (sq_path.empty () || renderer.getPartCount () == 0))
+  {
+    print_error ("-focus parts needs an sq.pcd with drawable parts.\n");
+    return 1;
+  }
+  if (focus == "parts" || !frame_path.empty ())
+  {
+    // Frame these parts alone (same viewing direction), then draw everything with that camera.
+    const std::string &framed = frame_path.empty () ? sq_path : frame_path;
+    std::vector<sq::SuperquadricPart> parts;
+    if (!looksLikePCD (framed, error) || !sq::loadSuperquadricPCD (framed, parts, error))
     {
-      print_error ("-focus parts needs an sq.pcd with drawable parts.\n");
+      print_error ("'%s' is not a valid superquadric PCD file: %s.\n", framed.c_str (), error.c_str ());
       return 1;
     }
-    // Frame the parts alone (same viewing direction), then draw everything with that camera.
-    std::vector<sq::SuperquadricPart> parts;
-    sq::loadSuperquadricPCD (sq_path, parts, error);
     sqv::SceneRenderer framing (options);
     framing.addParts (parts);
+    if (framing.getPartCount () == 0)
+    {
+      print_error ("-frame '%s' has no drawable parts to frame.\n", framed.c_str ());
+      return 1;
+    }
     options.camera = framing.getCamera ();
     renderer.setOptions (options);
   }

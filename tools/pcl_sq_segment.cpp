@@ -288,7 +288,7 @@ main (int argc, char **argv)
   {
     pcl_sq_tools::Stage rendering ("Rendering", render_path);
     print_info ("\n");
-    if (pcl_sq_tools::runSiblingRenderer (labels_tmp, parts_tmp, written.add (render_path), "all") != 0)
+    if (pcl_sq_tools::runSiblingRenderer (labels_tmp, parts_tmp, written.add (render_path), {"-focus", "all"}) != 0)
       return pcl_sq_tools::fail (kTool, "pcl_sq_render could not write " + render_path +
                                             "; no output was written (the names above are temporaries): run again "
                                             "with a usable display, or without -render");

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <type_traits>
 #include <sys/stat.h>
@@ -231,7 +232,7 @@ fail (const std::string &tool, const std::string &message)
 
 int
 runSiblingRenderer (const std::string &cloud, const std::string &parts, const std::string &png,
-                    const std::string &focus)
+                    const std::vector<std::string> &options)
 {
   char self[PATH_MAX];
   const ssize_t len = ::readlink ("/proc/self/exe", self, sizeof (self) - 1);
@@ -241,13 +242,22 @@ runSiblingRenderer (const std::string &cloud, const std::string &parts, const st
   std::string dir (self);
   dir = dir.substr (0, dir.find_last_of ('/'));
   const std::string renderer = dir + "/pcl_sq_render";
+  std::vector<std::string> args {renderer, cloud};
+  if (!parts.empty ())
+    args.push_back (parts);
+  args.push_back (png);
+  args.insert (args.end (), options.begin (), options.end ());
+  std::vector<char *> argv;
+  for (std::string &a : args)
+    argv.push_back (a.data ());
+  argv.push_back (nullptr);
+  std::fflush (nullptr); // the tool's own output first, then the renderer's
   const pid_t pid = ::fork ();
   if (pid < 0)
     return 1;
   if (pid == 0)
   {
-    ::execl (renderer.c_str (), renderer.c_str (), cloud.c_str (), parts.c_str (), png.c_str (), "-focus",
-             focus.c_str (), static_cast<char *> (nullptr));
+    ::execv (renderer.c_str (), argv.data ());
     ::_exit (127);
   }
   int status = 0;

@@ -59,11 +59,12 @@ private:
   double start_ms_;
 };
 
-/** Runs pcl_sq_render from the tool's own directory on a cloud and a superquadric PCD, writing \a png with
-  * `-focus` \a focus ("all" or "parts"); returns its exit status (1 when it cannot be started). */
+/** Runs pcl_sq_render from the tool's own directory on a cloud and a superquadric PCD (none when \a parts is
+  * empty), writing \a png with the extra \a options (e.g. {"-focus", "parts"} or {"-frame", "framed.pcd"});
+  * returns its exit status (1 when it cannot be started). */
 int
 runSiblingRenderer (const std::string &cloud, const std::string &parts, const std::string &png,
-                    const std::string &focus);
+                    const std::vector<std::string> &options);
 /** Reads option \a name into \a value. False when the option is given without a valid value (not a number, out
   * of the type's range): PCL's parse_argument then leaves the default in place, which must not pass silently.
   * True, with \a value unchanged, when the option is absent. */
