@@ -224,10 +224,7 @@ InterpretationVerifier::clearSensorOrigin ()
 void
 InterpretationVerifier::setSupportNormal (const Eigen::Vector3d &normal)
 {
-  if (normal.allFinite () && normal.norm () > 1e-12)
-    support_normal_ = normal.normalized ();
-  else
-    support_normal_.reset ();
+  support_normal_ = unitDirection (normal);
   forgetInterpretations ();
 }
 
@@ -1015,7 +1012,7 @@ InterpretationVerifier::jointOpen (int joint, const std::vector<int> &assignment
     }
     return std::isfinite (best);
   };
-  Eigen::Vector3d from, to;
+  Eigen::Vector3d from = Eigen::Vector3d::Zero (), to = Eigen::Vector3d::Zero (); // set by nearest () when it succeeds
   if (!at.allFinite () || !nearest (regions_[static_cast<std::size_t> (parent_scene)], from) ||
       !nearest (regions_[static_cast<std::size_t> (child_scene)], to))
     return false;

@@ -6,6 +6,7 @@
 
 #include <pcl/superquadric/interpretation_tree_search.h>
 #include <pcl/superquadric/interpretation_verification.h>
+#include <pcl/superquadric/math_utils.h>
 #include <pcl/superquadric/object_model.h>
 #include <pcl/superquadric/scene_part_grouping.h>
 #include <pcl/superquadric/superquadric_io.h>
@@ -142,13 +143,7 @@ public:
     * with an up axis (VerificationParameters::up_axis). Unset (the default), recognize() takes the scene's support
     * plane (findSupportPlane(): its largest plane part, holding at least a fifth of the points) and checks nothing
     * when there is none. A normal that is not finite or is zero clears it. */
-  void setSupportNormal (const Eigen::Vector3d &normal)
-  {
-    if (normal.allFinite () && normal.norm () > 1e-12)
-      support_normal_ = normal.normalized ();
-    else
-      support_normal_.reset ();
-  }
+  void setSupportNormal (const Eigen::Vector3d &normal) { support_normal_ = unitDirection (normal); }
   /** \brief Forget the normal set by setSupportNormal() (the scene's support plane is used). */
   void clearSupportNormal () { support_normal_.reset (); }
   /** \brief Get the normal set by setSupportNormal(), if any. */

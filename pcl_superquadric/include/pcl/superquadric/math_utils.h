@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -22,6 +23,15 @@ inline double
 directionAngle (const Eigen::Vector3d &a, const Eigen::Vector3d &b)
 {
   return std::atan2 (a.cross (b).norm (), a.dot (b));
+}
+
+/** \brief \a v as a unit direction; none when it is not finite or (numerically) zero. */
+inline std::optional<Eigen::Vector3d>
+unitDirection (const Eigen::Vector3d &v)
+{
+  if (v.allFinite () && v.norm () > 1e-12)
+    return v.normalized ();
+  return std::nullopt;
 }
 
 /** \brief log(exp(a) + exp(b)) without overflow. */
