@@ -41,6 +41,7 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io sample_consensus search kdtr
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(nlohmann_json 3 REQUIRED)
 
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

@@ -3,7 +3,7 @@
  * a = (1, 0.6, 1.5), e = (0.5, 1.2) in random poses, sigma = 0.01, optional uniform outliers in 1.5x the box.
  * Run: build/bench/bench_fitting --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
  */
-#include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
 
 #include "synthetic_clouds.h"
 

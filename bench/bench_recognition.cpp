@@ -14,11 +14,11 @@
  */
 #include "test_paths.h"
 
-#include <pcl/superquadric/euler_zyz.h>
-#include <pcl/superquadric/free_space_check.h>
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/interpretation_tree_search.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/common/euler_zyz.h>
+#include <pcl/superquadric/recognition/free_space_check.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/recognition/interpretation_tree_search.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 
 #include <benchmark/benchmark.h>
 

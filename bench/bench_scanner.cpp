@@ -2,9 +2,9 @@
  * Benchmark of the range-scanner simulator: a 450 x 450 scan of a 60-part scene (6 figurines of 10 parts, the
  * model of Table 2 of Krivic & Solina 2004, on a table).
  */
-#include <pcl/superquadric/object_model.h>
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/scene_description.h>
+#include <pcl/superquadric/common/object_model.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/simulation/scene_description.h>
 
 #include <benchmark/benchmark.h>
 

@@ -8,9 +8,9 @@
  *    with the image size (N = 30, W = 150, 225, 300, 450, 600) and with the number of parts (W = 450, N = 10, 30,
  *    60).
  */
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/scene_description.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/simulation/scene_description.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
 
 #include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>

@@ -7,9 +7,9 @@
  * parent's label and fits one superquadric to both, then recognises the figurine the paper's way and with chain
  * matches: the merged part is then matched to both model parts, each refitted to its side of the joint.
  */
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/superquadric_fitting.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/common/point_tests.h>
 #include <pcl/io/pcd_io.h>

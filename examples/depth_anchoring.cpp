@@ -10,8 +10,8 @@
  * goes on to the pose-only refit, which with Table 4's D_1 = 3 rejects this deformed torso either way (as scanned
  * too: the bundled scans have realistic, deformed parts).
  */
-#include <pcl/superquadric/interpretation_verification.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/recognition/interpretation_verification.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/common/point_tests.h>
 #include <pcl/io/pcd_io.h>

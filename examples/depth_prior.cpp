@@ -8,11 +8,11 @@
  * solid about as deep as the points are wide. Printed per body part: its superquadric's half depth along the line
  * of sight (the part's largest segment), without and with the prior, against the truth.
  */
-#include <pcl/superquadric/depth_prior.h>
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/scene_description.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/fitting/depth_prior.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/simulation/scene_description.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
 
 #include <pcl/common/io.h>
 #include <pcl/common/point_tests.h>

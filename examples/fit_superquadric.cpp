@@ -4,8 +4,8 @@
  * Shows: converting a PCL cloud (NaNs skipped) to the fitter's input, plain and outlier-robust fits, and the
  * quantities a fitted superquadric offers (volume, main axis, poles).
  */
-#include <pcl/superquadric/cloud_conversion.h>
-#include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/common/cloud_conversion.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>

@@ -7,9 +7,9 @@
  * missed thigh), and checks the structure of that interpretation and of the correct one with the thigh a wildcard,
  * with the check off (the default) and on.
  */
-#include <pcl/superquadric/interpretation_verification.h>
-#include <pcl/superquadric/object_model.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/recognition/interpretation_verification.h>
+#include <pcl/superquadric/common/object_model.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <iostream>
 #include <string>

@@ -5,9 +5,9 @@
  * each part's visible surface that the sensor looked through — small for the scan's own ground-truth parts — and
  * for the first part moved sideways by three of its largest semi-axes, where the sensor saw what lies behind.
  */
-#include <pcl/superquadric/free_space_check.h>
-#include <pcl/superquadric/superquadric_io.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/recognition/free_space_check.h>
+#include <pcl/superquadric/io/superquadric_io.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 
 #include <pcl/io/pcd_io.h>
 

@@ -5,8 +5,8 @@
  * ground-truth superquadrics X.gt.pcd (labels = the scan's). Shows: LearningExample from a labelled scan,
  * truthFromScannerLabels, ModelLearning and its report; prints the learned model as JSON.
  */
-#include <pcl/superquadric/model_learning.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/recognition/model_learning.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/io/pcd_io.h>
 

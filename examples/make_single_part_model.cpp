@@ -5,10 +5,10 @@
  * V, V', S, H around the fit, P = 1, E from the fit's RMS distance), the model as JSON, and recognising the
  * model in a scene made of the fitted superquadric itself, moved to another pose.
  */
-#include <pcl/superquadric/cloud_conversion.h>
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/object_model_from_fit.h>
-#include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/common/cloud_conversion.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/recognition/object_model_from_fit.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>

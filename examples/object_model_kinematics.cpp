@@ -4,7 +4,7 @@
  * Shows: loadObjectModel () with its error message, the joint tree, and forwardKinematics () for an object
  * pose plus flexible-joint angles (ZYZ, radians).
  */
-#include <pcl/superquadric/object_model.h>
+#include <pcl/superquadric/common/object_model.h>
 
 #include <iostream>
 

@@ -7,10 +7,10 @@
  * (makeSinglePartModel) without and with setPartGrouping. Without it the model can only take a half; with it,
  * the group of both halves, and the match lists both labels (PartMatch::scene_labels).
  */
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/object_model_from_fit.h>
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/scene_part_grouping.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/recognition/object_model_from_fit.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/recognition/scene_part_grouping.h>
 
 #include <pcl/io/pcd_io.h>
 

@@ -7,8 +7,8 @@
  * below -PartGroupingOptions::max_concave_fold_deg (two solids) or above max_convex_fold_deg (a ridge: two faces of
  * a box).
  */
-#include <pcl/superquadric/part_seam.h>
-#include <pcl/superquadric/scene_part_grouping.h>
+#include <pcl/superquadric/segmentation/part_seam.h>
+#include <pcl/superquadric/recognition/scene_part_grouping.h>
 
 #include <pcl/io/pcd_io.h>
 

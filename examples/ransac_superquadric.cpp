@@ -4,7 +4,7 @@
  * Shows: finite indices for clouds with NaNs, RANSAC with several threads, refinement on the inliers, and
  * the coefficient layout [a1 a2 a3 e1 e2 tx ty tz phi theta psi].
  */
-#include <pcl/superquadric/sample_consensus_model_superquadric.h>
+#include <pcl/superquadric/fitting/sample_consensus_model_superquadric.h>
 
 #include <pcl/common/point_tests.h>
 #include <pcl/io/pcd_io.h>

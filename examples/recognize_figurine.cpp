@@ -5,8 +5,8 @@
  * labelled range image for the verification refit and the free-space checks (each part, and the whole object), an
  * opt-in score threshold, and the accepted hypotheses (matches, score, pose, the object's free-space fraction).
  */
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/io/pcd_io.h>
 

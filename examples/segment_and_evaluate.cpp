@@ -6,9 +6,9 @@
  * scan's own ground-truth labels, and how close each correctly detected part's superquadric comes to the true one
  * (comparePartShapes).
  */
-#include <pcl/superquadric/part_shape_evaluation.h>
-#include <pcl/superquadric/segmentation_evaluation.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/segmentation/part_shape_evaluation.h>
+#include <pcl/superquadric/segmentation/segmentation_evaluation.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
 
 #include <pcl/io/pcd_io.h>
 

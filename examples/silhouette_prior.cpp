@@ -9,10 +9,10 @@
  * and the free-space term out of the space the sensor saw through beside it. Printed per true part covered by one
  * segment: its superquadric's volume over the true volume, without and with them.
  */
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/scene_description.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/simulation/scene_description.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
 
 #include <pcl/common/io.h>
 #include <pcl/common/point_tests.h>

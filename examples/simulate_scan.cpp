@@ -4,8 +4,8 @@
  * Shows: loadSceneDescription (), renderScene () (OpenMP, deterministic) and the organized cloud with a
  * ground-truth label per pixel, plus the ground-truth parts.
  */
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/scene_description.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/simulation/scene_description.h>
 
 #include <cmath>
 #include <iostream>

@@ -6,9 +6,9 @@
  * setSmoothingRadius (3): the terraces of the quantised depth split the body parts into many pieces; smoothed, most
  * parts come out whole. Printed per ground-truth part: the share of its points in its largest segment.
  */
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/scene_description.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/simulation/scene_description.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
 
 #include <pcl/common/io.h>
 #include <pcl/common/point_tests.h>

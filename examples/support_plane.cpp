@@ -8,10 +8,10 @@
  * support stage, and what is left is the parts read upside down (the head taken for a thigh or a shank): the
  * kind of misread the check refuses when the support is the real one.
  */
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/object_model.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
-#include <pcl/superquadric/support_plane.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/common/object_model.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
+#include <pcl/superquadric/recognition/support_plane.h>
 
 #include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>

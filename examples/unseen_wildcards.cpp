@@ -10,11 +10,11 @@
  * moved away from the neck would also open the torso's top to the sensor, which a real scan of a headless torso
  * would show as the torso's surface.
  */
-#include <pcl/superquadric/free_space_check.h>
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/interpretation_verification.h>
-#include <pcl/superquadric/object_model.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/recognition/free_space_check.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/recognition/interpretation_verification.h>
+#include <pcl/superquadric/common/object_model.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>

@@ -2,7 +2,7 @@
  * Fuzz target: object model JSON (parseObjectModel), then what the tools do with a model that loads:
  * write it back (toJson), read that again, and pose it (forwardKinematics).
  */
-#include <pcl/superquadric/object_model.h>
+#include <pcl/superquadric/common/object_model.h>
 
 #include <cstdint>
 #include <cstdlib>

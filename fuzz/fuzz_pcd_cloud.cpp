@@ -6,8 +6,8 @@
 #include "fuzz_input_file.h"
 #include "tool_common.h"
 
-#include <pcl/superquadric/pcd_validation.h>
-#include <pcl/superquadric/segmentation_evaluation.h>
+#include <pcl/superquadric/io/pcd_validation.h>
+#include <pcl/superquadric/segmentation/segmentation_evaluation.h>
 
 #include <cstdint>
 #include <cstdlib>

@@ -2,7 +2,7 @@
  * Fuzz target: scene JSON (parseSceneDescription). Model paths resolve against data/scenes/ of the source
  * tree, so "../models/figurine.json" in a seed loads the real model.
  */
-#include <pcl/superquadric/scene_description.h>
+#include <pcl/superquadric/simulation/scene_description.h>
 
 #include <cstdint>
 #include <cstdlib>

@@ -3,7 +3,7 @@
  */
 #include "fuzz_input_file.h"
 
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <cmath>
 #include <cstdint>

@@ -3,9 +3,9 @@
  */
 #pragma once
 
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/recover_and_select.h>
-#include <pcl/superquadric/scene_description.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/segmentation/recover_and_select.h>
+#include <pcl/superquadric/simulation/scene_description.h>
 
 #include <gtest/gtest.h>
 

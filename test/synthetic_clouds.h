@@ -4,8 +4,8 @@
  */
 #pragma once
 
-#include <pcl/superquadric/superquadric.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/common/superquadric.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 
 #include <Eigen/Core>
 

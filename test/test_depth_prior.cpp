@@ -3,14 +3,14 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include <pcl/superquadric/depth_prior.h>
-#include <pcl/superquadric/depth_quantisation.h>
-#include <pcl/superquadric/euler_zyz.h>
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/recover_and_select.h>
-#include <pcl/superquadric/scene_description.h>
-#include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/fitting/depth_prior.h>
+#include <pcl/superquadric/segmentation/depth_quantisation.h>
+#include <pcl/superquadric/common/euler_zyz.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/segmentation/recover_and_select.h>
+#include <pcl/superquadric/simulation/scene_description.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
 
 #include "scene_rendering.h"
 #include "synthetic_clouds.h"

@@ -2,9 +2,9 @@
  * pcl_superquadric - superquadric part models for the Point Cloud Library.
  * SPDX-License-Identifier: BSD-3-Clause
  */
-#include <pcl/superquadric/depth_quantisation.h>
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/recover_and_select.h>
+#include <pcl/superquadric/segmentation/depth_quantisation.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/segmentation/recover_and_select.h>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>

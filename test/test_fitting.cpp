@@ -2,10 +2,10 @@
  * Superquadric recovery: analytic derivatives, accuracy on synthetic clouds (noise, outliers, one-sided views),
  * warm start, pose-only refit, and degenerate input.
  */
-#include <pcl/superquadric/depth_prior.h>
-#include <pcl/superquadric/superquadric_fitting.h>
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/fitting/depth_prior.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 
 #include "scene_rendering.h"
 #include "synthetic_clouds.h"

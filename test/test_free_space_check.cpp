@@ -2,8 +2,8 @@
  * Free-space reasoning over a range image (FreeSpaceCheck): surfaces the sensor looked through, surfaces it saw,
  * surfaces hidden behind what it saw, rays outside the image; bad observations.
  */
-#include <pcl/superquadric/free_space_check.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/recognition/free_space_check.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_types.h>

@@ -1,8 +1,8 @@
 /*
  * Superquadric PCD files: round trips, validation of bad files, atomic writes.
  */
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>

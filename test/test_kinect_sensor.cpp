@@ -3,8 +3,8 @@
  * growing with z^2, disparity quantisation, missing depth at edges and out of the depth range, projector
  * shadows, determinism; and that the default structured-light mode still reproduces the committed scans.
  */
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/scene_description.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/simulation/scene_description.h>
 
 #include <pcl/common/io.h>
 #include <pcl/io/pcd_io.h>

@@ -5,10 +5,10 @@
  */
 #include "test_paths.h"
 
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/model_learning.h>
-#include <pcl/superquadric/part_match_constraints.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/recognition/model_learning.h>
+#include <pcl/superquadric/recognition/part_match_constraints.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 
 #include <gtest/gtest.h>
 

@@ -5,8 +5,8 @@
  * Object models (JSON) and forward kinematics: the paper's figurine (Krivic & Solina 2004, Tables 2-4), the
  * H-like rigid test object, round trips and validation errors.
  */
-#include <pcl/superquadric/euler_zyz.h>
-#include <pcl/superquadric/object_model.h>
+#include <pcl/superquadric/common/euler_zyz.h>
+#include <pcl/superquadric/common/object_model.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,9 +1,9 @@
 /*
  * makeSinglePartModel (): a one-part object model from a fitted superquadric.
  */
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/object_model_from_fit.h>
-#include <pcl/superquadric/part_match_constraints.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/recognition/object_model_from_fit.h>
+#include <pcl/superquadric/recognition/part_match_constraints.h>
 
 #include <gtest/gtest.h>
 

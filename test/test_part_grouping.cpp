@@ -4,13 +4,13 @@
  *
  * groupAdjacentParts () and the recognition of a part the segmentation split (setPartGrouping).
  */
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/interpretation_tree_search.h>
-#include <pcl/superquadric/object_model_from_fit.h>
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/part_seam.h>
-#include <pcl/superquadric/recognition_io.h>
-#include <pcl/superquadric/scene_part_grouping.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/recognition/interpretation_tree_search.h>
+#include <pcl/superquadric/recognition/object_model_from_fit.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/segmentation/part_seam.h>
+#include <pcl/superquadric/recognition/recognition_io.h>
+#include <pcl/superquadric/recognition/scene_part_grouping.h>
 
 #include "scene_rendering.h"
 

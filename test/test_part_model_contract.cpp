@@ -2,9 +2,9 @@
  * The contract every part model family must keep, as the segmenter relies on it: one typed suite over every
  * family and the common point types. A new family adds a FamilyTraits specialisation and a line to Cases.
  */
-#include <pcl/superquadric/cloud_conversion.h>
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/common/cloud_conversion.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include "synthetic_clouds.h"
 

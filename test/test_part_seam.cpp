@@ -5,7 +5,7 @@
  * findPartSeams (): where labelled regions of a range image touch, and whether the surface folds outward (one solid)
  * or inward (two solids meeting) across the boundary.
  */
-#include <pcl/superquadric/part_seam.h>
+#include <pcl/superquadric/segmentation/part_seam.h>
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 /*
  * validatePCDFile: what it must refuse before PCL's reader sees a file (regressions found by fuzz/).
  */
-#include <pcl/superquadric/pcd_validation.h>
+#include <pcl/superquadric/io/pcd_validation.h>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>

@@ -1,11 +1,11 @@
 /*
  * Tests of the range-scanner simulator: ray casting, deformations, scene files, rendering.
  */
-#include <pcl/superquadric/object_model.h>
-#include <pcl/superquadric/part_deformation.h>
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/ray_casting.h>
-#include <pcl/superquadric/scene_description.h>
+#include <pcl/superquadric/common/object_model.h>
+#include <pcl/superquadric/simulation/part_deformation.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/simulation/ray_casting.h>
+#include <pcl/superquadric/simulation/scene_description.h>
 
 #include <gtest/gtest.h>
 

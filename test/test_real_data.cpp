@@ -3,8 +3,8 @@
  * shared data is absent. Each object (mOSD label / 10 >= 2) is one-sided, noisy and quantised: a robust fit
  * must describe it to within sensor accuracy.
  */
-#include <pcl/superquadric/cloud_conversion.h>
-#include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/common/cloud_conversion.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/point_types.h>
@@ -75,8 +75,8 @@ INSTANTIATE_TEST_SUITE_P (MOSD, RealScan,
                           ::testing::Values ("learn0.pcd", "learn17.pcd", "learn25.pcd", "learn33.pcd",
                                              "learn40.pcd"));
 
-#include <pcl/superquadric/segmentation_evaluation.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/segmentation/segmentation_evaluation.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
 
 /** Segments an mOSD scan with a 1 cm threshold (Kinect-class clouds in metres; see the README) and scores it:
   * objects = mOSD label / 10, table (labels 1-9) ignored; also the fraction of table pixels given to plane parts. */
@@ -156,7 +156,7 @@ TEST (RealScanSegmentation, MOSDObjectsDetectedAndTableIsPlanes)
   }
 }
 
-#include <pcl/superquadric/depth_quantisation.h>
+#include <pcl/superquadric/segmentation/depth_quantisation.h>
 
 // The mOSD clouds' depth is quantised (Kinect: 1/8-pixel disparity steps): the detection finds it in every scan and
 // its step model is the Kinect's, 1/8 px / (f b) with f about 580 px and b about 7.5 cm (0.0029 per metre), within 20%.

@@ -4,14 +4,14 @@
  */
 #include "test_paths.h"
 
-#include <pcl/superquadric/euler_zyz.h>
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/part_match_constraints.h>
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/recognition_io.h>
-#include <pcl/superquadric/superquadric_fitting.h>
-#include <pcl/superquadric/superquadric_io.h>
-#include <pcl/superquadric/support_plane.h>
+#include <pcl/superquadric/common/euler_zyz.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/recognition/part_match_constraints.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/recognition/recognition_io.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
+#include <pcl/superquadric/io/superquadric_io.h>
+#include <pcl/superquadric/recognition/support_plane.h>
 
 #include <pcl/io/pcd_io.h>
 

@@ -3,11 +3,11 @@
  * tested here holds already: bad input is refused with a reason, the table comes out as one plane, isolated
  * box-like and cylindrical objects come out as superquadrics, and the result does not depend on the thread count.
  */
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/recover_and_select.h>
-#include <pcl/superquadric/scene_description.h>
-#include <pcl/superquadric/segmentation_evaluation.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/segmentation/recover_and_select.h>
+#include <pcl/superquadric/simulation/scene_description.h>
+#include <pcl/superquadric/segmentation/segmentation_evaluation.h>
 
 #include <pcl/common/io.h>
 
@@ -260,7 +260,7 @@ TEST (RecoverAndSelect, SameResultWhateverTheThreadCount)
   EXPECT_EQ (sizes[0], sizes[1]);
 }
 
-#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
 
 TEST (SuperquadricSegmentation, RefusesMissingUnorganizedAndEmptyInput)
 {

@@ -3,8 +3,8 @@
  * Rendering tests are skipped (GTEST_SKIP) when no X display with GLX is available; ctest runs them under
  * xvfb-run when it is installed.
  */
-#include <pcl/superquadric/superquadric_io.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/common/superquadric_part.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 #include <pcl/superquadric/visualization/display.h>
 #include <pcl/superquadric/visualization/palette.h>
 #include <pcl/superquadric/visualization/scene_renderer.h>

@@ -1,7 +1,7 @@
 /*
  * SampleConsensusModelSuperquadric with PCL's own estimators, and the sample-consensus model contract.
  */
-#include <pcl/superquadric/sample_consensus_model_superquadric.h>
+#include <pcl/superquadric/fitting/sample_consensus_model_superquadric.h>
 
 #include "synthetic_clouds.h"
 

@@ -2,8 +2,8 @@
  * Segmentation evaluation with the Hoover et al. (1996) metrics: hand-made label images for each class, the
  * tolerance boundaries, ignored labels and small regions, invalid input, and a real labelled scan.
  */
-#include <pcl/superquadric/segmentation_evaluation.h>
-#include <pcl/superquadric/part_shape_evaluation.h>
+#include <pcl/superquadric/segmentation/segmentation_evaluation.h>
+#include <pcl/superquadric/segmentation/part_shape_evaluation.h>
 
 #include <pcl/conversions.h>
 #include <pcl/io/pcd_io.h>

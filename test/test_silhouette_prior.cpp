@@ -3,15 +3,15 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 
-#include <pcl/superquadric/euler_zyz.h>
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/recover_and_select.h>
-#include <pcl/superquadric/region_outline.h>
-#include <pcl/superquadric/scene_description.h>
-#include <pcl/superquadric/seen_free_space.h>
-#include <pcl/superquadric/silhouette_prior.h>
-#include <pcl/superquadric/superquadric_fitting.h>
+#include <pcl/superquadric/common/euler_zyz.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/segmentation/recover_and_select.h>
+#include <pcl/superquadric/segmentation/region_outline.h>
+#include <pcl/superquadric/simulation/scene_description.h>
+#include <pcl/superquadric/segmentation/seen_free_space.h>
+#include <pcl/superquadric/fitting/silhouette_prior.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
 
 #include "scene_rendering.h"
 #include "synthetic_clouds.h"

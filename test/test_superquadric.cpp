@@ -2,8 +2,8 @@
  * Geometry of the superquadric value type: inside-outside function, distances, parametric surface, volume,
  * inertia, poles and the ZYZ convention.
  */
-#include <pcl/superquadric/superquadric.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/common/superquadric.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 
 #include "synthetic_clouds.h"
 

@@ -4,7 +4,7 @@
 #include "depth_prior_options.h"
 #include "tool_common.h"
 
-#include <pcl/superquadric/part_model_families.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

@@ -7,7 +7,7 @@
  */
 #pragma once
 
-#include <pcl/superquadric/part_model.h>
+#include <pcl/superquadric/segmentation/part_model.h>
 
 #include <memory>
 #include <vector>

@@ -5,10 +5,10 @@
 #include "label_options.h"
 #include "tool_common.h"
 
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/part_shape_evaluation.h>
-#include <pcl/superquadric/segmentation_evaluation.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/segmentation/part_shape_evaluation.h>
+#include <pcl/superquadric/segmentation/segmentation_evaluation.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

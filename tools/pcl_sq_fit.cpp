@@ -4,12 +4,12 @@
 #include "depth_prior_options.h"
 #include "tool_common.h"
 
-#include <pcl/superquadric/cloud_conversion.h>
-#include <pcl/superquadric/superquadric_fitting.h>
-#include <pcl/superquadric/part_model_families.h>
-#include <pcl/superquadric/superquadric_io.h>
-#include <pcl/superquadric/surface_sampling.h>
-#include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/common/cloud_conversion.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
+#include <pcl/superquadric/segmentation/part_model_families.h>
+#include <pcl/superquadric/io/superquadric_io.h>
+#include <pcl/superquadric/common/surface_sampling.h>
+#include <pcl/superquadric/io/atomic_file.h>
 
 #include <pcl/common/time.h>
 #include <pcl/console/parse.h>

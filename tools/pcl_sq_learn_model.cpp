@@ -7,12 +7,12 @@
 #include "sensor_preset.h"
 #include "tool_common.h"
 
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/model_learning.h>
-#include <pcl/superquadric/object_model.h>
-#include <pcl/superquadric/segmentation_evaluation.h>
-#include <pcl/superquadric/superquadric_io.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/recognition/model_learning.h>
+#include <pcl/superquadric/common/object_model.h>
+#include <pcl/superquadric/segmentation/segmentation_evaluation.h>
+#include <pcl/superquadric/io/superquadric_io.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

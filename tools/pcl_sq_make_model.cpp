@@ -4,9 +4,9 @@
  */
 #include "tool_common.h"
 
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/object_model_from_fit.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/recognition/object_model_from_fit.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

@@ -16,11 +16,11 @@
  */
 #include "tool_common.h"
 
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/object_model.h>
-#include <pcl/superquadric/range_scanner.h>
-#include <pcl/superquadric/scene_description.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/common/object_model.h>
+#include <pcl/superquadric/simulation/range_scanner.h>
+#include <pcl/superquadric/simulation/scene_description.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

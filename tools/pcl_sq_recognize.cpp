@@ -6,13 +6,13 @@
 #include "sensor_preset.h"
 #include "tool_common.h"
 
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/interpretation_tree_recognition.h>
-#include <pcl/superquadric/object_model.h>
-#include <pcl/superquadric/recognition_io.h>
-#include <pcl/superquadric/superquadric_io.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/recognition/interpretation_tree_recognition.h>
+#include <pcl/superquadric/common/object_model.h>
+#include <pcl/superquadric/recognition/recognition_io.h>
+#include <pcl/superquadric/io/superquadric_io.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

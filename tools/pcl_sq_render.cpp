@@ -6,8 +6,8 @@
  */
 #include "tool_common.h"
 
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 #include <pcl/superquadric/visualization/display.h>
 #include <pcl/superquadric/visualization/scene_renderer.h>
 

@@ -3,9 +3,9 @@
  */
 #include "tool_common.h"
 
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/superquadric_io.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/io/superquadric_io.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

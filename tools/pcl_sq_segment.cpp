@@ -5,9 +5,9 @@
 #include "sensor_preset.h"
 #include "tool_common.h"
 
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/superquadric_io.h>
-#include <pcl/superquadric/superquadric_segmentation.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/io/superquadric_io.h>
+#include <pcl/superquadric/segmentation/superquadric_segmentation.h>
 
 #include <pcl/common/io.h>
 #include <pcl/console/parse.h>

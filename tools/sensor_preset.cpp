@@ -4,7 +4,7 @@
 #include "sensor_preset.h"
 #include "tool_common.h"
 
-#include <pcl/superquadric/recover_and_select.h>
+#include <pcl/superquadric/segmentation/recover_and_select.h>
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>

@@ -2,9 +2,9 @@
 
 #include <pcl/console/parse.h>
 #include <pcl/console/print.h>
-#include <pcl/superquadric/atomic_file.h>
-#include <pcl/superquadric/input_limits.h>
-#include <pcl/superquadric/pcd_validation.h>
+#include <pcl/superquadric/io/atomic_file.h>
+#include <pcl/superquadric/common/input_limits.h>
+#include <pcl/superquadric/io/pcd_validation.h>
 #include <pcl/io/pcd_io.h>
 
 #include <chrono>

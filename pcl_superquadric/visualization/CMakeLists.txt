@@ -36,7 +36,7 @@ target_include_directories(pcl_superquadric_visualization PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 # The public headers use no VTK, X11 or GLX types: all stay private to the shared library.
 target_link_libraries(pcl_superquadric_visualization
-  PUBLIC pcl_superquadric
+  PUBLIC pcl_superquadric_io
   PRIVATE ${_pcl_sq_vtk_targets} X11::X11 OpenGL::GLX ${CMAKE_DL_LIBS})
 target_compile_options(pcl_superquadric_visualization PRIVATE -Wall -Wextra)
 set_target_properties(pcl_superquadric_visualization PROPERTIES

@@ -1,6 +1,6 @@
-#include <pcl/superquadric/sample_consensus_model_superquadric.h>
-#include <pcl/superquadric/superquadric_fitting.h>
-#include <pcl/superquadric/surface_sampling.h>
+#include <pcl/superquadric/fitting/sample_consensus_model_superquadric.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
+#include <pcl/superquadric/common/surface_sampling.h>
 #ifdef HAVE_VISUALIZATION
 #include <pcl/superquadric/visualization/scene_renderer.h>
 #endif

@@ -3,7 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl/superquadric/visualization/scene_renderer.h>
-#include <pcl/superquadric/atomic_file.h>
+#include <pcl/superquadric/io/atomic_file.h>
 
 #include "x_connection.h"
 

@@ -4,7 +4,7 @@
  */
 #pragma once
 
-#include <pcl/superquadric/superquadric_io.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 #include <pcl/superquadric/visualization/palette.h>
 
 #include <pcl/PCLPointCloud2.h>

@@ -1,0 +1,101 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/superquadric/common/superquadric_part.h>
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace pcl
+{
+namespace superquadric
+{
+/** \brief Options of groupAdjacentParts(). */
+struct PartGroupingOptions
+{
+  /** Two parts touch where image-neighbour points of the two lie at most this factor times the image's median
+    * neighbour spacing apart in 3-D (a depth step larger than that is an occluding edge, not a seam). */
+  double max_gap_factor {4.0};
+  /** Fewest touching image-neighbour pairs along the two parts' common boundary. */
+  int min_contact {5};
+  /** One superquadric must explain the two parts' points together with an RMS distance of at most this factor
+    * times the pooled RMS distance of each part to its own model (superquadric: radial distance; plane: distance
+    * to the plane); the pooled RMS is taken at least min_rms. (2.5 since the ridge check, max_convex_fold_deg; it
+    * was 1.5. README, "Part grouping", has what other values do on the benchmark and on two held-out sets.) */
+  double max_rms_ratio {2.5};
+  /** Floor of the pooled RMS distance (cloud units; 0: none). Keeps two exact parts (RMS 0) groupable. */
+  double min_rms {0.0};
+  /** Two touching parts whose surface folds inward across their boundary by more than this many degrees
+    * (PartSeam::fold_deg below minus this; findPartSeams()) are two solids meeting, as a limb meets the torso, and
+    * never share a group. 180 (or more): no check. */
+  double max_concave_fold_deg {10.0};
+  /** Two touching parts whose surface folds outward across their boundary by more than this many degrees (a ridge:
+    * PartSeam::fold_deg above this) never share a group either. Grouping rejoins the pieces of a smooth part that
+    * the segmentation cut in two, which meet smoothly; across a sharp ridge lie two faces of a polyhedral solid
+    * (a box), which the segmentation describes as planes on purpose. (Measured on the benchmark segmentations,
+    * README "Part grouping": pieces of one figurine part fold by at most 35 degrees but for one arm's end cap,
+    * faces of boxes and blocks by 70-90.) 180 (or more): no check. */
+  double max_convex_fold_deg {45.0};
+  /** Half width in pixels of the band on each side of a boundary whose points give the fold. */
+  int seam_band {3};
+  /** Fewest points in each part's region (smaller regions are not grouped). */
+  int min_region_points {30};
+  /** Most parts in one group: pairs first, then groups grown by one touching part at a time while one
+    * superquadric still explains them (a torso covered by several plane strips). */
+  int max_members {4};
+  /** Most groups tried per group size (the first ones in their members' label order); bounds the time. */
+  int max_candidates {400};
+  /** Curved planes (beyond grouping proper; 0: off): a plane scene part is also offered alone as the superquadric
+    * fitted to its points when that superquadric's RMS radial distance is at most 1 / this factor times the
+    * plane's own RMS distance. The segmentation's minimum description length may describe a strip of a curved
+    * surface, such as the side of a limb seen from the front, as a plane when the strip is narrow; a flat face
+    * (a box's side, the table) fits a superquadric no better than a plane and is not offered. Must be 0 or >= 1. */
+  double min_plane_recast_gain {0.0};
+};
+
+/** \brief Touching scene parts that one superquadric explains nearly as well as their own models do (or one plane
+  * that a superquadric explains markedly better, PartGroupingOptions::min_plane_recast_gain). */
+struct ScenePartGroup
+{
+  /** The superquadric fitted to the members' points (label: left for the caller; support: the points). */
+  SuperquadricPart part;
+  /** The members' labels, ascending (one label for a recast plane). */
+  std::vector<std::uint32_t> members;
+  /** RMS radial distance of the members' points to part.model, and the members' pooled own RMS. */
+  double rms {0.0};
+  double members_rms {0.0};
+};
+
+/** \brief Candidate groups of scene parts for part-level recognition over an imperfect segmentation: a part
+  * covered by two segments (a torso in two pieces, or a superquadric and a plane strip) is also offered as the one
+  * superquadric fitted to both. For every pair of scene parts (superquadrics or planes) that touch in the labelled
+  * range image and do not meet in a concave fold or across a sharp ridge (findPartSeams(),
+  * PartGroupingOptions::max_concave_fold_deg and max_convex_fold_deg),
+  * the segmenter's final superquadric fit (SuperquadricFamily: fit, then refine seen from the cloud's
+  * sensor_origin_) is made to the union of their points, and the pair is kept when that fit's RMS radial distance
+  * is at most PartGroupingOptions::max_rms_ratio times the parts' pooled own RMS. A kept group is grown by each
+  * part touching one of its members in turn, judged the same way, up to PartGroupingOptions::max_members parts.
+  * Deterministic (candidates in their members' label order; the fits of one group size in parallel with OpenMP).
+  * \param[in] cloud organized labelled range image (label = scene part label, 0 = none; NaN points skipped)
+  * \param[in] parts the scene parts (unique labels)
+  * \param[in] options grouping options
+  * With PartGroupingOptions::min_plane_recast_gain, every usable plane part is also fitted alone and offered when
+  * the superquadric explains it that much better than its plane (after the groups, in label order).
+  * \param[out] groups the groups: the pairs, then the groups of three, ..., each size in its members' label order,
+  *             then the recast planes
+  * \param[out] error why no grouping was possible (unorganized cloud, invalid options, non-finite sensor pose)
+  * \return false with \a error set on such input (groups empty)
+  */
+bool
+groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vector<SuperquadricPart> &parts,
+                    const PartGroupingOptions &options, std::vector<ScenePartGroup> &groups, std::string &error);
+
+} // namespace superquadric
+} // namespace pcl

@@ -1,0 +1,13 @@
+# segmentation: recover-and-select (SuperquadricSegmentation), part model families, evaluation.
+pcl_sq_add_module(segmentation
+  SOURCES
+  src/depth_quantisation.cpp
+  src/part_model_families.cpp
+  src/part_seam.cpp
+  src/part_shape_evaluation.cpp
+  src/recover_and_select.cpp
+  src/region_outline.cpp
+  src/seen_free_space.cpp
+  src/segmentation_evaluation.cpp
+  src/superquadric_segmentation.cpp
+  PUBLIC pcl_superquadric_fitting OpenMP::OpenMP_CXX)

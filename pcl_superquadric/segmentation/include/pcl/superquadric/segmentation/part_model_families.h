@@ -1,0 +1,213 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#pragma once
+
+#include <pcl/superquadric/segmentation/part_model.h>
+#include <pcl/superquadric/fitting/superquadric_fitting.h>
+
+namespace pcl
+{
+namespace superquadric
+{
+/** \brief A superquadric as a part model: distance is the radial Euclidean distance. */
+class SuperquadricPartModel : public PartModel
+{
+public:
+  /** \brief Wraps a superquadric. */
+  explicit SuperquadricPartModel (const Superquadric &model) : model_ (model) {}
+
+  PartModelType type () const override { return PartModelType::SUPERQUADRIC; }
+  double distance (const Eigen::Vector3d &point) const override { return model_.radialDistance (point); }
+  Eigen::Vector3d normal (const Eigen::Vector3d &point) const override { return model_.normalAt (point); }
+  std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
+  SuperquadricPart toPart () const override;
+  std::unique_ptr<PartModel> clone () const override { return std::make_unique<SuperquadricPartModel> (*this); }
+
+  /** \brief The superquadric. */
+  const Superquadric &getSuperquadric () const { return model_; }
+
+private:
+  Superquadric model_;
+};
+
+/** \brief The superquadric family: SuperquadricFitter, warm-started from the previous model when given. */
+class SuperquadricFamily : public PartModelFamily
+{
+public:
+  /** \brief Family with defaultFitOptions(). */
+  SuperquadricFamily () : options_ (defaultFitOptions ()) {}
+  /** \brief Family with the given fit options. */
+  explicit SuperquadricFamily (const FitOptions &options) : options_ (options) {}
+
+  /** \brief Set the fit options. */
+  void setFitOptions (const FitOptions &options) { options_ = options; }
+  /** \brief Get the fit options. The growing fits (fit()) use them as they are; the final fit (refine()) adds the
+    * one-sided restarts (finalFitOptions()), the depth prior and the free-space term below, whatever the options'
+    * own. */
+  const FitOptions &getFitOptions () const { return options_; }
+
+  /** \brief The weight of the depth prior in a part's final fit (refine(); FitOptions::depth_prior_weight,
+    * DepthPrior): a part is the side of a solid that faces the sensor, and its superquadric may not be deeper along
+    * the line of sight than the points' own extents suggest without paying for it. 0 = off.
+    * \param[in] weight in [0, kMaxDepthPriorWeight] (kDefaultDepthPriorWeight by default); another value is
+    *            refused with PCL_ERROR and the weight kept */
+  void setDepthPriorWeight (double weight);
+  /** \brief Get the weight of the final fit's depth prior. */
+  double getDepthPriorWeight () const { return depth_prior_weight_; }
+  /** \brief The depth prior's cap across the line of sight, times the points' smaller half extent there
+    * (FitOptions::depth_prior_ratio).
+    * \param[in] ratio in (0, 100] (kDefaultDepthPriorRatio by default); another value is refused with PCL_ERROR */
+  void setDepthPriorRatio (double ratio);
+  /** \brief Get the depth prior's ratio. */
+  double getDepthPriorRatio () const { return depth_prior_ratio_; }
+
+  /** The final fit's depth prior weight by default: a solid 1 mm deeper than the cap costs as much as every point
+    * 1 mm off its surface. */
+  static constexpr double kDefaultDepthPriorWeight = 1.0;
+  /** The depth prior's ratio by default (a round cross-section, with a margin). */
+  static constexpr double kDefaultDepthPriorRatio = 1.25;
+  /** The largest depth prior weight FitOptions accepts. */
+  static constexpr double kMaxDepthPriorWeight = kMaxFitDepthPriorWeight;
+
+  /** \brief The weight of the free-space term in a part's final fit (refine() with a PartView that has free-space
+    * points; FitOptions::free_space_weight): the superquadric should not fill space the sensor saw through beside
+    * the part (it would have hidden what the sensor saw there). 0 = off.
+    * \param[in] weight in [0, kMaxDepthPriorWeight] (kDefaultFreeSpaceWeight by default); another value is refused
+    *            with PCL_ERROR and the weight kept */
+  void setFreeSpaceWeight (double weight);
+  /** \brief Get the weight of the final fit's free-space term. */
+  double getFreeSpaceWeight () const { return free_space_weight_; }
+
+  /** \brief The weight of the silhouette prior in a part's final fit (refine() with a PartView that has an
+    * outline; FitOptions::silhouette_prior_weight, SilhouettePrior): the superquadric may not reach past its
+    * region's outline where the part visibly ends without paying for it. 0 = off.
+    * \param[in] weight in [0, kMaxDepthPriorWeight] (kDefaultSilhouettePriorWeight by default); another value is
+    *            refused with PCL_ERROR and the weight kept */
+  void setSilhouettePriorWeight (double weight);
+  /** \brief Get the weight of the final fit's silhouette prior. */
+  double getSilhouettePriorWeight () const { return silhouette_prior_weight_; }
+  /** \brief The silhouette prior's allowance beyond the points' extent, times their half extent
+    * (FitOptions::silhouette_margin).
+    * \param[in] margin in [0, 10] (kDefaultSilhouetteMargin by default); another value is refused with PCL_ERROR */
+  void setSilhouetteMargin (double margin);
+  /** \brief Get the silhouette prior's margin. */
+  double getSilhouetteMargin () const { return silhouette_margin_; }
+
+  /** The final fit's silhouette prior weight by default: off. (On the realistic figurine scans it brings the parts'
+    * volumes closer to the truth, but the figurine end to end with constraints learned from the segmentation gets
+    * false positives in the complex scenes; README, Segmentation.) 1 weighs an excess of 1 mm as every point 1 mm
+    * off the surface. */
+  static constexpr double kDefaultSilhouettePriorWeight = 0.0;
+  /** The silhouette prior's margin by default. */
+  static constexpr double kDefaultSilhouetteMargin = 0.1;
+  /** A final fit with the silhouette prior whose RMS radial distance exceeds this times that of the part's previous
+    * model is redone without it (the points say the part is wider than its region: something hides it). */
+  static constexpr double kSilhouetteRmsRatio = 1.5;
+
+  /** The final fit's free-space weight by default: off (measured with the silhouette prior, see there). 1: the
+    * free-space points together weigh as much as the fitted points. */
+  static constexpr double kDefaultFreeSpaceWeight = 0.0;
+
+  /** \brief The family's default fit options: FitOptions with the APPROXIMATE_DISTANCE cost and the smallest of
+    * equally good restarts (restart_volume_tolerance 0.03). The regions of a
+    * range image are surfaces seen from one side; the Solina-Bajcsy cost (FitOptions' default) weights each
+    * point by the inverse of the semi-axis along its normal, so it stretches such a surface's superquadric
+    * along the line of sight (a limb of radius 6 seen from the side came out 6 wide and 14 deep), and the
+    * radial distance overstates the distance near the ends of elongated parts. */
+  static FitOptions
+  defaultFitOptions ()
+  {
+    FitOptions options;
+    options.cost = FitCost::APPROXIMATE_DISTANCE;
+    options.restart_volume_tolerance = 0.03;
+    return options;
+  }
+
+  /** \brief The options of a part's final fit (refine()): \a options with the one-sided restarts on. */
+  static FitOptions
+  finalFitOptions (FitOptions options = defaultFitOptions ())
+  {
+    options.one_sided_restarts = true;
+    return options;
+  }
+
+  std::string name () const override { return "superquadric"; }
+  PartModelType type () const override { return PartModelType::SUPERQUADRIC; }
+  std::size_t minimumPoints () const override { return SuperquadricFitter::kMinimumPoints; }
+  std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
+  std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
+  /** \brief True when the silhouette prior or the free-space term is on. */
+  bool usesRegionView () const override { return silhouette_prior_weight_ > 0.0 || free_space_weight_ > 0.0; }
+protected:
+  /** \brief SuperquadricFitter::fitWithRestarts() with finalFitOptions(), and with the depth prior
+    * (setDepthPriorWeight()) when \a view is given, the free-space term (setFreeSpaceWeight()) when it has
+    * free-space points: the previous model competes
+    * with fresh starts, among them the solid behind a surface seen from one side, and of the equally good the
+    * smallest wins (FitOptions::restart_volume_tolerance). Only here, not in every seed's and growing fit: there
+    * the one-sided starts cost 55% more time on the PCL tutorial's scene (74 superquadrics instead of 46). */
+  std::unique_ptr<PartModel> refineModel (const Eigen::Matrix3Xd &points, const PartModel &previous,
+                                          const PartView *view) const override;
+
+private:
+  FitOptions options_;
+  double depth_prior_weight_ {kDefaultDepthPriorWeight};
+  double depth_prior_ratio_ {kDefaultDepthPriorRatio};
+  double free_space_weight_ {kDefaultFreeSpaceWeight};
+  double silhouette_prior_weight_ {kDefaultSilhouettePriorWeight};
+  double silhouette_margin_ {kDefaultSilhouetteMargin};
+};
+
+/** \brief A bounded plane patch: a point on the plane (the centroid), the unit normal, and the in-plane principal
+  * axes with half extents. Distance is the distance to the infinite plane (the segmenter's regions keep patches
+  * local). Stored in superquadric PCD files as model_type 1 (see PartModelType). */
+class PlanePartModel : public PartModel
+{
+public:
+  /** \brief Plane through \a centre; \a axes columns are the in-plane x, in-plane y and the normal. */
+  PlanePartModel (const Eigen::Vector3d &centre, const Eigen::Matrix3d &axes, const Eigen::Vector2d &half_extents)
+    : centre_ (centre), axes_ (axes), half_extents_ (half_extents)
+  {}
+
+  PartModelType type () const override { return PartModelType::PLANE; }
+  double distance (const Eigen::Vector3d &point) const override
+  {
+    return std::abs (axes_.col (2).dot (point - centre_));
+  }
+  Eigen::Vector3d normal (const Eigen::Vector3d &) const override { return axes_.col (2); }
+  std::size_t parameterCount () const override { return 3; }
+  SuperquadricPart toPart () const override;
+  std::unique_ptr<PartModel> clone () const override { return std::make_unique<PlanePartModel> (*this); }
+
+  /** \brief The unit normal. */
+  Eigen::Vector3d getNormal () const { return axes_.col (2); }
+  /** \brief The centroid of the fitted points. */
+  const Eigen::Vector3d &getCentre () const { return centre_; }
+  /** \brief Half extents along the in-plane principal axes. */
+  const Eigen::Vector2d &getHalfExtents () const { return half_extents_; }
+
+private:
+  Eigen::Vector3d centre_;
+  Eigen::Matrix3d axes_;
+  Eigen::Vector2d half_extents_;
+};
+
+/** \brief The plane family: total least squares (principal component analysis of the points). */
+class PlaneFamily : public PartModelFamily
+{
+public:
+  std::string name () const override { return "plane"; }
+  PartModelType type () const override { return PartModelType::PLANE; }
+  std::size_t minimumPoints () const override { return 3; }
+  std::size_t parameterCount () const override { return 3; }
+  std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
+};
+
+/** \brief The part model a scene part describes (a superquadric or a plane patch), e.g. one read from a superquadric
+  * PCD file; nullptr when the part is invalid for its type. */
+std::unique_ptr<PartModel>
+makePartModel (const SuperquadricPart &part);
+
+} // namespace superquadric
+} // namespace pcl

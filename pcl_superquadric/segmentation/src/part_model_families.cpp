@@ -1,0 +1,194 @@
+/*
+ * pcl_superquadric - superquadric part models for the Point Cloud Library.
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <pcl/superquadric/segmentation/part_model_families.h>
+
+#include <pcl/console/print.h>
+
+#include <Eigen/Eigenvalues>
+
+#include <cmath>
+
+namespace pcl
+{
+namespace superquadric
+{
+SuperquadricPart
+SuperquadricPartModel::toPart () const
+{
+  SuperquadricPart part;
+  part.model = model_;
+  part.type = PartModelType::SUPERQUADRIC;
+  return part;
+}
+
+std::unique_ptr<PartModel>
+SuperquadricFamily::fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const
+{
+  const SuperquadricFitter fitter (options_);
+  const auto *warm = dynamic_cast<const SuperquadricPartModel *> (previous);
+  const FitResult result = warm ? fitter.fit (points, warm->getSuperquadric ()) : fitter.fit (points);
+  if (!result.success)
+    return nullptr;
+  return std::make_unique<SuperquadricPartModel> (result.model);
+}
+
+std::unique_ptr<PartModel>
+SuperquadricFamily::refineModel (const Eigen::Matrix3Xd &points, const PartModel &previous,
+                                 const PartView *view) const
+{
+  const auto *warm = dynamic_cast<const SuperquadricPartModel *> (&previous);
+  if (!warm)
+    return fit (points, nullptr);
+  FitOptions options = finalFitOptions (options_);
+  options.depth_prior_weight = view ? depth_prior_weight_ : 0.0;
+  options.depth_prior_ratio = depth_prior_ratio_;
+  options.view_point = view ? view->view_point : Eigen::Vector3d::Zero ();
+  options.free_space_weight = 0.0;
+  options.free_space.resize (3, 0);
+  if (view && view->free_space.cols () > 0)
+  {
+    options.free_space_weight = free_space_weight_;
+    options.free_space = view->free_space;
+    options.free_space_margin = view->free_space_margin;
+  }
+  options.silhouette_prior_weight = 0.0;
+  options.outline = PartOutline ();
+  if (view && view->outline.points.cols () > 0 && view->outline.consistent ())
+  {
+    options.silhouette_prior_weight = silhouette_prior_weight_;
+    options.silhouette_margin = silhouette_margin_;
+    options.outline = view->outline;
+  }
+  FitResult result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
+  // The silhouette is kept only where the points agree with it: a part that something the outline does not show
+  // hides (another part in contact in front of it) is wider than its region, and squeezed into the outline it
+  // explains its own points clearly worse than the model it grew with. It is then fitted without the silhouette.
+  if (options.silhouette_prior_weight > 0.0 && result.success && points.cols () > 0)
+  {
+    double previous_sum = 0.0;
+    for (Eigen::Index i = 0; i < points.cols (); ++i)
+      previous_sum += std::pow (warm->getSuperquadric ().radialDistance (points.col (i)), 2);
+    const double previous_rms = std::sqrt (previous_sum / static_cast<double> (points.cols ()));
+    if (result.rms_distance > kSilhouetteRmsRatio * previous_rms)
+    {
+      options.silhouette_prior_weight = 0.0;
+      result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
+    }
+  }
+  if (!result.success)
+    return nullptr;
+  return std::make_unique<SuperquadricPartModel> (result.model);
+}
+
+namespace
+{
+/** True when \a value lies in [low, high], or in (low, high] when \a low_open; else a PCL_ERROR naming \a setter and
+  * the value \a kept. */
+bool
+acceptable (const char *setter, const char *what, double value, double low, bool low_open, double high, double kept)
+{
+  if ((low_open ? value > low : value >= low) && value <= high)
+    return true;
+  PCL_ERROR ("[pcl::superquadric::SuperquadricFamily::%s] the %s must be in %c%g, %g], got %g; kept %g.\n", setter, what,
+             low_open ? '(' : '[', low, high, value, kept);
+  return false;
+}
+} // namespace
+
+void
+SuperquadricFamily::setDepthPriorWeight (double weight)
+{
+  if (acceptable ("setDepthPriorWeight", "weight", weight, 0.0, false, kMaxDepthPriorWeight, depth_prior_weight_))
+    depth_prior_weight_ = weight;
+}
+
+void
+SuperquadricFamily::setDepthPriorRatio (double ratio)
+{
+  if (acceptable ("setDepthPriorRatio", "ratio", ratio, 0.0, true, 100.0, depth_prior_ratio_))
+    depth_prior_ratio_ = ratio;
+}
+
+void
+SuperquadricFamily::setFreeSpaceWeight (double weight)
+{
+  if (acceptable ("setFreeSpaceWeight", "weight", weight, 0.0, false, kMaxDepthPriorWeight, free_space_weight_))
+    free_space_weight_ = weight;
+}
+
+void
+SuperquadricFamily::setSilhouettePriorWeight (double weight)
+{
+  if (acceptable ("setSilhouettePriorWeight", "weight", weight, 0.0, false, kMaxDepthPriorWeight,
+                  silhouette_prior_weight_))
+    silhouette_prior_weight_ = weight;
+}
+
+void
+SuperquadricFamily::setSilhouetteMargin (double margin)
+{
+  if (acceptable ("setSilhouetteMargin", "margin", margin, 0.0, false, 10.0, silhouette_margin_))
+    silhouette_margin_ = margin;
+}
+
+SuperquadricPart
+PlanePartModel::toPart () const
+{
+  SuperquadricPart part;
+  part.type = PartModelType::PLANE;
+  // Rotation columns: in-plane x, in-plane y, normal (right-handed); a1, a2 the half extents; a3 = e1 = e2 = 0.
+  part.model = Superquadric (Eigen::Vector3d (half_extents_[0], half_extents_[1], 0.0), 0.0, 0.0, centre_, axes_);
+  return part;
+}
+
+std::unique_ptr<PartModel>
+PlaneFamily::fit (const Eigen::Matrix3Xd &points, const PartModel *) const
+{
+  if (points.cols () < static_cast<Eigen::Index> (minimumPoints ()) || !points.allFinite ())
+    return nullptr;
+  const Eigen::Vector3d centre = points.rowwise ().mean ();
+  const Eigen::Matrix3Xd centred = points.colwise () - centre;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig (centred * centred.transpose () /
+                                                            static_cast<double> (points.cols ()));
+  const Eigen::Vector3d ev = eig.eigenvalues (); // ascending
+  // Coincident or collinear points do not define a plane.
+  if (!(ev[2] > 0.0) || ev[1] <= 1e-12 * ev[2])
+    return nullptr;
+  Eigen::Matrix3d axes;
+  axes.col (0) = eig.eigenvectors ().col (2);
+  axes.col (1) = eig.eigenvectors ().col (1);
+  axes.col (2) = axes.col (0).cross (axes.col (1)).normalized ();
+  // Deterministic orientation: the normal's largest component positive.
+  Eigen::Index k;
+  axes.col (2).cwiseAbs ().maxCoeff (&k);
+  if (axes (k, 2) < 0.0)
+  {
+    axes.col (2) = -axes.col (2);
+    axes.col (1) = -axes.col (1);
+  }
+  const Eigen::Matrix<double, 2, Eigen::Dynamic> in_plane = axes.leftCols<2> ().transpose () * centred;
+  const Eigen::Vector2d half = 0.5 * (in_plane.rowwise ().maxCoeff () - in_plane.rowwise ().minCoeff ());
+  const Eigen::Vector2d mid = 0.5 * (in_plane.rowwise ().maxCoeff () + in_plane.rowwise ().minCoeff ());
+  return std::make_unique<PlanePartModel> (centre + axes.leftCols<2> () * mid, axes, half);
+}
+
+std::unique_ptr<PartModel>
+makePartModel (const SuperquadricPart &part)
+{
+  if (part.type == PartModelType::PLANE)
+  {
+    const Eigen::Vector3d &a = part.model.getSize ();
+    if (!part.model.getTranslation ().allFinite () || !part.model.getRotation ().allFinite () ||
+        !(a[0] >= 0.0 && a[1] >= 0.0))
+      return nullptr;
+    return std::make_unique<PlanePartModel> (part.model.getTranslation (), part.model.getRotation (), a.head<2> ());
+  }
+  if (!part.model.isValid ())
+    return nullptr;
+  return std::make_unique<SuperquadricPartModel> (part.model);
+}
+
+} // namespace superquadric
+} // namespace pcl
