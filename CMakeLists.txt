@@ -47,6 +47,7 @@ include(CMakePackageConfigHelpers)
 
 if(PCL_SQ_BUILD_TESTS)
   enable_testing()
+  include(PclSuperquadricTesting)
 endif()
 
 add_subdirectory(pcl_superquadric)

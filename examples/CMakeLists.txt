@@ -1,7 +1,7 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
              make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring
-             smooth_quantised_depth depth_prior silhouette_prior part_grouping part_seams chain_matches
+             smooth_quantised_depth depth_prior part_grouping part_seams chain_matches
              folded_wildcards unseen_wildcards support_plane)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
@@ -76,10 +76,6 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_depth_prior ${PROJECT_SOURCE_DIR}/data/scenes/person_kinect.json)
   set_tests_properties(example_depth_prior PROPERTIES PASS_REGULAR_EXPRESSION
                        "torso +half depth [0-9.]+ m: [0-9.]+ without the prior, [0-9.]+ with it\n.*of [1-9][0-9]* body parts, more than 1\\.5 times too deep: [0-9]+ without the depth prior, [0-9]+ with it \\(fewer with the prior\\)")
-  add_test(NAME example_silhouette_prior
-           COMMAND example_silhouette_prior ${PROJECT_SOURCE_DIR}/data/scenes/figurines_realistic.json)
-  set_tests_properties(example_silhouette_prior PROPERTIES PASS_REGULAR_EXPRESSION
-                       "part +[0-9]+: volume / true [0-9.]+ without, [0-9.]+ with\n.*of [1-9][0-9]* parts, more than 2 times the true volume: [0-9]+ without the silhouette prior and free-space term, [0-9]+ with them \\(fewer with them\\)")
   add_test(NAME example_part_grouping
            COMMAND example_part_grouping ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.gt.pcd
                    ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd 2)
@@ -89,4 +85,5 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_part_seams ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd)
   set_tests_properties(example_part_seams PROPERTIES PASS_REGULAR_EXPRESSION
                        "seam [0-9]+-[0-9]+: [1-9][0-9]* contacts.*\n[1-9][0-9]* seams, [1-9][0-9]* fold inward by more than 10 degrees")
+  pcl_sq_label_tests(unit)
 endif()

@@ -8,9 +8,14 @@
 #     detections_segmented.png), and, to show the recognition stage on its own, the paper's model (Table 3,
 #     data/models/figurine.json) among the scan's ground-truth parts (detections_gt.json, detections.png);
 #  4. print a short summary.
+# Step 0 installs the missing Debian packages and builds, printing its progress.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-bash "$root/scripts/build.sh" >/dev/null
+echo "== 0. setup and build: missing Debian packages (scripts/setup.sh), then a Release build in build/"
+echo "   (the first time: a few minutes of packages and about 10 minutes of compiling on 2 cores)"
+bash "$root/scripts/setup.sh"
+# One line per target instead of every compiler call (compiler messages still go to stderr).
+bash "$root/scripts/build.sh" | { grep --line-buffered -E '^\[ *[0-9]+%\] (Built target|Linking)' || true; }
 bin="${PCL_SQ_BUILD_DIR:-$root/build}/tools"
 out="${1:-$root/out/demo}"
 mkdir -p "$out"

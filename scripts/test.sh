@@ -1,9 +1,17 @@
 #!/usr/bin/env bash
-# Builds pcl_superquadric (Release) in build/ and runs every test with ctest.
-# Installs the Debian packages it needs (scripts/debian-packages.txt) when they are missing.
+# Builds pcl_superquadric (Release) in build/ and runs the tests with ctest.
+#   scripts/test.sh           every test (the README's test command; .ci/run calls it)
+#   scripts/test.sh --quick   the "unit" and "tool" labels only: the quick loop while developing
+# Extra arguments go to ctest (e.g. -R fitting). Installs the Debian packages it needs
+# (scripts/debian-packages.txt) when they are missing.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+labels=()
+if [ "${1:-}" = "--quick" ]; then
+  labels=(-L 'unit|tool')
+  shift
+fi
 bash "$root/scripts/build.sh"
 build="${PCL_SQ_BUILD_DIR:-$root/build}"
 cd "$build"
-ctest --output-on-failure -j "${PCL_SQ_JOBS:-$(nproc)}" --timeout 900
+ctest --output-on-failure -j "${PCL_SQ_JOBS:-$(nproc)}" --timeout 900 "${labels[@]}" "$@"

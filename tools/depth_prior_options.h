@@ -1,8 +1,7 @@
 /*
  * The segmenting tools' options of a part's final fit seen from one side: -depth_prior W, -depth_ratio R (the
- * superquadric family's prior on the depth of a part along the line of sight, pcl::superquadric::DepthPrior),
- * -silhouette W (its prior on the extent across it, pcl::superquadric::SilhouettePrior) and -fit_free_space W (the
- * free space seen beside the part). Shared by pcl_sq_segment, pcl_sq_recognize (raw range images) and
+ * superquadric family's prior on the depth of a part along the line of sight, pcl::superquadric::DepthPrior).
+ * Shared by pcl_sq_segment, pcl_sq_recognize (raw range images) and
  * pcl_sq_learn_model (its own segmentation).
  */
 #pragma once
@@ -14,13 +13,11 @@
 
 namespace pcl_sq_tools
 {
-/** -depth_prior, -depth_ratio, -silhouette and -fit_free_space as given (the family's defaults when absent). */
+/** -depth_prior and -depth_ratio as given (the family's defaults when absent). */
 struct DepthPriorOptions
 {
   double weight;
   double ratio;
-  double silhouette;
-  double free_space;
   /** True when any of the options was given. */
   bool given {false};
 };
@@ -29,8 +26,7 @@ struct DepthPriorOptions
 void
 printDepthPriorHelp ();
 
-/** Parses -depth_prior W (in [0, 1e6], 0 = off), -depth_ratio R (in (0, 100]), -silhouette W and -fit_free_space W
-  * (in [0, 1e6], 0 = off); prints a clear error naming \a tool and returns false on a bad value. */
+/** Parses -depth_prior W (in [0, 1e6], 0 = off) and -depth_ratio R (in (0, 100]); prints a clear error naming \a tool and returns false on a bad value. */
 bool
 parseDepthPriorOptions (int argc, char **argv, const char *tool, DepthPriorOptions &options);
 

@@ -294,7 +294,7 @@ main (int argc, char **argv)
   if (!pcl_sq_tools::parseDepthPriorOptions (argc, argv, kTool, depth_prior))
     return 1;
   if ((gt_parts || !segmented_dir.empty ()) && (smooth > 0 || threshold > 0 || depth_prior.given || sensor.given))
-    print_warn ("Note: -sensor, -threshold, -smooth, -depth_prior, -depth_ratio, -silhouette and -fit_free_space apply to "
+    print_warn ("Note: -sensor, -threshold, -smooth, -depth_prior and -depth_ratio apply to "
                 "the tool's own segmentation only "
                 "(not with -gt_parts or -segmented).\n");
   if (threads < 0 || threads > 1024)
@@ -308,8 +308,7 @@ main (int argc, char **argv)
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
                                       "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-anchor_depth", "-up_axis", "-wildcard_fold", "-threshold",
-                                      "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-silhouette",
-                                      "-fit_free_space", "-sensor"};
+                                      "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-sensor"};
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, valued, {"-gt_parts", "-all_constraints"}, scans, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");

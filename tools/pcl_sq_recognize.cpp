@@ -294,7 +294,7 @@ main (int argc, char **argv)
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-chain", "-tolerance",
                                                    "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-group_planes", "-threshold", "-smooth",
-                                                   "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
+                                                   "-depth_prior", "-depth_ratio",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
     return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
@@ -339,7 +339,7 @@ main (int argc, char **argv)
       return pcl_sq_tools::fail (kTool, error);
     loading.done (std::to_string (parts.size ()) + " scene parts");
     if (segment_threshold > 0 || smooth > 0 || depth_prior.given || sensor.given)
-      print_warn ("Note: -sensor, -threshold, -smooth, -depth_prior, -depth_ratio, -silhouette and -fit_free_space apply to a "
+      print_warn ("Note: -sensor, -threshold, -smooth, -depth_prior and -depth_ratio apply to a "
                   "raw range image only; the scene "
                   "is a superquadric set.\n");
   }

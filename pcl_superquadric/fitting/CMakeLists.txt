@@ -3,6 +3,5 @@ pcl_sq_add_module(fitting
   SOURCES
   src/depth_prior.cpp
   src/sample_consensus_model_superquadric.cpp
-  src/silhouette_prior.cpp
   src/superquadric_fitting.cpp
   PUBLIC pcl_superquadric_common pcl_sample_consensus)

@@ -6,8 +6,6 @@ pcl_sq_add_module(segmentation
   src/part_seam.cpp
   src/part_shape_evaluation.cpp
   src/recover_and_select.cpp
-  src/region_outline.cpp
-  src/seen_free_space.cpp
   src/segmentation_evaluation.cpp
   src/superquadric_segmentation.cpp
   PUBLIC pcl_superquadric_fitting OpenMP::OpenMP_CXX)

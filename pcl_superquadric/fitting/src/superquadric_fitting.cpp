@@ -4,7 +4,6 @@
  */
 #include <pcl/superquadric/fitting/superquadric_fitting.h>
 #include <pcl/superquadric/fitting/depth_prior.h>
-#include <pcl/superquadric/fitting/silhouette_prior.h>
 #include <pcl/superquadric/common/math_utils.h>
 
 #include <Eigen/Cholesky>
@@ -27,8 +26,6 @@ using Vec11 = Eigen::Matrix<double, 11, 1>;
 using Mat11 = Eigen::Matrix<double, 11, 11>;
 
 constexpr int kPoseFirst = 5; // index of tx in the parameter layout
-/** Free-space points the restarts look at (as many as their fitted points). */
-constexpr Eigen::Index kRestartFreeSpacePoints = 256;
 constexpr double kNegligibleWeight = 1e-4; // points weighted less are skipped by the least-squares passes
 constexpr Eigen::Index kRobustSubsample = 3000; // robust mode: EM runs on this many points, then polishes on all
 constexpr double kSigmaTolerance = 1e-2; // EM stops when the inlier scale changes less than this, relatively
@@ -295,36 +292,15 @@ private:
 };
 
 /** What a fit seen from one side adds to the distances of its points (on the normalised points): the depth prior,
-  * the silhouette prior and the free-space term (FitOptions::free_space_weight). Each is inactive unless the
-  * options ask for it. */
+  * inactive unless the options ask for it. */
 struct ViewPriors
 {
   DepthPrior depth;
-  SilhouettePrior silhouette;
-  /** Normalised free-space points (none: the term is off). */
-  Eigen::Matrix3Xd free_space {3, 0};
-  double free_space_margin {0.0};
-  double free_space_weight {0.0};
 
   bool
   active () const
   {
-    return depth.active () || silhouette.active () || free_space.cols () > 0;
-  }
-
-  /** The same priors with at most \a limit free-space points (an evenly strided subset; the term keeps its total
-    * weight relative to the fitted points). */
-  ViewPriors
-  coarse (Eigen::Index limit) const
-  {
-    ViewPriors out = *this;
-    if (free_space.cols () > limit && limit > 0)
-    {
-      out.free_space.resize (3, limit);
-      for (Eigen::Index i = 0; i < limit; ++i)
-        out.free_space.col (i) = free_space.col (i * free_space.cols () / limit);
-    }
-    return out;
+    return depth.active ();
   }
 };
 
@@ -353,36 +329,6 @@ evaluate (const Eigen::Matrix3Xd &points, const std::vector<double> *weights, co
     ev.cost += r * r;
     if (with_jacobian)
       normal.add (g, r, 1.0);
-  }
-  if (prior && prior->silhouette.active ())
-    for (int j = 0; j < SilhouettePrior::kDirections; ++j)
-    {
-      const double r =
-          prior->silhouette.residual (j, model, static_cast<double> (points.cols ()), with_jacobian ? &g : nullptr);
-      if (r == 0.0)
-        continue;
-      ev.cost += r * r;
-      if (with_jacobian)
-        normal.add (g, r, 1.0);
-    }
-  // Free-space points inside the solid by more than the margin: their depth inside, together weighted
-  // free_space_weight times as much as the fitted points.
-  if (prior && prior->free_space.cols () > 0)
-  {
-    const double w = prior->free_space_weight * static_cast<double> (points.cols ()) /
-                     static_cast<double> (prior->free_space.cols ());
-    for (Eigen::Index i = 0; i < prior->free_space.cols (); ++i)
-    {
-      const double d = residualAndGradient (prior->free_space.col (i), constants, cost, nullptr);
-      if (!(d + prior->free_space_margin < 0.0))
-        continue;
-      const double r = with_jacobian ? residualAndGradient (prior->free_space.col (i), constants, cost, &g) +
-                                           prior->free_space_margin
-                                     : d + prior->free_space_margin;
-      ev.cost += w * r * r;
-      if (with_jacobian)
-        normal.add (g, r, w);
-    }
   }
   if (with_jacobian)
     normal.finish (ev.jtj, ev.jtr);
@@ -559,19 +505,7 @@ restartScore (const Eigen::Matrix3Xd &points, const Superquadric &model, FitCost
   // The priors' cost per point, in the same squared units: the score stays an RMS.
   const double count = static_cast<double> (points.cols ());
   const double r = prior.depth.residual (model, count);
-  double free_cost = 0.0;
-  if (prior.free_space.cols () > 0)
-  {
-    for (Eigen::Index i = 0; i < prior.free_space.cols (); ++i)
-    {
-      const double d = cost == FitCost::APPROXIMATE_DISTANCE ? model.signedApproximateDistance (prior.free_space.col (i))
-                                                              : model.signedRadialDistance (prior.free_space.col (i));
-      const double inside = std::min (0.0, d + prior.free_space_margin);
-      free_cost += inside * inside;
-    }
-    free_cost *= prior.free_space_weight * count / static_cast<double> (prior.free_space.cols ());
-  }
-  return std::sqrt (rms * rms + (r * r + prior.silhouette.squaredCost (model, count) + free_cost) / count);
+  return std::sqrt (rms * rms + r * r / count);
 }
 
 /** The view priors of a fit on normalised points (ViewPriors), each inactive unless the options ask for it and
@@ -586,19 +520,6 @@ viewPriorsFor (const Eigen::Matrix3Xd &normalised, const Eigen::Vector3d &centre
   if (options.depth_prior_weight > 0.0)
     priors.depth = DepthPrior (normalised, (options.view_point - centre) / scale, options.depth_prior_ratio,
                                options.depth_prior_weight);
-  if (options.silhouette_prior_weight > 0.0 && options.outline.points.cols () > 0)
-  {
-    PartOutline outline = options.outline;
-    outline.points = (outline.points.colwise () - centre) / scale;
-    priors.silhouette = SilhouettePrior (normalised, (options.view_point - centre) / scale, outline,
-                                         options.silhouette_margin, options.silhouette_prior_weight);
-  }
-  if (options.free_space_weight > 0.0 && options.free_space.cols () > 0)
-  {
-    priors.free_space = (options.free_space.colwise () - centre) / scale;
-    priors.free_space_margin = options.free_space_margin / scale;
-    priors.free_space_weight = options.free_space_weight;
-  }
   return priors;
 }
 
@@ -1074,15 +995,6 @@ invalidOptions (const FitOptions &options)
       !(options.depth_prior_ratio > 0.0) || !std::isfinite (options.depth_prior_ratio) ||
       !options.view_point.allFinite ())
     return "invalid fit options: need depth_prior_weight in [0, 1e6], depth_prior_ratio > 0 and a finite view_point";
-  if (!(options.free_space_weight >= 0.0) || !(options.free_space_weight <= kMaxFitDepthPriorWeight) ||
-      !(options.free_space_margin >= 0.0) || !std::isfinite (options.free_space_margin) ||
-      !options.free_space.allFinite ())
-    return "invalid fit options: need free_space_weight in [0, 1e6], free_space_margin >= 0 and finite free-space "
-           "points";
-  if (!(options.silhouette_prior_weight >= 0.0) || !(options.silhouette_prior_weight <= kMaxFitDepthPriorWeight) ||
-      !(options.silhouette_margin >= 0.0) || !std::isfinite (options.silhouette_margin) || !options.outline.consistent ())
-    return "invalid fit options: need silhouette_prior_weight in [0, 1e6], silhouette_margin >= 0 and an outline with "
-           "one flag per finite point";
   return {};
 }
 
@@ -1150,7 +1062,6 @@ SuperquadricFitter::fitRestarting (const Eigen::Matrix3Xd &points, const Superqu
   // Robust restarts look at more points: with outliers left after the density filter, 256 can mislead.
   const Eigen::Matrix3Xd coarse = subsample (support, options_.robust ? 512 : 256);
   const ViewPriors prior = viewPriorsFor (normalised, centre, scale, options_);
-  const ViewPriors coarse_prior = prior.coarse (kRestartFreeSpacePoints);
   Superquadric best = initialEstimate (support, 2);
   if (options_.restarts)
   {
@@ -1187,9 +1098,9 @@ SuperquadricFitter::fitRestarting (const Eigen::Matrix3Xd &points, const Superqu
       {
         const LmOutcome trial =
             levenbergMarquardt (coarse, nullptr, start, options_.cost, FitMode::FULL, bounds, 15, options_.tolerance,
-                                &coarse_prior);
+                                &prior);
         result.iterations += trial.iterations;
-        outcomes.emplace_back (restartScore (coarse, trial.model, options_.cost, coarse_prior), trial.model);
+        outcomes.emplace_back (restartScore (coarse, trial.model, options_.cost, prior), trial.model);
       }
     }
     double best_score = std::numeric_limits<double>::infinity ();

@@ -45,38 +45,7 @@ SuperquadricFamily::refineModel (const Eigen::Matrix3Xd &points, const PartModel
   options.depth_prior_weight = view ? depth_prior_weight_ : 0.0;
   options.depth_prior_ratio = depth_prior_ratio_;
   options.view_point = view ? view->view_point : Eigen::Vector3d::Zero ();
-  options.free_space_weight = 0.0;
-  options.free_space.resize (3, 0);
-  if (view && view->free_space.cols () > 0)
-  {
-    options.free_space_weight = free_space_weight_;
-    options.free_space = view->free_space;
-    options.free_space_margin = view->free_space_margin;
-  }
-  options.silhouette_prior_weight = 0.0;
-  options.outline = PartOutline ();
-  if (view && view->outline.points.cols () > 0 && view->outline.consistent ())
-  {
-    options.silhouette_prior_weight = silhouette_prior_weight_;
-    options.silhouette_margin = silhouette_margin_;
-    options.outline = view->outline;
-  }
-  FitResult result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
-  // The silhouette is kept only where the points agree with it: a part that something the outline does not show
-  // hides (another part in contact in front of it) is wider than its region, and squeezed into the outline it
-  // explains its own points clearly worse than the model it grew with. It is then fitted without the silhouette.
-  if (options.silhouette_prior_weight > 0.0 && result.success && points.cols () > 0)
-  {
-    double previous_sum = 0.0;
-    for (Eigen::Index i = 0; i < points.cols (); ++i)
-      previous_sum += std::pow (warm->getSuperquadric ().radialDistance (points.col (i)), 2);
-    const double previous_rms = std::sqrt (previous_sum / static_cast<double> (points.cols ()));
-    if (result.rms_distance > kSilhouetteRmsRatio * previous_rms)
-    {
-      options.silhouette_prior_weight = 0.0;
-      result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
-    }
-  }
+  const FitResult result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
   if (!result.success)
     return nullptr;
   return std::make_unique<SuperquadricPartModel> (result.model);
@@ -109,28 +78,6 @@ SuperquadricFamily::setDepthPriorRatio (double ratio)
 {
   if (acceptable ("setDepthPriorRatio", "ratio", ratio, 0.0, true, 100.0, depth_prior_ratio_))
     depth_prior_ratio_ = ratio;
-}
-
-void
-SuperquadricFamily::setFreeSpaceWeight (double weight)
-{
-  if (acceptable ("setFreeSpaceWeight", "weight", weight, 0.0, false, kMaxDepthPriorWeight, free_space_weight_))
-    free_space_weight_ = weight;
-}
-
-void
-SuperquadricFamily::setSilhouettePriorWeight (double weight)
-{
-  if (acceptable ("setSilhouettePriorWeight", "weight", weight, 0.0, false, kMaxDepthPriorWeight,
-                  silhouette_prior_weight_))
-    silhouette_prior_weight_ = weight;
-}
-
-void
-SuperquadricFamily::setSilhouetteMargin (double margin)
-{
-  if (acceptable ("setSilhouetteMargin", "margin", margin, 0.0, false, 10.0, silhouette_margin_))
-    silhouette_margin_ = margin;
 }
 
 SuperquadricPart

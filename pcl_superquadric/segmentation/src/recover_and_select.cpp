@@ -3,8 +3,6 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <pcl/superquadric/segmentation/recover_and_select.h>
-#include <pcl/superquadric/segmentation/region_outline.h>
-#include <pcl/superquadric/segmentation/seen_free_space.h>
 #include <pcl/superquadric/segmentation/depth_quantisation.h>
 
 #include <algorithm>
@@ -347,8 +345,6 @@ selectDescriptions (const std::vector<Description> &descs, std::size_t grid_size
     for (std::size_t k = 0; k < d.region.size (); ++k)
       if (!covered[d.region[k]])
         g += p.point_weight - p.error_weight * d.sqr_distance[k] / (tau * tau);
-      else
-        g -= p.overlap_weight;
     return g;
   };
   using Entry = std::pair<double, std::size_t>; // gain, index (smaller index wins ties)
@@ -899,7 +895,7 @@ recoverAndSelect (const OrganizedPoints &input, const std::vector<std::shared_pt
   if (p.seed_spacing < 1 || p.seed_window < 2 || p.stages_per_selection < 1 || p.max_stages < 1 ||
       p.min_region_size < 1 || p.fit_subsample < 16 || !(p.min_growth_fraction >= 0.0) || !(p.threshold_noise_factor > 0.0) ||
       !(p.rms_noise_factor > 0.0) || !(p.seed_refit_ratio >= 0.0) || p.seed_refit_margin < 0 || !(p.distance_threshold >= 0.0) ||
-      !(p.max_rms_error >= 0.0) || p.growth_depth < 0 || !(p.point_weight > 0.0) || !(p.error_weight >= 0.0) || !(p.overlap_weight >= 0.0) ||
+      !(p.max_rms_error >= 0.0) || p.growth_depth < 0 || !(p.point_weight > 0.0) || !(p.error_weight >= 0.0) ||
       !(p.min_exclusive_fraction >= 0.0 && p.min_exclusive_fraction <= 1.0) ||
       !(p.parameter_weight >= 0.0) || p.reseed_passes < 0 || !(p.merge_retry_growth >= 0.0) || !std::isfinite (p.merge_retry_growth))
   {
@@ -1082,23 +1078,11 @@ recoverAndSelect (const OrganizedPoints &input, const std::vector<std::shared_pt
     // a shape from its seed). PartModelFamily::refine starts from the part's model, so by the family's own
     // measure it is about as good or better; the segmenter's distance can disagree (the radial distance of a superquadric
     // overstates it near the ends of an elongated part), so it does not judge.
-    // The fit knows how the points were seen: from the sensor and, for a family that uses them, with the region's
-    // outline in the image and the space the sensor saw through beside it (a solid reaching past the part's
-    // silhouette there would have hidden what it saw).
-    PartView view;
-    view.view_point = grid.sensor_origin;
-    if (families[descs[i].family]->usesRegionView ())
-    {
-      SeenFreeSpaceOptions free_space;
-      free_space.tolerance = tau;
-      free_space.max_points = p.fit_subsample;
-      view.free_space = seenFreeSpace (grid, owner, static_cast<int> (i), members[i], free_space);
-      view.free_space_margin = tau;
-      view.outline = regionOutline (grid, owner, static_cast<int> (i), members[i], max_step, std::min (tau, max_step));
-    }
+    // The fit knows where the sensor was (the superquadric family's depth prior).
     double s = 0.0;
     if (std::shared_ptr<const PartModel> refitted =
-            families[descs[i].family]->refine (gather (grid, members[i], p.fit_subsample), *descs[i].model, view))
+            families[descs[i].family]->refine (gather (grid, members[i], p.fit_subsample), *descs[i].model,
+                                                 grid.sensor_origin))
     {
       part.model = refitted;
       for (int idx : members[i])

@@ -13,9 +13,24 @@ namespace pcl
 {
 namespace superquadric
 {
-/** \brief Model type id reported by SampleConsensusModelSuperquadric::getModelType(). PCL's SacModel enum has
-  * no superquadric entry; this value lies in the enum's range and is used by no PCL model. */
-constexpr pcl::SacModel SACMODEL_SUPERQUADRIC = static_cast<pcl::SacModel> (30);
+/** \brief Model type id reported by SampleConsensusModelSuperquadric::getModelType().
+  *
+  * PCL's SacModel enum has no superquadric entry and no range reserved for models outside PCL, and a value outside
+  * the enum's range of values (0-31 while PCL has at most 32 models) is undefined behaviour. The id is therefore the
+  * top of that range, as far from PCL's own ids (0-18 in PCL 1.13, appended in order) as it can be; a static_assert
+  * below fails the build on a PCL whose ids reach it. To tell a superquadric model apart, do not compare ids:
+  * getClassName () is "SampleConsensusModelSuperquadric" (isSuperquadricModel ()). */
+constexpr pcl::SacModel SACMODEL_SUPERQUADRIC = static_cast<pcl::SacModel> (31);
+static_assert (static_cast<int> (pcl::SACMODEL_ELLIPSE3D) < static_cast<int> (SACMODEL_SUPERQUADRIC),
+               "PCL's SacModel ids reach SACMODEL_SUPERQUADRIC");
+
+/** \brief True when \a model is a SampleConsensusModelSuperquadric (by PCL's class name, not the model id). */
+template <typename PointT>
+inline bool
+isSuperquadricModel (const pcl::SampleConsensusModel<PointT> &model)
+{
+  return model.getClassName () == "SampleConsensusModelSuperquadric";
+}
 
 /** \brief A superquadric as a PCL sample-consensus model, usable unmodified with pcl::RandomSampleConsensus,
   * pcl::MEstimatorSampleConsensus, pcl::LeastMedianSquares and PCL's other estimators.
@@ -23,7 +38,7 @@ constexpr pcl::SacModel SACMODEL_SUPERQUADRIC = static_cast<pcl::SacModel> (30);
   * Coefficients (11 floats): [a1, a2, a3, e1, e2, tx, ty, tz, phi, theta, psi] (ZYZ angles in radians).
   * Distances are radial Euclidean distances to the surface (Superquadric::radialDistance).
   * The minimal sample is 11 points (one per parameter); computeModelCoefficients fits them with
-  * Levenberg-Marquardt from their centroid and scatter (no restarts), optimizeModelCoefficients refits all
+  * Levenberg-Marquardt from their centroid and scatter, optimizeModelCoefficients refits all
   * inliers with warm start. All const methods are thread-safe (no shared scratch), as PCL's OpenMP estimators
   * require.
   * \tparam PointT a point type with x, y, z
@@ -59,7 +74,24 @@ public:
 
   ~SampleConsensusModelSuperquadric () override = default;
 
-  /** \brief Set the options of the fitter used for samples and refits (cost, exponent bounds, ...). */
+  /** \brief The fitter options the model uses by default: FitOptions with 30 iterations. Every fit the model
+    * makes is warm-started (a sample from its centroid and scatter, a refit from the coefficients), so
+    * FitOptions::restarts never applies. */
+  static FitOptions
+  defaultFitOptions ()
+  {
+    FitOptions options;
+    options.max_iterations = 30;
+    return options;
+  }
+
+  /** \brief Set the options of the fitter used for samples and refits (cost, exponent bounds, ...). Start from
+    * defaultFitOptions () to change one setting and keep the model's other defaults:
+    * \code
+    * FitOptions options = SampleConsensusModelSuperquadric<PointT>::defaultFitOptions ();
+    * options.cost = FitCost::APPROXIMATE_DISTANCE;
+    * model->setFitOptions (options);
+    * \endcode */
   void setFitOptions (const FitOptions &options) { fit_options_ = options; }
   /** \brief Get the options of the fitter used for samples and refits. */
   const FitOptions &getFitOptions () const { return fit_options_; }

@@ -4,7 +4,6 @@
  */
 #pragma once
 
-#include <pcl/superquadric/fitting/part_outline.h>
 #include <pcl/superquadric/common/superquadric.h>
 
 #include <Eigen/Core>
@@ -91,25 +90,6 @@ struct FitOptions
   double depth_prior_ratio {1.25};
   /** The sensor's position in the points' frame, for the depth prior. */
   Eigen::Vector3d view_point {Eigen::Vector3d::Zero ()};
-  /** Weight of the free-space term: with a distance cost in the full mode, the points of free_space (space the
-    * sensor saw through beside the points: seenFreeSpace()) that lie inside the solid by more than
-    * free_space_margin pay their depth inside squared, together weighted this times as much as the fitted points
-    * (each weighs this x N / M, N fitted and M free-space points). A solid that reaches past the points' silhouette
-    * where the sensor saw past them pays; one that goes on behind an occluder does not. 0 = off (the default); not
-    * in robust mode, nor with the Solina-Bajcsy cost. */
-  double free_space_weight {0.0};
-  /** Points in seen free space (3xM, the points' frame), for the free-space term. */
-  Eigen::Matrix3Xd free_space {3, 0};
-  /** How deep inside the solid a free-space point may lie without cost (cloud units). */
-  double free_space_margin {0.0};
-  /** Weight of the silhouette prior (SilhouettePrior): with a distance cost in the full mode, a solid that reaches
-    * across the line of sight past \a outline where the part visibly ends pays this times the number of points
-    * times the excess squared. 0 = off (the default); not in robust mode, nor with the Solina-Bajcsy cost. */
-  double silhouette_prior_weight {0.0};
-  /** The silhouette prior's allowance beyond the points' extent, times their half extent. */
-  double silhouette_margin {0.1};
-  /** The outline of the points' region in the image (PartOutline, the points' frame), for the silhouette prior. */
-  PartOutline outline;
   /** Outlier-robust mode: expectation-maximisation over a Gaussian-inlier / uniform-outlier mixture of the
     * radial distances, with annealed inlier scale, alternating with weighted Levenberg-Marquardt. */
   bool robust {false};

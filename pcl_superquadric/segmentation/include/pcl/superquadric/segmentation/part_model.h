@@ -4,7 +4,6 @@
  */
 #pragma once
 
-#include <pcl/superquadric/fitting/part_outline.h>
 #include <pcl/superquadric/common/point_types.h>
 #include <pcl/superquadric/common/superquadric_part.h>
 
@@ -51,19 +50,11 @@ public:
   clone () const = 0;
 };
 
-/** \brief What is known of how a part's points were seen: the sensor's position and, when they come from an
-  * organized image, points in the space the sensor saw through beside them (seenFreeSpace() in seen_free_space.h):
-  * the part's solid should not contain those. */
+/** \brief What is known of how a part's points were seen: the sensor's position in the points' frame. */
 struct PartView
 {
   /** The sensor's position in the points' frame. */
   Eigen::Vector3d view_point {Eigen::Vector3d::Zero ()};
-  /** 3xM points in seen free space, in the points' frame (empty when unknown). */
-  Eigen::Matrix3Xd free_space {3, 0};
-  /** How deep inside the solid a free-space point may lie without cost (cloud units, >= 0): the noise's reach. */
-  double free_space_margin {0.0};
-  /** The outline of the points' region in the image (regionOutline() in region_outline.h; empty when unknown). */
-  PartOutline outline;
 };
 
 /** \brief A family of part models: fits models of its kind to points. The segmenter works through this
@@ -128,32 +119,10 @@ public:
     return refineModel (points, previous, &view);
   }
 
-  /** \brief refine() for points seen as \a view tells: from its view point, with the free space seen beside them
-    * (the superquadric family's free-space term uses it: the solid should not fill space the sensor saw through).
-    * The segmenter calls this one.
-    * \param[in] points 3xN finite points
-    * \param[in] previous the part's model so far (of this family)
-    * \param[in] view a finite view point, finite free-space points and a finite margin >= 0
-    * \return the model, or nullptr when the points cannot be fitted
-    */
-  std::unique_ptr<PartModel>
-  refine (const Eigen::Matrix3Xd &points, const PartModel &previous, const PartView &view) const
-  {
-    return refineModel (points, previous, &view);
-  }
-
-  /** \brief True when refine() uses a PartView's outline or free space; the segmenter computes them only then
-    * (false by default). */
-  virtual bool
-  usesRegionView () const
-  {
-    return false;
-  }
-
 protected:
   /** \brief What refine() does: by default fit (points, &previous). A family whose warm starts can carry a shape
     * from a small seed that the whole region no longer supports lets a fresh fit compete (the superquadric family
-    * does), and a family may use the view (the line of sight, the free space seen beside the points).
+    * does), and a family may use the view (the line of sight).
     * \param[in] points 3xN finite points
     * \param[in] previous the part's model so far (of this family)
     * \param[in] view how the points were seen, or nullptr when unknown

@@ -44,8 +44,7 @@ public:
   /** \brief Set the fit options. */
   void setFitOptions (const FitOptions &options) { options_ = options; }
   /** \brief Get the fit options. The growing fits (fit()) use them as they are; the final fit (refine()) adds the
-    * one-sided restarts (finalFitOptions()), the depth prior and the free-space term below, whatever the options'
-    * own. */
+    * one-sided restarts (finalFitOptions()) and the depth prior below, whatever the options' own. */
   const FitOptions &getFitOptions () const { return options_; }
 
   /** \brief The weight of the depth prior in a part's final fit (refine(); FitOptions::depth_prior_weight,
@@ -70,45 +69,6 @@ public:
   static constexpr double kDefaultDepthPriorRatio = 1.25;
   /** The largest depth prior weight FitOptions accepts. */
   static constexpr double kMaxDepthPriorWeight = kMaxFitDepthPriorWeight;
-
-  /** \brief The weight of the free-space term in a part's final fit (refine() with a PartView that has free-space
-    * points; FitOptions::free_space_weight): the superquadric should not fill space the sensor saw through beside
-    * the part (it would have hidden what the sensor saw there). 0 = off.
-    * \param[in] weight in [0, kMaxDepthPriorWeight] (kDefaultFreeSpaceWeight by default); another value is refused
-    *            with PCL_ERROR and the weight kept */
-  void setFreeSpaceWeight (double weight);
-  /** \brief Get the weight of the final fit's free-space term. */
-  double getFreeSpaceWeight () const { return free_space_weight_; }
-
-  /** \brief The weight of the silhouette prior in a part's final fit (refine() with a PartView that has an
-    * outline; FitOptions::silhouette_prior_weight, SilhouettePrior): the superquadric may not reach past its
-    * region's outline where the part visibly ends without paying for it. 0 = off.
-    * \param[in] weight in [0, kMaxDepthPriorWeight] (kDefaultSilhouettePriorWeight by default); another value is
-    *            refused with PCL_ERROR and the weight kept */
-  void setSilhouettePriorWeight (double weight);
-  /** \brief Get the weight of the final fit's silhouette prior. */
-  double getSilhouettePriorWeight () const { return silhouette_prior_weight_; }
-  /** \brief The silhouette prior's allowance beyond the points' extent, times their half extent
-    * (FitOptions::silhouette_margin).
-    * \param[in] margin in [0, 10] (kDefaultSilhouetteMargin by default); another value is refused with PCL_ERROR */
-  void setSilhouetteMargin (double margin);
-  /** \brief Get the silhouette prior's margin. */
-  double getSilhouetteMargin () const { return silhouette_margin_; }
-
-  /** The final fit's silhouette prior weight by default: off. (On the realistic figurine scans it brings the parts'
-    * volumes closer to the truth, but the figurine end to end with constraints learned from the segmentation gets
-    * false positives in the complex scenes; README, Segmentation.) 1 weighs an excess of 1 mm as every point 1 mm
-    * off the surface. */
-  static constexpr double kDefaultSilhouettePriorWeight = 0.0;
-  /** The silhouette prior's margin by default. */
-  static constexpr double kDefaultSilhouetteMargin = 0.1;
-  /** A final fit with the silhouette prior whose RMS radial distance exceeds this times that of the part's previous
-    * model is redone without it (the points say the part is wider than its region: something hides it). */
-  static constexpr double kSilhouetteRmsRatio = 1.5;
-
-  /** The final fit's free-space weight by default: off (measured with the silhouette prior, see there). 1: the
-    * free-space points together weigh as much as the fitted points. */
-  static constexpr double kDefaultFreeSpaceWeight = 0.0;
 
   /** \brief The family's default fit options: FitOptions with the APPROXIMATE_DISTANCE cost and the smallest of
     * equally good restarts (restart_volume_tolerance 0.03). The regions of a
@@ -138,12 +98,9 @@ public:
   std::size_t minimumPoints () const override { return SuperquadricFitter::kMinimumPoints; }
   std::size_t parameterCount () const override { return Superquadric::kParameterCount; }
   std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
-  /** \brief True when the silhouette prior or the free-space term is on. */
-  bool usesRegionView () const override { return silhouette_prior_weight_ > 0.0 || free_space_weight_ > 0.0; }
 protected:
   /** \brief SuperquadricFitter::fitWithRestarts() with finalFitOptions(), and with the depth prior
-    * (setDepthPriorWeight()) when \a view is given, the free-space term (setFreeSpaceWeight()) when it has
-    * free-space points: the previous model competes
+    * (setDepthPriorWeight()) when \a view is given: the previous model competes
     * with fresh starts, among them the solid behind a surface seen from one side, and of the equally good the
     * smallest wins (FitOptions::restart_volume_tolerance). Only here, not in every seed's and growing fit: there
     * the one-sided starts cost 55% more time on the PCL tutorial's scene (74 superquadrics instead of 46). */
@@ -154,9 +111,6 @@ private:
   FitOptions options_;
   double depth_prior_weight_ {kDefaultDepthPriorWeight};
   double depth_prior_ratio_ {kDefaultDepthPriorRatio};
-  double free_space_weight_ {kDefaultFreeSpaceWeight};
-  double silhouette_prior_weight_ {kDefaultSilhouettePriorWeight};
-  double silhouette_margin_ {kDefaultSilhouetteMargin};
 };
 
 /** \brief A bounded plane patch: a point on the plane (the centroid), the unit normal, and the in-plane principal

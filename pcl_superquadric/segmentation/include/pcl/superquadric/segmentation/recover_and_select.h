@@ -113,9 +113,6 @@ struct RecoverAndSelectParameters
   double point_weight {1.0};
   double error_weight {0.5};
   double parameter_weight {4.0};
-  /** MDL cost of a point a description shares with one selected before it (the overlap term of recover-and-select:
-    * a description that mostly re-explains explained points is not selected). */
-  double overlap_weight {0.0};
   /** After each selection, a selected description with fewer than this fraction of its points not explained by
     * another selected one is dropped (the most redundant first). 0: off. */
   double min_exclusive_fraction {0.25};

@@ -9,6 +9,7 @@
 #include <pcl/superquadric/common/superquadric_part.h>
 
 #include <pcl/PointIndices.h>
+#include <pcl/point_types.h>
 #include <pcl/pcl_base.h>
 
 #include <functional>
@@ -90,6 +91,13 @@ public:
 
   /** \brief After segment (): a label per input point (0 = unassigned, else the part's label). */
   const std::vector<std::uint32_t> &getLabels () const { return labels_; }
+
+  /** \brief After segment (): the input as a labelled cloud, as PCL's segmenters give it (LCCPSegmentation,
+    * SupervoxelClustering::getLabeledCloud): the input's points, width, height, header and sensor pose, each point
+    * with its part's label (0 = unassigned, also every point outside the indices and every invalid point).
+    * \return an empty cloud before segment () or after a failed one */
+  pcl::PointCloud<pcl::PointXYZL>::Ptr
+  getLabelledCloud () const;
 
   /** \brief After segment (): the distance threshold used (estimated or set). */
   double getUsedDistanceThreshold () const { return used_threshold_; }

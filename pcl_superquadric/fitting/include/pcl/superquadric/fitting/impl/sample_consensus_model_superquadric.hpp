@@ -41,8 +41,7 @@ SampleConsensusModelSuperquadric<PointT>::initialise ()
   model_name_ = "SampleConsensusModelSuperquadric";
   this->sample_size_ = Superquadric::kParameterCount;
   this->model_size_ = Superquadric::kParameterCount;
-  fit_options_.restarts = false;
-  fit_options_.max_iterations = 30;
+  fit_options_ = defaultFitOptions ();
 }
 
 template <typename PointT>

@@ -92,5 +92,31 @@ SuperquadricSegmentation<PointT>::segment (std::vector<pcl::PointIndices> &clust
   return true;
 }
 
+template <typename PointT>
+pcl::PointCloud<pcl::PointXYZL>::Ptr
+SuperquadricSegmentation<PointT>::getLabelledCloud () const
+{
+  pcl::PointCloud<pcl::PointXYZL>::Ptr cloud (new pcl::PointCloud<pcl::PointXYZL>);
+  if (!input_ || labels_.size () != input_->size ())
+    return cloud;
+  cloud->resize (input_->size ());
+  for (std::size_t i = 0; i < input_->size (); ++i)
+  {
+    pcl::PointXYZL &q = (*cloud)[i];
+    const PointT &p = (*input_)[i];
+    q.x = p.x;
+    q.y = p.y;
+    q.z = p.z;
+    q.label = labels_[i];
+  }
+  cloud->width = input_->width;
+  cloud->height = input_->height;
+  cloud->is_dense = input_->is_dense;
+  cloud->header = input_->header;
+  cloud->sensor_origin_ = input_->sensor_origin_;
+  cloud->sensor_orientation_ = input_->sensor_orientation_;
+  return cloud;
+}
+
 } // namespace superquadric
 } // namespace pcl

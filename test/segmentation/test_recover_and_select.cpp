@@ -310,4 +310,23 @@ TEST (SuperquadricSegmentation, ClustersPartsAndLabelsAgree)
   }
   EXPECT_TRUE (has_plane);
   EXPECT_TRUE (has_superquadric);
+
+  // The labelled cloud, as PCL's segmenters give it: the input's layout and pose, the labels of getLabels ().
+  cloud->sensor_origin_ = Eigen::Vector4f (0.1f, 0.2f, 0.3f, 0.0f);
+  const pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = seg.getLabelledCloud ();
+  ASSERT_EQ (labelled->size (), cloud->size ());
+  EXPECT_EQ (labelled->width, cloud->width);
+  EXPECT_EQ (labelled->height, cloud->height);
+  EXPECT_EQ (labelled->sensor_origin_, cloud->sensor_origin_);
+  std::size_t labelled_points = 0;
+  for (std::size_t i = 0; i < cloud->size (); ++i)
+  {
+    EXPECT_EQ ((*labelled)[i].label, seg.getLabels ()[i]);
+    if (std::isfinite ((*cloud)[i].x))
+      EXPECT_EQ ((*labelled)[i].x, (*cloud)[i].x);
+    labelled_points += (*labelled)[i].label != 0;
+  }
+  EXPECT_GT (labelled_points, cloud->size () / 4);
+  SuperquadricSegmentation<pcl::PointXYZRGB> fresh;
+  EXPECT_TRUE (fresh.getLabelledCloud ()->empty ()); // before segment ()
 }

@@ -28,12 +28,6 @@ cmp "$work/parts.pcd" "$work/parts1.pcd"
 "$bin/pcl_sq_segment" "$scan" "$work/labels_p0.pcd" "$work/parts_p0.pcd" -depth_prior 0 > /dev/null 2>&1
 cmp "$work/labels.pcd" "$work/labels_p0.pcd"
 if cmp -s "$work/parts.pcd" "$work/parts_p0.pcd"; then echo "-depth_prior 0 changed no part"; exit 1; fi
-# So do the silhouette prior and the free-space term (off by default); both threads counts give the same parts.
-"$bin/pcl_sq_segment" "$scan" "$work/labels_s.pcd" "$work/parts_s.pcd" -silhouette 1 -fit_free_space 1 > /dev/null 2>&1
-"$bin/pcl_sq_segment" "$scan" "$work/labels_s1.pcd" "$work/parts_s1.pcd" -silhouette 1 -fit_free_space 1 -threads 1 > /dev/null 2>&1
-cmp "$work/labels.pcd" "$work/labels_s.pcd"
-cmp "$work/parts_s.pcd" "$work/parts_s1.pcd"
-if cmp -s "$work/parts.pcd" "$work/parts_s.pcd"; then echo "-silhouette 1 -fit_free_space 1 changed no part"; exit 1; fi
 # The evaluation tool reads the result.
 "$bin/pcl_sq_evaluate_segmentation" "$scan" "$work/labels.pcd" | tail -1 | grep -q "^hoover T=0.80"
 echo precious > "$work/keep.pcd"
@@ -55,9 +49,6 @@ expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -famili
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -depth_prior -1
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -depth_prior abc
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -depth_ratio 0
-expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -silhouette -1
-expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -silhouette nan
-expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -fit_free_space 2e6
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd"
 expect_fail "$bin/pcl_sq_segment" "$scan" "$work/keep.pcd" "$work/p.pcd" -label_image "$scan"
 echo "tools_segment: 1 passed, 0 failed"

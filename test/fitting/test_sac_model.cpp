@@ -9,6 +9,7 @@
 #include <pcl/common/point_tests.h>
 #include <pcl/sample_consensus/lmeds.h>
 #include <pcl/sample_consensus/ransac.h>
+#include <pcl/sample_consensus/sac_model_sphere.h>
 
 #include <gtest/gtest.h>
 
@@ -74,6 +75,27 @@ TYPED_TEST (SacModelContract, CountEqualsSelectionAndFillsErrors)
   EXPECT_EQ (model.getModelSize (), 11u);
   EXPECT_EQ (model.getModelType (), SACMODEL_SUPERQUADRIC);
   EXPECT_EQ (model.getClassName (), "SampleConsensusModelSuperquadric");
+  EXPECT_TRUE (isSuperquadricModel (model));
+  pcl::SampleConsensusModelSphere<TypeParam> sphere (cloud);
+  EXPECT_FALSE (isSuperquadricModel (sphere));
+  EXPECT_NE (sphere.getModelType (), model.getModelType ());
+}
+
+TYPED_TEST (SacModelContract, DefaultFitOptionsAreTheModelsOwn)
+{
+  // The model starts from defaultFitOptions (), and setting them back changes nothing; FitOptions {} is the
+  // fitter's default (100 iterations), not the model's (30).
+  const auto cloud = toCloud<TypeParam> (test::noisySurface (truth (), 200, 0.005, 3));
+  SampleConsensusModelSuperquadric<TypeParam> model (cloud);
+  const FitOptions defaults = SampleConsensusModelSuperquadric<TypeParam>::defaultFitOptions ();
+  EXPECT_EQ (model.getFitOptions ().max_iterations, defaults.max_iterations);
+  EXPECT_EQ (defaults.max_iterations, 30);
+  EXPECT_NE (FitOptions ().max_iterations, defaults.max_iterations);
+  FitOptions changed = defaults;
+  changed.cost = FitCost::APPROXIMATE_DISTANCE;
+  model.setFitOptions (changed);
+  EXPECT_EQ (model.getFitOptions ().max_iterations, 30);
+  EXPECT_EQ (model.getFitOptions ().cost, FitCost::APPROXIMATE_DISTANCE);
 }
 
 TYPED_TEST (SacModelContract, OptimizeAcceptsSameVectorInAndOut)

@@ -27,14 +27,6 @@ struct FamilyTraits;
 template <>
 struct FamilyTraits<SuperquadricFamily>
 {
-  /** Turns on what the family can take from a view of the points' region (off by default). */
-  static void
-  useTheView (SuperquadricFamily &family)
-  {
-    family.setSilhouettePriorWeight (1.0);
-    family.setFreeSpaceWeight (1.0);
-  }
-
   static Eigen::Matrix3Xd
   exactSample (std::mt19937 &rng)
   {
@@ -64,11 +56,6 @@ struct FamilyTraits<SuperquadricFamily>
 template <>
 struct FamilyTraits<PlaneFamily>
 {
-  static void
-  useTheView (PlaneFamily &)
-  {
-  }
-
   static Eigen::Matrix3Xd
   exactSample (std::mt19937 &rng)
   {
@@ -249,30 +236,6 @@ TYPED_TEST (PartModelContract, RefineSeenFromAViewPointStillFitsExactPoints)
     EXPECT_EQ (seen->type (), this->family.type ());
     EXPECT_LT (maxDistance (*seen, points), 1e-4);
   }
-}
-
-TYPED_TEST (PartModelContract, RefineWithAViewOfItsRegionStillFitsExactPoints)
-{
-  // A view of the points' region (PartView: the outline, every point ending the part, and free space just outside
-  // the points, as seen around a region) lets a family use the region's silhouette and the space seen empty; points
-  // exactly on a model of the family are still fitted exactly.
-  const Eigen::Matrix3Xd points = FamilyTraits<typename TypeParam::Family>::exactSample (this->rng);
-  typename TypeParam::Family family;
-  FamilyTraits<typename TypeParam::Family>::useTheView (family);
-  const auto first = family.fit (points, nullptr);
-  ASSERT_TRUE (first);
-  const Eigen::Vector3d centre = points.rowwise ().mean ();
-  PartView view;
-  view.view_point = centre + 10.0 * Eigen::Vector3d (1.0, 1.0, 0.5).normalized ();
-  view.outline.points = points;
-  view.outline.ends.assign (static_cast<std::size_t> (points.cols ()), 1);
-  view.free_space = (points.colwise () - centre) * 1.5;
-  view.free_space.colwise () += centre;
-  view.free_space_margin = 0.01;
-  const auto seen = family.refine (points, *first, view);
-  ASSERT_TRUE (seen);
-  EXPECT_EQ (seen->type (), family.type ());
-  EXPECT_LT (maxDistance (*seen, points), 1e-4);
 }
 
 TYPED_TEST (PartModelContract, DeterministicAndThreadSafe)

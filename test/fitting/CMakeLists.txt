@@ -1,0 +1,4 @@
+# Suites of the fitting module: the fitter, the depth prior and the sample-consensus model.
+pcl_sq_add_gtest(test_fitting LIBS pcl_superquadric_fitting pcl_superquadric_segmentation pcl_superquadric_simulation)
+pcl_sq_add_gtest(test_sac_model LIBS pcl_superquadric_fitting)
+pcl_sq_add_gtest(test_depth_prior LIBS pcl_superquadric_fitting pcl_superquadric_segmentation pcl_superquadric_simulation)

@@ -1,0 +1,7 @@
+# Suites of the segmentation module: recover-and-select, part model families, evaluation, real scans.
+pcl_sq_add_gtest(test_recover_and_select LIBS pcl_superquadric_segmentation pcl_superquadric_simulation)
+pcl_sq_add_gtest(test_segmentation_evaluation LIBS pcl_superquadric_segmentation)
+pcl_sq_add_gtest(test_part_model_contract LIBS pcl_superquadric_segmentation pcl_superquadric_io)
+pcl_sq_add_gtest(test_depth_quantisation LIBS pcl_superquadric_segmentation)
+pcl_sq_add_gtest(test_part_seam LIBS pcl_superquadric_segmentation)
+pcl_sq_add_gtest(test_real_data LIBS pcl_superquadric_segmentation pcl_io)
