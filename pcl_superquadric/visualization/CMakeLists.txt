@@ -27,9 +27,13 @@ foreach(_component IN LISTS PCL_SQ_VTK_COMPONENTS)
 endforeach()
 
 add_library(pcl_superquadric_visualization SHARED
+  src/camera_framing.cpp
+  src/cloud_decoding.cpp
   src/display.cpp
   src/palette.cpp
+  src/render_process.cpp
   src/scene_renderer.cpp
+  src/tessellation.cpp
 )
 target_include_directories(pcl_superquadric_visualization PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
