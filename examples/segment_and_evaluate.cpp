@@ -6,6 +6,7 @@
  * scan's own ground-truth labels, and how close each correctly detected part's superquadric comes to the true one
  * (comparePartShapes).
  */
+#include <pcl/superquadric/io/superquadric_io.h>
 #include <pcl/superquadric/segmentation/part_shape_evaluation.h>
 #include <pcl/superquadric/segmentation/segmentation_evaluation.h>
 #include <pcl/superquadric/segmentation/superquadric_segmentation.h>

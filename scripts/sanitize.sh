@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sanitizer build: configures build-asan/ with -DPCL_SQ_SANITIZE=ON (AddressSanitizer + UndefinedBehavior-
 # Sanitizer, RelWithDebInfo at -O1, no benchmarks) and runs the whole ctest suite there with leak checking, but
-# for the tests labelled "long" (people_end_to_end: ten minutes of the code the other tests run, which under the
-# sanitizers would take most of CI's time).
+# for people_end_to_end (ten minutes of the code the other tests run, which under the sanitizers would take most of
+# CI's time).
 # Any ASan/UBSan/LSan report fails the test that produced it: the sanitizers exit with status 86 (not 1, which
 # the bad-input tests expect), UBSan does not recover. Leaks are checked in every test program (no test turns
 # detect_leaks off; test_render's in-process renders are clean since the visualization library keeps Mesa's DRI
@@ -29,7 +29,7 @@ cmake --build "$build" -j "$jobs"
 built=$(date +%s)
 cd "$build"
 status=0
-ctest --output-on-failure -j "$jobs" --timeout 1800 -LE long "$@" || status=$?
+ctest --output-on-failure -j "$jobs" --timeout 1800 -E "^people_end_to_end\$" "$@" || status=$?
 end=$(date +%s)
 echo "[sanitize] build $((built - start)) s, ctest $((end - built)) s, total $((end - start)) s, status $status"
 exit $status

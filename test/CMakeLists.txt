@@ -12,7 +12,7 @@ set(PCL_SQ_TEST_SUPPORT_DIR ${CMAKE_CURRENT_SOURCE_DIR}/support)
 function(pcl_sq_add_gtest name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} pcl_io GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${PCL_SQ_TEST_SUPPORT_DIR})
   target_compile_definitions(${name} PRIVATE PCL_SQ_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              PCL_SQ_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")

@@ -13,6 +13,8 @@
 
 namespace pcl_sq_tools
 {
+class OptionTable;
+
 /** -depth_prior and -depth_ratio as given (the family's defaults when absent). */
 struct DepthPriorOptions
 {
@@ -29,6 +31,15 @@ printDepthPriorHelp ();
 /** Parses -depth_prior W (in [0, 1e6], 0 = off) and -depth_ratio R (in (0, 100]); prints a clear error naming \a tool and returns false on a bad value. */
 bool
 parseDepthPriorOptions (int argc, char **argv, const char *tool, DepthPriorOptions &options);
+
+/** Adds -depth_prior W and -depth_ratio R to \a table (values checked), read into \a options, which start from the
+  * superquadric family's defaults; options.given is set by depthPriorGiven (). */
+void
+addDepthPriorOptions (OptionTable &table, DepthPriorOptions &options);
+
+/** True when -depth_prior or -depth_ratio was given. */
+bool
+depthPriorGiven (const OptionTable &table);
 
 /** The segmenter's families with those options: planes (unless \a superquadrics_only) and superquadrics. */
 std::vector<std::shared_ptr<const pcl::superquadric::PartModelFamily>>

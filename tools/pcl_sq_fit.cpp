@@ -157,9 +157,10 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "need at least 11 finite points to fit a superquadric, got " +
                                           std::to_string (points.cols ()));
 
-  options.view_point = loaded.origin.head<3> ().cast<double> ();
   pcl_sq_tools::Stage fitting ("Fitting");
-  const sq::FitResult fit = sq::SuperquadricFitter (options).fit (points);
+  sq::SuperquadricFitter fitter (options);
+  fitter.setViewPoint (loaded.origin.head<3> ().cast<double> ());
+  const sq::FitResult fit = fitter.fit (points);
   fitting.done (std::to_string (fit.iterations) + " iterations, " + (fit.converged ? "converged" : "not converged"));
   if (!fit.success)
     return pcl_sq_tools::fail (kTool, "cannot fit a superquadric: " + fit.message);

@@ -2,6 +2,7 @@
  * pcl_sq_segment: recover-and-select segmentation of an organized range image into superquadric parts and planes.
  */
 #include "depth_prior_options.h"
+#include "option_table.h"
 #include "sensor_preset.h"
 #include "tool_common.h"
 
@@ -33,69 +34,6 @@ namespace sq = pcl::superquadric;
 namespace
 {
 const char *const kTool = "pcl_sq_segment";
-
-void
-printHelp (const char *name)
-{
-  const sq::RecoverAndSelectParameters d;
-  print_info ("Segment an organized range image into superquadric parts and planes (recover-and-select).\n\n"
-              "Usage: %s in.pcd labels.pcd parts.pcd [options]\n\n", name);
-  print_info ("  labels.pcd: the input cloud with every field and its sensor pose, plus a uint32 'label' field\n"
-              "              (0 = unassigned, else the part's label); an existing 'label' field is kept, renamed\n"
-              "              'input_label'.\n"
-              "  parts.pcd:  one PointSuperquadric per part, 'label' matching labels.pcd; model_type 0 is a\n"
-              "              superquadric, 1 a plane patch (normal = the rotation's local z, half extents a1 a2).\n\n");
-  print_info ("Options:\n");
-  print_info ("  -threshold D     largest point-to-model distance, cloud units; 0 = %g x the image's noise\n"
-              "                   (median RMS residual of local quadric fits to 9x9 windows); when the depth\n"
-              "                   is quantised (Kinect disparity steps, detected from the cloud along the\n"
-              "                   sensor's z axis) the noise is at least %g x the depth step at the median\n"
-              "                   depth (mOSD: 3.9-4.6 mm, 10 of 14 objects; see the README)   (default: 0)\n",
-              d.threshold_noise_factor, d.depth_step_noise_factor);
-  pcl_sq_tools::printSensorPresetHelp ();
-  print_info ("  -seed_spacing P  distance between seed windows, pixels                      (default: %d)\n", d.seed_spacing);
-  print_info ("  -seed_window P   side of a seed window, pixels                              (default: %d)\n", d.seed_window);
-  print_info ("  -min_size N      smallest part kept, points                                 (default: %d)\n", d.min_region_size);
-  print_info ("  -stages N        largest number of growing stages                           (default: %d)\n", d.max_stages);
-  print_info ("  -min_growth F    a part stops growing when a stage adds under this fraction of its\n"
-              "                   points (converged); 0 = while any point is added          (default: %g)\n",
-              d.min_growth_fraction);
-  print_info ("  -reseed N        re-seeding passes on what is left unexplained, 0 = off      (default: %d)\n",
-              d.reseed_passes);
-  print_info ("  -families F      plane,superquadric or superquadric (the seeds' family first) (default: plane,superquadric)\n");
-  print_info ("  -smooth R        when the depth is quantised: smooth it first (edge-preserving, along the\n"
-              "                   sensor rays) over windows of radius R pixels, 0 = off; for Kinect clouds\n"
-              "                   whose depth step at the subjects' range exceeds the threshold (people at\n"
-              "                   2.4-3.8 m with -threshold 0.01: -smooth 3)                   (default: %d)\n",
-              d.smooth_radius);
-  print_info ("  -smooth_sigma S  the smoothing's range sigma, in depth steps                 (default: %g)\n",
-              d.smooth_range_sigma);
-  pcl_sq_tools::printDepthPriorHelp ();
-  print_info ("  -threads N       OpenMP threads, 0 = all cores (the result does not depend on it) (default: 0)\n");
-  print_info ("  -render F.png    also write a snapshot with pcl_sq_render (needs an X display or Xvfb)\n");
-  print_info ("  -label_image F.png  also write the label image (a colour per part, grey = unassigned,\n"
-              "                   black = no point); needs no display\n");
-  print_info ("  -h               this help\n\n");
-  print_info ("Units: thresholds are in the cloud's units (mm for the simulated scans, m for Kinect clouds); the\n"
-              "default estimate adapts to both.\n");
-}
-
-bool
-parsePositive (int argc, char **argv, const char *option, int &value, int lo, int hi)
-{
-  double v = value;
-  if (find_argument (argc, argv, option) < 0)
-    return true;
-  if (parse_argument (argc, argv, option, v) < 0)
-    v = std::numeric_limits<double>::quiet_NaN (); // given, but not a number: refused below
-  if (!(v >= lo && v <= hi) || std::floor (v) != v)
-  {
-    print_error ("[%s] Error: %s must be an integer in [%d, %d].\n", kTool, option, lo, hi);
-    return false;
-  }
-  value = static_cast<int> (v);
-  return true;
-}
 
 /** The label image: one colour per label (hues spread by the golden ratio), grey for unassigned valid points,
   * black where the cloud has no point. */
@@ -145,14 +83,56 @@ writeLabelImage (const std::string &path, const pcl::PointCloud<pcl::PointXYZ> &
 int
 main (int argc, char **argv)
 {
-  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
+  sq::RecoverAndSelectParameters parameters;
+  double threshold = 0.0;
+  int threads = 0;
+  std::string sensor_name = "auto", families = "plane,superquadric", render_path, label_image_path;
+  pcl_sq_tools::DepthPriorOptions depth_prior;
+  pcl_sq_tools::OptionTable options (
+      kTool, "Segment an organized range image into superquadric parts and planes (recover-and-select).\n\n"
+             "Usage: pcl_sq_segment in.pcd labels.pcd parts.pcd [options]\n"
+             "  labels.pcd: the input with every field and its sensor pose, plus a uint32 'label' (0 = none;\n"
+             "              an existing 'label' is kept as 'input_label'); parts.pcd: one PointSuperquadric per\n"
+             "              part (docs/formats/superquadric_pcd_format.md). Lengths in the cloud's units.\n");
+  options.section ("Options:");
+  options.add ("-threshold", "D", threshold,
+               "largest point-to-model distance; 0 = " + pcl_sq_tools::formatDefault (parameters.threshold_noise_factor) +
+                   " x the estimated noise (docs/segmentation.md)",
+               0.0);
+  pcl_sq_tools::addSensorPresetOption (options, sensor_name);
+  options.add ("-smooth", "R", parameters.smooth_radius, "smooth quantised depth first, radius R pixels; 0 = off", 0, 50);
+  options.add ("-smooth_sigma", "S", parameters.smooth_range_sigma, "the smoothing's range sigma, in depth steps", 1e-9);
+  options.add ("-min_size", "N", parameters.min_region_size, "smallest part kept, points", 1, 100000000);
+  options.custom ("-families", "F", "plane,superquadric or superquadric (the seeds' family first)", families,
+                  [&families] (const std::string &text, std::string &why) {
+                    if (text != "superquadric" && text != "plane,superquadric")
+                    {
+                      why = "must be 'plane,superquadric' or 'superquadric'";
+                      return false;
+                    }
+                    families = text;
+                    return true;
+                  });
+  pcl_sq_tools::addDepthPriorOptions (options, depth_prior);
+  options.add ("-seed_spacing", "P", parameters.seed_spacing, "distance between seed windows, pixels", 1, 1000);
+  options.add ("-seed_window", "P", parameters.seed_window, "side of a seed window, pixels", 2, 100);
+  options.add ("-stages", "N", parameters.max_stages, "largest number of growing stages", 1, 10000);
+  options.add ("-min_growth", "F", parameters.min_growth_fraction,
+               "a part stops growing when a stage adds under this fraction", 0.0, 0.999999);
+  options.add ("-reseed", "N", parameters.reseed_passes, "re-seeding passes on what is left unexplained", 0, 100);
+  options.add ("-threads", "N", threads, "OpenMP threads, 0 = all cores (the result does not depend on it)", 0, 1024);
+  options.add ("-render", "F.png", render_path, "also write a snapshot with pcl_sq_render (needs a display or Xvfb)");
+  options.add ("-label_image", "F.png", label_image_path, "also write the label image (a colour per part)");
+  if (const int status = options.handleHelp (argc, argv); status >= 0)
     return status;
-  std::string render_path, label_image_path;
-  parse_argument (argc, argv, "-render", render_path);
-  parse_argument (argc, argv, "-label_image", label_image_path);
-  const std::vector<std::string> files = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
+  std::vector<std::string> files;
+  if (!options.parse (argc, argv, files))
+    return 1;
   if (files.size () != 3)
     return pcl_sq_tools::fail (kTool, "expected three .pcd files: in.pcd labels.pcd parts.pcd (see -h)");
+  for (const std::string &file : files)
+    if (file.size () < 5 || file.compare (file.size () - 4, 4, ".pcd") != 0)
+      return pcl_sq_tools::fail (kTool, "expected three .pcd files: in.pcd labels.pcd parts.pcd, got '" + file + "'");
   const std::string &in_path = files[0];
   const std::string &labels_path = files[1];
   const std::string &parts_path = files[2];
@@ -162,46 +142,16 @@ main (int argc, char **argv)
       !pcl_sq_tools::checkNotOverwritingInputs (parts_path, {in_path}) ||
       (!label_image_path.empty () && !pcl_sq_tools::checkNotOverwritingInputs (label_image_path, {in_path})))
     return 1;
-
-  sq::RecoverAndSelectParameters parameters;
-  pcl_sq_tools::SensorPreset sensor;
-  if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
-    return 1;
-  parameters.smooth_radius = sensor.smooth;
-  double threshold = sensor.threshold;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold))
-    return 1;
-  if (!(threshold >= 0.0) || !std::isfinite (threshold))
-    return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
-  parameters.distance_threshold = threshold;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-min_growth", parameters.min_growth_fraction))
-    return 1;
-  if (!(parameters.min_growth_fraction >= 0.0 && parameters.min_growth_fraction < 1.0))
-    return pcl_sq_tools::fail (kTool, "-min_growth must be a fraction in [0, 1)");
-  int threads = 0;
-  if (!parsePositive (argc, argv, "-seed_spacing", parameters.seed_spacing, 1, 1000) ||
-      !parsePositive (argc, argv, "-seed_window", parameters.seed_window, 2, 100) ||
-      !parsePositive (argc, argv, "-min_size", parameters.min_region_size, 1, 100000000) ||
-      !parsePositive (argc, argv, "-stages", parameters.max_stages, 1, 10000) ||
-      !parsePositive (argc, argv, "-reseed", parameters.reseed_passes, 0, 100) ||
-      !parsePositive (argc, argv, "-threads", threads, 0, 1024) ||
-      !parsePositive (argc, argv, "-smooth", parameters.smooth_radius, 0, 50))
-    return 1;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-smooth_sigma", parameters.smooth_range_sigma))
-    return 1;
-  if (!(parameters.smooth_range_sigma > 0.0) || !std::isfinite (parameters.smooth_range_sigma))
-    return pcl_sq_tools::fail (kTool, "-smooth_sigma must be a positive number of depth steps");
-  if (find_argument (argc, argv, "-smooth_sigma") >= 0 && parameters.smooth_radius == 0)
+  // -sensor sets the threshold and the smoothing; -threshold and -smooth override it.
+  const pcl_sq_tools::SensorPreset sensor = pcl_sq_tools::sensorPreset (sensor_name, options.given ("-sensor"));
+  parameters.distance_threshold = options.given ("-threshold") ? threshold : sensor.threshold;
+  if (!options.given ("-smooth"))
+    parameters.smooth_radius = sensor.smooth;
+  if (options.given ("-smooth_sigma") && parameters.smooth_radius == 0)
     print_warn ("Note: -smooth_sigma has no effect without -smooth R (R > 0).\n");
-  pcl_sq_tools::DepthPriorOptions depth_prior;
-  if (!pcl_sq_tools::parseDepthPriorOptions (argc, argv, kTool, depth_prior))
-    return 1;
-  std::string families_arg = "plane,superquadric";
-  parse_argument (argc, argv, "-families", families_arg);
-  if (families_arg != "superquadric" && families_arg != "plane,superquadric")
-    return pcl_sq_tools::fail (kTool, "-families must be 'plane,superquadric' or 'superquadric'");
+  depth_prior.given = pcl_sq_tools::depthPriorGiven (options);
   sq::SuperquadricSegmentation<pcl::PointXYZ> segmentation;
-  segmentation.setFamilies (pcl_sq_tools::segmentationFamilies (depth_prior, families_arg == "superquadric"));
+  segmentation.setFamilies (pcl_sq_tools::segmentationFamilies (depth_prior, families == "superquadric"));
   if (threads > 0)
     omp_set_num_threads (threads);
 

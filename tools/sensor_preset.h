@@ -5,8 +5,12 @@
  */
 #pragma once
 
+#include <string>
+
 namespace pcl_sq_tools
 {
+class OptionTable;
+
 /** What -sensor sets. */
 struct SensorPreset
 {
@@ -27,4 +31,11 @@ printSensorPresetHelp ();
 /** Parses -sensor auto|kinect; prints a clear error naming \a tool and returns false on anything else. */
 bool
 parseSensorPreset (int argc, char **argv, const char *tool, SensorPreset &preset);
+/** Adds -sensor auto|kinect to \a table, its value read into \a name (checked). */
+void
+addSensorPresetOption (OptionTable &table, std::string &name);
+
+/** The preset that -sensor \a name stands for (\a given: whether -sensor was on the command line). */
+SensorPreset
+sensorPreset (const std::string &name, bool given);
 } // namespace pcl_sq_tools

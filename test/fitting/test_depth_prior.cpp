@@ -134,8 +134,11 @@ TEST (DepthPrior, FitOptionsAreValidated)
   options.depth_prior_ratio = 0.0;
   EXPECT_FALSE (SuperquadricFitter (options).fit (points).success);
   options.depth_prior_ratio = 1.25;
-  options.view_point = Eigen::Vector3d (std::nan (""), 0.0, 0.0);
-  EXPECT_FALSE (SuperquadricFitter (options).fit (points).success);
+  SuperquadricFitter blind (options);
+  blind.setViewPoint (Eigen::Vector3d (std::nan (""), 0.0, 0.0));
+  result = blind.fit (points);
+  EXPECT_FALSE (result.success);
+  EXPECT_NE (result.message.find ("view point"), std::string::npos) << result.message;
 }
 
 TEST (DepthPrior, KeepsTheBodyPartsOfAKinectPersonAboutAsDeepAsTheyAre)
@@ -207,9 +210,8 @@ TEST (DepthPrior, FitterPaysForTheExcessAndReportsIt)
   const Superquadric deep (Eigen::Vector3d (0.1, 0.15, 0.4), 0.2, 0.2, Eigen::Vector3d (0.0, 0.0, 2.4),
                            Eigen::Matrix3d::Identity ());
   FitOptions options = SuperquadricFamily::finalFitOptions ();
-  options.view_point = Eigen::Vector3d::Zero ();
   options.depth_prior_ratio = 0.5;
-  const DepthPrior prior (points, options.view_point, options.depth_prior_ratio, 1.0);
+  const DepthPrior prior (points, Eigen::Vector3d::Zero (), options.depth_prior_ratio, 1.0);
   ASSERT_TRUE (prior.active ());
   EXPECT_NEAR (prior.cap (), 0.5 * 0.1, 0.003);
 

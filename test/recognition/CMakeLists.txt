@@ -1,6 +1,6 @@
 # Suites of the recognition module: search, verification, free space, grouping, learning.
 pcl_sq_add_gtest(test_recognition LIBS pcl_superquadric_recognition pcl_superquadric_simulation)
-pcl_sq_add_gtest(test_free_space_check LIBS pcl_superquadric_recognition)
+pcl_sq_add_gtest(test_free_space_check LIBS pcl_superquadric_recognition pcl_kdtree)
 pcl_sq_add_gtest(test_object_model_from_fit LIBS pcl_superquadric_recognition)
 pcl_sq_add_gtest(test_model_learning LIBS pcl_superquadric_recognition)
 pcl_sq_add_gtest(test_part_grouping LIBS pcl_superquadric_recognition pcl_superquadric_simulation)

@@ -3,6 +3,7 @@
  */
 #include <pcl/superquadric/common/object_model.h>
 #include <pcl/superquadric/simulation/part_deformation.h>
+#include <pcl/superquadric/io/superquadric_io.h>
 #include <pcl/superquadric/simulation/range_scanner.h>
 #include <pcl/superquadric/simulation/ray_casting.h>
 #include <pcl/superquadric/simulation/scene_description.h>

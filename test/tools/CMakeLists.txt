@@ -9,7 +9,7 @@ add_test(NAME tools_segment
 set_tests_properties(tools_segment PROPERTIES TIMEOUT 600)
 add_test(NAME tools_recognize
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_recognize.sh $<TARGET_FILE_DIR:pcl_sq_recognize> ${PROJECT_SOURCE_DIR}/data)
-set_tests_properties(tools_recognize PROPERTIES TIMEOUT 600)
+set_tests_properties(tools_recognize PROPERTIES TIMEOUT 600 LABELS long)
 # Learned constraints vs Table 3 on a dozen scans made in the test (a reduced scripts/compare_learned_model.sh).
 add_test(NAME tools_learn_model
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_learn_model.sh $<TARGET_FILE_DIR:pcl_sq_learn_model> ${PROJECT_SOURCE_DIR})
@@ -26,7 +26,7 @@ set_tests_properties(tools_kinect PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb)
 # The human model (data/models/human.json) on Kinect-scale people scans, ground-truth parts (about 25 s).
 add_test(NAME tools_human_model
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_human_model.sh $<TARGET_FILE_DIR:pcl_sq_make_sets> ${PROJECT_SOURCE_DIR})
-set_tests_properties(tools_human_model PROPERTIES TIMEOUT 600)
+set_tests_properties(tools_human_model PROPERTIES TIMEOUT 600 LABELS long)
 add_test(NAME tools_evaluate_segmentation
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_evaluate_segmentation.sh
                  $<TARGET_FILE_DIR:pcl_sq_evaluate_segmentation> ${PROJECT_SOURCE_DIR}/data)
@@ -35,7 +35,7 @@ add_test(NAME tools_evaluate_segmentation
 add_test(NAME tools_bad_input_corpus
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_bad_input_corpus.sh $<TARGET_FILE_DIR:pcl_sq_fit>
                  ${CMAKE_CURRENT_SOURCE_DIR}/bad_input ${PROJECT_SOURCE_DIR}/data)
-set_tests_properties(tools_bad_input_corpus PROPERTIES TIMEOUT 1800)
+set_tests_properties(tools_bad_input_corpus PROPERTIES TIMEOUT 1800 LABELS long)
 # Tools with several outputs write all of them or none (sq::AtomicFileSet).
 add_test(NAME tools_all_or_nothing
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/tools_all_or_nothing.sh $<TARGET_FILE_DIR:pcl_sq_fit>

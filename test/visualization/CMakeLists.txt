@@ -33,7 +33,7 @@ if(TARGET pcl_sq_render)
              COMMAND bash ${PROJECT_SOURCE_DIR}/test/tools/tools_recognize_render.sh $<TARGET_FILE_DIR:pcl_sq_recognize>
                      ${PROJECT_SOURCE_DIR}/data)
     set_tests_properties(tools_recognize_render PROPERTIES TIMEOUT 300 RESOURCE_LOCK xvfb
-                         SKIP_RETURN_CODE 77)
+                         SKIP_RETURN_CODE 77 LABELS long)
   endif()
   set(_pcl_sq_render_check ${PROJECT_SOURCE_DIR}/test/tools/render_tool_check.cmake)
   set(_pcl_sq_render_modes no_display no_xvfb bad_input)

@@ -55,13 +55,13 @@ subsample (const Eigen::Matrix3Xd &points, Eigen::Index count)
   * allow it (a distance cost, the full mode, not robust). */
 ViewPriors
 viewPriorsFor (const Eigen::Matrix3Xd &normalised, const Eigen::Vector3d &centre, double scale,
-               const FitOptions &options)
+               const FitOptions &options, const Eigen::Vector3d &view_point)
 {
   ViewPriors priors;
   if (options.robust || options.mode != FitMode::FULL || options.cost == FitCost::SOLINA_BAJCSY)
     return priors;
   if (options.depth_prior_weight > 0.0)
-    priors.depth = DepthPrior (normalised, (options.view_point - centre) / scale, options.depth_prior_ratio,
+    priors.depth = DepthPrior (normalised, (view_point - centre) / scale, options.depth_prior_ratio,
                                options.depth_prior_weight);
   return priors;
 }
@@ -98,9 +98,8 @@ invalidOptions (const FitOptions &options)
   if (!(options.restart_volume_tolerance >= 0.0) || !std::isfinite (options.restart_volume_tolerance))
     return "invalid fit options: need restart_volume_tolerance >= 0";
   if (!(options.depth_prior_weight >= 0.0) || !(options.depth_prior_weight <= kMaxFitDepthPriorWeight) ||
-      !(options.depth_prior_ratio > 0.0) || !std::isfinite (options.depth_prior_ratio) ||
-      !options.view_point.allFinite ())
-    return "invalid fit options: need depth_prior_weight in [0, 1e6], depth_prior_ratio > 0 and a finite view_point";
+      !(options.depth_prior_ratio > 0.0) || !std::isfinite (options.depth_prior_ratio))
+    return "invalid fit options: need depth_prior_weight in [0, 1e6] and depth_prior_ratio > 0";
   return {};
 }
 
@@ -144,7 +143,7 @@ FitResult
 SuperquadricFitter::fitRestarting (const Eigen::Matrix3Xd &points, const Superquadric *initial) const
 {
   FitResult result;
-  result.message = invalidOptions (options_);
+  result.message = view_point_.allFinite () ? invalidOptions (options_) : "the view point is not finite";
   if (result.message.empty ())
     result.message = degeneracy (points, kMinimumPoints);
   if (!result.message.empty ())
@@ -167,7 +166,7 @@ SuperquadricFitter::fitRestarting (const Eigen::Matrix3Xd &points, const Superqu
   }
   // Robust restarts look at more points: with outliers left after the density filter, 256 can mislead.
   const Eigen::Matrix3Xd coarse = subsample (support, options_.robust ? 512 : 256);
-  const ViewPriors prior = viewPriorsFor (normalised, centre, scale, options_);
+  const ViewPriors prior = viewPriorsFor (normalised, centre, scale, options_, view_point_);
   Superquadric best = initialEstimate (support, 2);
   if (options_.restarts)
   {
@@ -241,7 +240,7 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
   FitResult result;
   result.model = initial;
   const int needed = options_.mode == FitMode::POSE_ONLY ? 6 : kMinimumPoints;
-  result.message = invalidOptions (options_);
+  result.message = view_point_.allFinite () ? invalidOptions (options_) : "the view point is not finite";
   if (result.message.empty ())
     result.message = degeneracy (points, needed);
   if (result.message.empty () && !initial.isValid ())
@@ -282,7 +281,7 @@ SuperquadricFitter::fitFrom (const Eigen::Matrix3Xd &points, const Superquadric 
   }
   else
   {
-    const ViewPriors prior = viewPriorsFor (normalised, centre, scale, options_);
+    const ViewPriors prior = viewPriorsFor (normalised, centre, scale, options_, view_point_);
     model = prior.depth.withinCap (model, options_.min_size_fraction);
     lm = levenbergMarquardt (normalised, nullptr, model, options_.cost, options_.mode, fit_bounds,
                              options_.max_iterations, options_.tolerance, &prior);

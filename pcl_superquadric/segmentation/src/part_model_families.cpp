@@ -44,8 +44,10 @@ SuperquadricFamily::refineModel (const Eigen::Matrix3Xd &points, const PartModel
   FitOptions options = finalFitOptions (options_);
   options.depth_prior_weight = view ? depth_prior_weight_ : 0.0;
   options.depth_prior_ratio = depth_prior_ratio_;
-  options.view_point = view ? view->view_point : Eigen::Vector3d::Zero ();
-  const FitResult result = SuperquadricFitter (options).fitWithRestarts (points, warm->getSuperquadric ());
+  SuperquadricFitter fitter (options);
+  if (view)
+    fitter.setViewPoint (view->view_point);
+  const FitResult result = fitter.fitWithRestarts (points, warm->getSuperquadric ());
   if (!result.success)
     return nullptr;
   return std::make_unique<SuperquadricPartModel> (result.model);

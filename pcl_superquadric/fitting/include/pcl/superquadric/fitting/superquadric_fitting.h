@@ -81,15 +81,14 @@ struct FitOptions
     * the segmenter's superquadric family uses 0.03). */
   double restart_volume_tolerance {0.0};
   /** Weight of the prior on the depth of a surface seen from one side (DepthPrior): with a distance cost in the
-    * full mode, a solid deeper along the line of sight from view_point than the points' extents suggest pays
+    * full mode, a solid deeper along the line of sight from the fitter's view point
+    * (SuperquadricFitter::setViewPoint) than the points' extents suggest pays
     * this times the number of points times the excess squared (the squared distances' units). 0 = off (the
     * default); not in robust mode, nor with the Solina-Bajcsy cost (its residuals are not distances). */
   double depth_prior_weight {0.0};
   /** The depth prior's cap across the line of sight, as a multiple of the points' smaller half extent there
     * (DepthPrior's ratio). */
   double depth_prior_ratio {1.25};
-  /** The sensor's position in the points' frame, for the depth prior. */
-  Eigen::Vector3d view_point {Eigen::Vector3d::Zero ()};
   /** Outlier-robust mode: expectation-maximisation over a Gaussian-inlier / uniform-outlier mixture of the
     * radial distances, with annealed inlier scale, alternating with weighted Levenberg-Marquardt. */
   bool robust {false};
@@ -137,6 +136,14 @@ public:
   void setOptions (const FitOptions &options) { options_ = options; }
   /** \brief Get the options. */
   const FitOptions &getOptions () const { return options_; }
+
+  /** \brief Set where the points were seen from: the sensor's position in the points' frame (the origin by
+    * default, PCL's default sensor origin). What the depth prior (FitOptions::depth_prior_weight) measures depth
+    * along; a property of the scan, not of the fit, hence not in FitOptions. A non-finite point makes fits fail
+    * with a message. */
+  void setViewPoint (const Eigen::Vector3d &view_point) { view_point_ = view_point; }
+  /** \brief Get the view point. */
+  const Eigen::Vector3d &getViewPoint () const { return view_point_; }
 
   /** \brief Fit from scratch (initial estimate from centroid and scatter matrix).
     * \param[in] points 3xN finite points; at least 11 for a full fit
@@ -191,6 +198,7 @@ private:
   fitFrom (const Eigen::Matrix3Xd &points, const Superquadric &initial, const std::vector<double> *density) const;
 
   FitOptions options_;
+  Eigen::Vector3d view_point_ {Eigen::Vector3d::Zero ()};
 };
 
 /** \brief Cost and gradient of a single point, exposed for tests of the analytic derivatives.
