@@ -1,20 +1,14 @@
 # shellcheck shell=bash
-# The learned mode's pipelines (README, "Held-out sets"), sourced by scripts/run_experiments.sh and
-# test/tools_recognize.sh so that both use one definition.
+# The learned mode's pipeline (README, "Held-out sets"; plain is the only one), sourced by scripts/run_experiments.sh.
 # pipeline_options NAME: sets pipeline_segment, pipeline_learn and pipeline_recognize (the extra options of
 # pcl_sq_segment, pcl_sq_learn_model and pcl_sq_recognize) and pipeline_model (the committed model in data/models that
-# relearning gives); returns 1 for a NAME that is not plain or silhouette.
+# relearning gives); returns 1 for a NAME that is not plain.
 # shellcheck disable=SC2034 # the variables are the callers'
 pipeline_options() {
   case "$1" in
     plain) # the tools' defaults; the model learned with its up axis and P at the 5% quantile
       pipeline_segment="" pipeline_learn="-up_axis 1 -p_quantile 0.05" pipeline_recognize=""
       pipeline_model=figurine_segmented.json ;;
-    silhouette) # the silhouette segmentation, depth anchoring, chain matches, curved planes, folded wildcards
-      pipeline_segment="-silhouette 1 -fit_free_space 1"
-      pipeline_learn="-anchor_depth 1"
-      pipeline_recognize="-anchor_depth 1 -chain 1 -group_planes 1.2 -wildcard_fold 1"
-      pipeline_model=figurine_silhouette.json ;;
     *) return 1 ;;
   esac
 }

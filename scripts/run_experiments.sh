@@ -4,17 +4,15 @@
 # on the superquadrics' surfaces, and on the labelled scan), and writes out/experiments/report.md (the analogue of
 # Table 5 of Krivic & Solina 2004). Usage: scripts/run_experiments.sh [-segmented] [-learned] [out_dir]   (about
 # 1.5 minutes on 2 cores; -segmented adds a mode that segments every raw scan first (pcl_sq_recognize scan.pcd ...),
-# about 10 minutes more; -learned adds the mode segmented_learned, about 10 minutes more (15 with PIPELINE=silhouette): as the paper set Table 3
+# about 10 minutes more; -learned adds the mode segmented_learned, about 10 minutes more: as the paper set Table 3
 # "on the basis of thirty superquadric reconstructions", the figurine's constraints are learned
 # (pcl_sq_learn_model -segmented -margin 0.4 -score_margin 0.5 -open_joint 3) from the segmentations of a separate learning set (pcl_sq_make_sets -sets
 # isolated -seed 7: other orientations and part deformations, the same seven postures; out_dir/learning_set) and
 # every raw scan of the isolated, complex and negatives sets is segmented (out_dir/segmentations) and searched
 # with that model, out_dir/figurine_learned.json. PIPELINE selects the learned mode's segmentation and recognition
-# (README, "Held-out sets"): plain (default) segments and recognises with the tools' defaults and learns with
-# "-up_axis 1 -p_quantile 0.05" (the up axis to the support plane, P at the 5% quantile; relearning gives
-# data/models/figurine_segmented.json, the demo's model); silhouette segments with "-silhouette 1 -fit_free_space 1",
-# learns and recognises with "-anchor_depth 1" and recognises with "-chain 1 -group_planes 1.2 -wildcard_fold 1" as
-# well (relearning gives data/models/figurine_silhouette.json). Environment: RECOGNIZE_OPTIONS, extra options of every
+# (README, "Held-out sets"): plain (the default and the only one) segments and recognises with the tools' defaults and
+# learns with "-up_axis 1 -p_quantile 0.05" (the up axis to the support plane, P at the 5% quantile; relearning gives
+# data/models/figurine_segmented.json, the demo's model). Environment: RECOGNIZE_OPTIONS, extra options of every
 # pcl_sq_recognize run; LEARN_OPTIONS, of pcl_sq_learn_model; SEGMENT_OPTIONS, of the pcl_sq_segment runs of the
 # learned mode (in place of the pipeline's); FIGURINE_LEARN_OPTIONS, the figurine learning's margins (default
 # "-margin 0.4 -score_margin 0.5 -open_joint 3", the committed models'; "" = the learner's defaults); SETS_SEED, the benchmark sets' base seed (pcl_sq_make_sets -seed; default
@@ -42,7 +40,7 @@ out="${1:-$root/out/experiments}"
 # shellcheck source=scripts/pipelines.sh
 . "$root/scripts/pipelines.sh"
 pipeline_options "${PIPELINE:-plain}" ||
-  { echo "run_experiments.sh: PIPELINE must be plain or silhouette, not '$PIPELINE'" >&2; exit 1; }
+  { echo "run_experiments.sh: PIPELINE must be plain, not '$PIPELINE'" >&2; exit 1; }
 reference_model="$root/data/models/$pipeline_model"
 sets="$root/out/benchmark_sets"
 seed_option=()

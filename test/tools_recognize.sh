@@ -140,19 +140,6 @@ fi
 grep -q '"detections": \[\]' "$work/det_s02up0.json"
 "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -cloud "$work/s02.labels.pcd" -o "$work/det_s02up180.json" -up_angle 180 > /dev/null 2>&1
 both_found "$work/det_s02up180.json"
-# The same with the silhouette pipeline (run_experiments.sh PIPELINE=silhouette, README "Held-out sets"; its options
-# and model from scripts/pipelines.sh): the scan segmented with the silhouette prior and the free-space term,
-# searched with figurine_silhouette.json, depth anchoring, chain matches, curved planes and the folded-wildcard check.
-# shellcheck source=scripts/pipelines.sh
-. "$data/../scripts/pipelines.sh"
-pipeline_options silhouette
-# shellcheck disable=SC2086 # the pipeline's options, word-split on purpose
-"$bin/pcl_sq_segment" "$scans/complex_scene02.pcd" "$work/s02s.labels.pcd" "$work/s02s.parts.pcd" $pipeline_segment \
-  > /dev/null 2>&1
-# shellcheck disable=SC2086 # the pipeline's options, word-split on purpose
-"$tool" "$work/s02s.parts.pcd" "$models/$pipeline_model" -cloud "$work/s02s.labels.pcd" -o "$work/det_s02s.json" \
-  $pipeline_recognize > /dev/null 2>&1
-both_found "$work/det_s02s.json"
 # -group_convex likewise for ridges (outward folds; two faces of a box), on the segmented scan (the ground-truth parts
 # have no piece of one part beside another), at R = 3 with the inward check off: 0 keeps fewer groups than 180, the
 # default lies between (measured: 1, 7, 8; at R = 100 over 500 groups, a minute a run).
