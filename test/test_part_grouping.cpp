@@ -51,7 +51,7 @@ struct SplitScene
 };
 
 std::vector<SuperquadricPart>
-fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::set<std::uint32_t> &as_planes = {});
+fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud);
 
 /** Scans kScene, splits the cylinder's pixels in two labels and fits every region with the segmenter's family. */
 SplitScene
@@ -81,10 +81,9 @@ makeSplitScene ()
   return scene;
 }
 
-/** Every labelled region of \a cloud fitted with the segmenter's family, as a segmenter would give the parts (the
-  * regions labelled \a as_planes with the plane family). */
+/** Every labelled region of \a cloud fitted with the segmenter's family, as a segmenter would give the parts. */
 std::vector<SuperquadricPart>
-fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::set<std::uint32_t> &as_planes)
+fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud)
 {
   std::map<std::uint32_t, std::vector<Eigen::Vector3d>> regions;
   for (const auto &p : cloud)
@@ -99,9 +98,7 @@ fitRegions (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::set<std::ui
     for (std::size_t i = 0; i < region.second.size (); ++i)
       points.col (static_cast<Eigen::Index> (i)) = region.second[i];
     std::unique_ptr<PartModel> model;
-    if (as_planes.count (region.first))
-      model = PlaneFamily ().fit (points, nullptr);
-    else if (const auto coarse = family.fit (points, nullptr))
+    if (const auto coarse = family.fit (points, nullptr))
       model = family.refine (points, *coarse, view);
     EXPECT_TRUE (model) << "label " << region.first;
     if (!model)
@@ -286,11 +283,7 @@ TEST (PartGrouping, RefusesBadInput)
            [] (PartGroupingOptions &o) { o.max_concave_fold_deg = NAN; },
            [] (PartGroupingOptions &o) { o.max_convex_fold_deg = -1.0; },
            [] (PartGroupingOptions &o) { o.max_convex_fold_deg = NAN; },
-           [] (PartGroupingOptions &o) { o.seam_band = 0; },
-           [] (PartGroupingOptions &o) { o.min_plane_recast_gain = 0.5; },
-           [] (PartGroupingOptions &o) { o.min_plane_recast_gain = -1.0; },
-           [] (PartGroupingOptions &o) { o.min_plane_recast_gain = NAN; },
-           [] (PartGroupingOptions &o) { o.min_plane_recast_gain = INFINITY; }})
+           [] (PartGroupingOptions &o) { o.seam_band = 0; }})
   {
     PartGroupingOptions options;
     change (options);
@@ -312,53 +305,6 @@ TEST (PartGrouping, RefusesBadInput)
   EXPECT_TRUE (groups.empty ());
   EXPECT_TRUE (groupAdjacentParts (scene.cloud, {}, PartGroupingOptions (), groups, error)) << error;
   EXPECT_TRUE (groups.empty ());
-}
-
-TEST (PartGrouping, ACurvedSurfaceTakenForAPlaneIsOfferedAsASuperquadricAFlatFaceIsNot)
-{
-  // The cylinder's half and the large cube's top face as planes, as a segmentation's minimum description length
-  // may describe them: the curved half fits a superquadric far better than its plane and is offered recast; the
-  // flat face fits a superquadric no better and is not.
-  const SplitScene &scene = splitScene ();
-  pcl::PointCloud<pcl::PointXYZL> cloud = scene.cloud;
-  constexpr std::uint32_t kTopLabel = 9;
-  for (auto &p : cloud)
-    if (std::isfinite (p.x) && p.label == scene.cube_label && p.z > 29.5f)
-      p.label = kTopLabel;
-  const std::vector<SuperquadricPart> parts = fitRegions (cloud, {kSplitLabel, kTopLabel});
-  for (const SuperquadricPart &part : parts)
-    if (part.label == kSplitLabel || part.label == kTopLabel)
-      ASSERT_EQ (part.type, PartModelType::PLANE);
-  const auto singles = [] (const std::vector<ScenePartGroup> &groups) {
-    std::vector<const ScenePartGroup *> found;
-    for (const ScenePartGroup &g : groups)
-      if (g.members.size () == 1)
-        found.push_back (&g);
-    return found;
-  };
-  PartGroupingOptions options;
-  std::vector<ScenePartGroup> groups;
-  std::string error;
-  ASSERT_TRUE (groupAdjacentParts (cloud, parts, options, groups, error)) << error;
-  EXPECT_TRUE (singles (groups).empty ()); // off by default
-  options.min_plane_recast_gain = 1.5;
-  ASSERT_TRUE (groupAdjacentParts (cloud, parts, options, groups, error)) << error;
-  const auto recast = singles (groups);
-  ASSERT_EQ (recast.size (), 1u);
-  EXPECT_EQ (recast[0]->members, std::vector<std::uint32_t> {kSplitLabel});
-  EXPECT_EQ (recast[0]->part.type, PartModelType::SUPERQUADRIC);
-  EXPECT_LE (recast[0]->rms * 1.5, recast[0]->members_rms);
-  // The recast half is the cylinder's: its cross-section radius within 2 mm of the truth's 12.
-  const Eigen::Vector3d a = sortedSize (recast[0]->part.model);
-  EXPECT_NEAR (a[0], 12.0, 2.0);
-  EXPECT_NEAR (a[1], 12.0, 2.0);
-  // The recast planes come after the groups: the groups themselves are those without the option.
-  options.min_plane_recast_gain = 0.0;
-  std::vector<ScenePartGroup> plain;
-  ASSERT_TRUE (groupAdjacentParts (cloud, parts, options, plain, error)) << error;
-  ASSERT_EQ (plain.size () + 1, groups.size ());
-  for (std::size_t i = 0; i < plain.size (); ++i)
-    EXPECT_EQ (plain[i].members, groups[i].members);
 }
 
 TEST (PartGrouping, RecognitionMatchesTheSplitPartAsOne)

@@ -150,15 +150,6 @@ ridge_groups_with () {
 c0=$(ridge_groups_with 0); c45=$(ridge_groups_with 45); c180=$(ridge_groups_with 180)
 echo "groups of the segmented scan at R = 3 without the fold check: ridge 0: $c0, 45: $c45, 180: $c180"
 [ -n "$c0" ] && [ -n "$c180" ] && [ "$c0" -le "$c45" ] && [ "$c45" -le "$c180" ] && [ "$c0" -lt "$c180" ]
-# -group_planes: a plane a superquadric fits G times better is also offered as that superquadric (one more group
-# at G = 1.1 on this segmentation than off: measured 5 and 6).
-recast_groups_with () {
-  "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -o "$work/det_fold.json" -cloud "$work/s02.labels.pcd" \
-    -group_planes "$1" 2>/dev/null | sed -n 's/.* \([0-9][0-9]*\) part groups.*/\1/p'
-}
-p0=$(recast_groups_with 0); p11=$(recast_groups_with 1.1)
-echo "groups of the segmented scan: plane recast off: $p0, G = 1.1: $p11"
-[ -n "$p0" ] && [ -n "$p11" ] && [ "$p0" -lt "$p11" ]
 # rejections_with NAME PHRASE OPTION VALUE: on the segmented scan, the trace's rejections saying PHRASE with OPTION
 # VALUE (detections in $work/NAME.json).
 rejections_with () {
@@ -243,9 +234,6 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_convex -1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_convex 181
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_convex nan
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_planes 0.5
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_planes 101
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_planes nan
 expect_fail "$tool" "$data/clouds/superellipsoid_one_sided.pcd" "$models/figurine.json" -o "$work/keep.json" # unorganized
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n' > "$work/xyz.pcd"
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -cloud "$work/xyz.pcd" # no label

@@ -118,11 +118,6 @@ printHelp (const char *name)
               "                     boundary (a ridge: two faces of a box, not a smooth part cut in two)\n"
               "                     are never grouped; 180 = no check                         (default: %g)\n",
               sq::PartGroupingOptions ().max_convex_fold_deg);
-  print_info ("  -group_planes G    with part grouping: also match a plane scene part alone as the superquadric\n"
-              "                     fitted to its points when that fits with at most 1/G x the plane's RMS\n"
-              "                     distance (a curved strip, such as a limb's side, taken for a plane);\n"
-              "                     0 = off, else G >= 1                                      (default: %g)\n",
-              sq::PartGroupingOptions ().min_plane_recast_gain);
   print_info ("  -threshold D       raw range image: the segmentation's distance threshold, 0 = estimate\n"
               "                     (pcl_sq_segment -threshold)                                (default: 0)\n");
   print_info ("  -smooth R          raw range image: smooth quantised depth first, radius R pixels, 0 = off\n"
@@ -181,7 +176,6 @@ main (int argc, char **argv)
   double max_detections = 16, paper_order = 0, chain = sq::SearchOptions ().chain_matches ? 1 : 0, group_parts = sq::PartGroupingOptions ().max_rms_ratio;
   double group_fold = sq::PartGroupingOptions ().max_concave_fold_deg;
   double group_convex = sq::PartGroupingOptions ().max_convex_fold_deg;
-  double group_planes = sq::PartGroupingOptions ().min_plane_recast_gain;
   const bool group_parts_given = find_argument (argc, argv, "-group_parts") >= 0;
   sq::VerificationOptions verification;
   double anchor_depth = verification.anchor_depth ? 1 : 0;
@@ -210,7 +204,6 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_convex", group_convex) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-group_planes", group_planes) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", segment_threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth))
     return 1;
@@ -279,8 +272,6 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-group_fold must be an angle in [0, 180] degrees (180 = no check)");
   if (!(group_convex >= 0 && group_convex <= 180))
     return pcl_sq_tools::fail (kTool, "-group_convex must be an angle in [0, 180] degrees (180 = no check)");
-  if (!(group_planes == 0 || (group_planes >= 1 && group_planes <= 100)))
-    return pcl_sq_tools::fail (kTool, "-group_planes must be an RMS gain in [1, 100], or 0 (off)");
   if (!(segment_threshold >= 0) || !std::isfinite (segment_threshold))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (!(smooth >= 0 && smooth <= 50) || std::floor (smooth) != smooth)
@@ -293,7 +284,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-chain", "-tolerance",
-                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-group_planes", "-threshold", "-smooth",
+                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
@@ -429,7 +420,6 @@ main (int argc, char **argv)
     grouping.max_rms_ratio = group_parts;
     grouping.max_concave_fold_deg = group_fold;
     grouping.max_convex_fold_deg = group_convex;
-    grouping.min_plane_recast_gain = group_planes;
     recognition.setPartGrouping (true);
     recognition.setPartGroupingOptions (grouping);
   }

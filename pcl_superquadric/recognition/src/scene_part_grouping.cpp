@@ -63,13 +63,11 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
       !(options.max_rms_ratio > 0.0) || !std::isfinite (options.max_rms_ratio) || !(options.min_rms >= 0.0) ||
       !std::isfinite (options.min_rms) || options.min_region_points < 1 || options.max_members < 2 ||
       options.max_candidates < 1 || !(options.max_concave_fold_deg >= 0.0) ||
-      !(options.max_convex_fold_deg >= 0.0) || options.seam_band < 1 ||
-      !(options.min_plane_recast_gain == 0.0 ||
-        (options.min_plane_recast_gain >= 1.0 && std::isfinite (options.min_plane_recast_gain))))
+      !(options.max_convex_fold_deg >= 0.0) || options.seam_band < 1)
   {
     error = "invalid part grouping options (gap factor and RMS ratio must be finite and > 0, RMS floor finite and "
             ">= 0, contact, region size, candidates and seam band >= 1, members >= 2, concave and convex folds >= 0 "
-            "degrees, plane recast gain 0 or finite and >= 1)";
+            "degrees)";
     return false;
   }
   const Eigen::Vector3d view_point = cloud.sensor_origin_.head<3> ().cast<double> ();
@@ -124,7 +122,7 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
 
   const SuperquadricFamily family;
   // One superquadric for the union of some parts' regions, kept when it explains them nearly as well as their own
-  // models do (a group), or a plane's region markedly better than its plane (a recast plane: one member).
+  // models do.
   const auto fitGroup = [&] (const std::vector<std::size_t> &members) -> std::optional<ScenePartGroup> {
     Eigen::Index total = 0;
     for (const std::size_t m : members)
@@ -153,14 +151,10 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
         largest = regions[m].size ();
         warm = std::make_unique<SuperquadricPartModel> (parts[m].model);
       }
-    const bool recast = members.size () == 1; // groups have two members or more
-    const double bound = recast ? members_rms / options.min_plane_recast_gain
-                                : options.max_rms_ratio * std::max (members_rms, options.min_rms);
     const std::unique_ptr<PartModel> coarse = family.fit (sample, warm.get ());
-    // The final fit (restarts, depth prior) costs most of the time: only for a coarse fit within twice the bound (a
-    // recast plane: within twice the plane's own RMS; the coarse fit of a curved strip is far from its final one).
-    const double coarse_bound = kCoarseRmsFactor * (recast ? members_rms : bound);
-    if (!coarse || !(rmsOf (*coarse, sample) <= coarse_bound))
+    const double bound = options.max_rms_ratio * std::max (members_rms, options.min_rms);
+    // The final fit (restarts, depth prior) costs most of the time: only for a coarse fit within twice the bound.
+    if (!coarse || !(rmsOf (*coarse, sample) <= kCoarseRmsFactor * bound))
       return std::nullopt;
     const std::unique_ptr<PartModel> model = family.refine (sample, *coarse, view_point);
     if (!model)
@@ -227,23 +221,6 @@ groupAdjacentParts (const pcl::PointCloud<pcl::PointXYZL> &cloud, const std::vec
         }
     }
     candidates = std::move (next);
-  }
-  // Recast planes: each usable plane alone, in label order.
-  if (options.min_plane_recast_gain >= 1.0)
-  {
-    std::vector<std::size_t> planes;
-    for (std::size_t i = 0; i < parts.size (); ++i)
-      if (parts[i].type == PartModelType::PLANE && usable (i))
-        planes.push_back (i);
-    std::sort (planes.begin (), planes.end (),
-               [&] (std::size_t x, std::size_t y) { return parts[x].label < parts[y].label; });
-    std::vector<std::optional<ScenePartGroup>> found (planes.size ());
-#pragma omp parallel for schedule(dynamic, 1)
-    for (std::ptrdiff_t k = 0; k < static_cast<std::ptrdiff_t> (planes.size ()); ++k)
-      found[k] = fitGroup ({planes[k]});
-    for (auto &group : found)
-      if (group)
-        groups.push_back (std::move (*group));
   }
   return true;
 }

@@ -52,21 +52,14 @@ struct PartGroupingOptions
   int max_members {4};
   /** Most groups tried per group size (the first ones in their members' label order); bounds the time. */
   int max_candidates {400};
-  /** Curved planes (beyond grouping proper; 0: off): a plane scene part is also offered alone as the superquadric
-    * fitted to its points when that superquadric's RMS radial distance is at most 1 / this factor times the
-    * plane's own RMS distance. The segmentation's minimum description length may describe a strip of a curved
-    * surface, such as the side of a limb seen from the front, as a plane when the strip is narrow; a flat face
-    * (a box's side, the table) fits a superquadric no better than a plane and is not offered. Must be 0 or >= 1. */
-  double min_plane_recast_gain {0.0};
 };
 
-/** \brief Touching scene parts that one superquadric explains nearly as well as their own models do (or one plane
-  * that a superquadric explains markedly better, PartGroupingOptions::min_plane_recast_gain). */
+/** \brief Touching scene parts that one superquadric explains nearly as well as their own models do. */
 struct ScenePartGroup
 {
   /** The superquadric fitted to the members' points (label: left for the caller; support: the points). */
   SuperquadricPart part;
-  /** The members' labels, ascending (one label for a recast plane). */
+  /** The members' labels, ascending. */
   std::vector<std::uint32_t> members;
   /** RMS radial distance of the members' points to part.model, and the members' pooled own RMS. */
   double rms {0.0};
@@ -86,10 +79,7 @@ struct ScenePartGroup
   * \param[in] cloud organized labelled range image (label = scene part label, 0 = none; NaN points skipped)
   * \param[in] parts the scene parts (unique labels)
   * \param[in] options grouping options
-  * With PartGroupingOptions::min_plane_recast_gain, every usable plane part is also fitted alone and offered when
-  * the superquadric explains it that much better than its plane (after the groups, in label order).
-  * \param[out] groups the groups: the pairs, then the groups of three, ..., each size in its members' label order,
-  *             then the recast planes
+  * \param[out] groups the groups: the pairs, then the groups of three, ..., each size in its members' label order
   * \param[out] error why no grouping was possible (unorganized cloud, invalid options, non-finite sensor pose)
   * \return false with \a error set on such input (groups empty)
   */
