@@ -2,7 +2,7 @@
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
              make_single_part_model learn_model_constraints free_space_check segment_and_evaluate depth_anchoring
              smooth_quantised_depth depth_prior silhouette_prior part_grouping part_seams chain_matches
-             folded_wildcards unseen_wildcards support_plane)
+             unseen_wildcards support_plane)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
 endforeach()
@@ -58,11 +58,6 @@ if(PCL_SQ_BUILD_TESTS)
                    ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd)
   set_tests_properties(example_support_plane PROPERTIES PASS_REGULAR_EXPRESSION
                        "support plane: part [0-9]+[^\n]*\nstanding on it: 1 detection\\(s\\), up axis [0-9.e-]+ degrees[^\n]*\nsupport turned over: [1-9][0-9]* interpretation\\(s\\) refused at the support stage, the upright reading refused")
-  add_test(NAME example_folded_wildcards
-           COMMAND example_folded_wildcards ${PROJECT_SOURCE_DIR}/data/models/figurine.json
-                   ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.gt.pcd)
-  set_tests_properties(example_folded_wildcards PROPERTIES PASS_REGULAR_EXPRESSION
-                       "shank_1 its own part: off: accepted, on: accepted\nthigh_1 a wildcard, shank_1 the head's part: off: accepted, on: joint_limits")
   add_test(NAME example_unseen_wildcards
            COMMAND example_unseen_wildcards ${PROJECT_SOURCE_DIR}/data/models/figurine.json
                    ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.pcd)

@@ -864,57 +864,6 @@ TEST (FigurineRecognition, MinConnectedMatchesIgnoresMatchesBelowAWildcard)
   EXPECT_TRUE (verifier.verify (assignment).accepted ()) << verifier.verify (assignment).reason;
 }
 
-// A thigh the segmentation missed (a wildcard) is configured towards its matched shank. Where the shank can only
-// be reached by a thigh folded up through the torso (a head taken for a shank), the interpretation is infeasible;
-// a shank reached by a thigh bent forward, as in sitting, is not.
-TEST (FigurineRecognition, AWildcardFoldedIntoItsParentIsInfeasible)
-{
-  sq::ObjectModel figurine = loadModel ("figurine.json"); // Table 2: hip 7 below the torso, thigh 21 between its
-                                                          // joints, shank centre 17 from the knee
-  figurine.verification.min_real_matches = 2;           // the torso and the shank
-  const int torso = figurine.partIndex ("torso"), shank = figurine.partIndex ("shank_1");
-  const int thigh = figurine.partIndex ("thigh_1");
-  const auto scene = [&] (const Vector3d &shank_centre) {
-    return std::vector<sq::SuperquadricPart> {part (1, {14, 10, 15}, 0.3, 0.9, {0, 0, 0}),
-                                              part (2, {6, 6, 17}, 0.3, 1.0, shank_centre)};
-  };
-  std::vector<int> assignment (figurine.parts.size (), -1);
-  assignment[torso] = 0;
-  assignment[shank] = 1;
-  const Vector3d hip (5, 0, -22);
-  sq::VerificationOptions on, off;
-  ASSERT_FALSE (off.reject_folded_wildcards); // the default
-  on.reject_folded_wildcards = true;
-  sq::InterpretationVerifier verifier;
-  verifier.setModel (figurine);
-
-  // Straight above the hip, 40 away (a thigh and a shank are 38 long): only a thigh pointing up reaches it.
-  verifier.setSceneParts (scene (hip + Vector3d (0, 0, 40)));
-  verifier.setOptions (off);
-  const sq::VerificationResult unchecked = verifier.checkStructure (assignment);
-  ASSERT_TRUE (unchecked.accepted ()) << unchecked.reason; // the configuration alone finds nothing wrong
-  const std::vector<sq::Superquadric> configured = verifier.configure (assignment);
-  EXPECT_LT ((configured[thigh].getTranslation () - (hip + Vector3d (0, 0, 7))).norm (), 1e-6); // pointing up
-  EXPECT_LT (configured[torso].insideOutside (hip + Vector3d (0, 0, 24)), 1.0); // its far end inside the torso
-  verifier.setOptions (on);
-  const sq::VerificationResult folded = verifier.checkStructure (assignment);
-  EXPECT_EQ (folded.stage, sq::VerificationStage::JOINT_LIMITS);
-  EXPECT_NE (folded.reason.find ("wildcard 'thigh_1'"), std::string::npos) << folded.reason;
-  EXPECT_NE (folded.reason.find ("'torso'"), std::string::npos) << folded.reason;
-  EXPECT_EQ (verifier.verify (assignment).stage, sq::VerificationStage::JOINT_LIMITS);
-
-  // Sitting: the knee 21 in front of the hip, the shank hanging from it.
-  verifier.setSceneParts (scene (hip + Vector3d (0, -21, -17)));
-  const sq::VerificationResult sitting = verifier.checkStructure (assignment);
-  EXPECT_TRUE (sitting.accepted ()) << sitting.reason;
-
-  // 30 above the hip: the straight line from the hip to it runs up through the torso, but a thigh swung out
-  // sideways reaches it with its far end outside the torso (a bend on the circle of knee positions).
-  verifier.setSceneParts (scene (hip + Vector3d (0, 0, 30)));
-  const sq::VerificationResult sideways = verifier.checkStructure (assignment);
-  EXPECT_TRUE (sideways.accepted ()) << sideways.reason;
-}
-
 // A wildcard hanging from a matched part is hidden or missing from the view, so somewhere it could hang lies out of
 // sight; where the sensor saw through every such place, the interpretation is not a view of the object.
 TEST (FigurineRecognition, AWildcardSeenThroughWhereverItCouldHangRejectsTheInterpretation)

@@ -156,15 +156,6 @@ rejections_with () {
   "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -o "$work/$1.json" -cloud "$work/s02.labels.pcd" \
     -trace "$3" "$4" 2>&1 | grep -c "$2" || true
 }
-# -wildcard_fold 1 (default 0): interpretations whose unmatched part could only reach its matched child folded into
-# its parent are rejected, and said so in the trace (measured on this segmentation: 3 at 1, none at 0); the
-# figurines found stay the same.
-w0=$(rejections_with det_wf0 "without folding into" -wildcard_fold 0)
-w1=$(rejections_with det_wf1 "without folding into" -wildcard_fold 1)
-echo "folded-wildcard rejections on the segmented scan: off $w0, on $w1"
-[ "$w0" -eq 0 ] && [ "$w1" -gt 0 ]
-grep -c '"model": "figurine"' "$work/det_wf0.json" | grep -qx 2
-grep -c '"model": "figurine"' "$work/det_wf1.json" | grep -qx 2
 # -unseen_free_space F (default 0.3): an interpretation whose unmatched part hanging from a matched one would lie
 # where the sensor saw through wherever it could hang is rejected, and said so in the trace (measured on this
 # segmentation: none at 1 and at the default, 13 at 0, which allows no seen-through sample at all); the figurines
@@ -223,8 +214,6 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain 2
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -anchor_depth 2
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -wildcard_fold 2
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -wildcard_fold nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts -1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts 101
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts nan

@@ -102,8 +102,6 @@ printHelp (const char *name)
               o.verification.centre_tolerance_factor);
   print_info ("  -anchor_depth 0|1    E/D_i: depth anchoring, as pcl_sq_recognize's      (default: %d)\n",
               o.verification.anchor_depth ? 1 : 0);
-  print_info ("  -wildcard_fold 0|1   E/D_i: the folded-wildcard check, as pcl_sq_recognize's (default: %d)\n",
-              o.verification.reject_folded_wildcards ? 1 : 0);
   print_info ("  -all_constraints     also learn S and H for every part and D to each joint parent\n");
   print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");
   print_info ("  -smooth R            segmentation: smooth quantised depth first over radius R pixels, 0 = off\n"
@@ -218,7 +216,6 @@ main (int argc, char **argv)
   int object = -1, verification = 1, connected = 1, threads = 0;
   int anchor_depth = options.verification.anchor_depth ? 1 : 0;
   int up_axis = options.learn_up_axis ? 1 : 0;
-  int wildcard_fold = options.verification.reject_folded_wildcards ? 1 : 0;
   pcl_sq_tools::SensorPreset sensor;
   if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
     return 1;
@@ -241,7 +238,6 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-up_axis", up_axis) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-wildcard_fold", wildcard_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threads", threads))
@@ -283,9 +279,6 @@ main (int argc, char **argv)
   if (up_axis != 0 && up_axis != 1)
     return pcl_sq_tools::fail (kTool, "-up_axis must be 0 or 1");
   options.learn_up_axis = up_axis == 1;
-  if (wildcard_fold != 0 && wildcard_fold != 1)
-    return pcl_sq_tools::fail (kTool, "-wildcard_fold must be 0 or 1");
-  options.verification.reject_folded_wildcards = wildcard_fold == 1;
   if (!inRange (threshold, 0.0, 1e15))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (smooth < 0 || smooth > 50)
@@ -307,7 +300,7 @@ main (int argc, char **argv)
   std::vector<std::string> scans, models;
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
-                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-anchor_depth", "-up_axis", "-wildcard_fold", "-threshold",
+                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-anchor_depth", "-up_axis", "-threshold",
                                       "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-silhouette",
                                       "-fit_free_space", "-sensor"};
   std::string unexpected;

@@ -101,10 +101,6 @@ printHelp (const char *name)
               "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
               "                     0 = the scene superquadrics' centres (the paper's Eq. 3)  (default: %d)\n",
               v.anchor_depth ? 1 : 0);
-  print_info ("  -wildcard_fold 0|1 1 = an interpretation fails when a wildcard (an unmatched part) cannot reach\n"
-              "                     its matched child without folding into the part it hangs from (a missed\n"
-              "                     thigh configured up through the torso); 0 = no check     (default: %d)\n",
-              v.reject_folded_wildcards ? 1 : 0);
   print_info ("  -group_parts R     with a range image (-cloud, or a raw scan): also match touching scene parts\n"
               "                     (up to %d) that one superquadric fits with at most R x their own models'\n"
               "                     RMS distance, as one part (a part the segmentation split); its match\n"
@@ -179,7 +175,6 @@ main (int argc, char **argv)
   const bool group_parts_given = find_argument (argc, argv, "-group_parts") >= 0;
   sq::VerificationOptions verification;
   double anchor_depth = verification.anchor_depth ? 1 : 0;
-  double wildcard_fold = verification.reject_folded_wildcards ? 1 : 0;
   pcl_sq_tools::SensorPreset sensor;
   if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
     return 1;
@@ -200,7 +195,6 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-up_angle", up_angle) ||
       !pcl_sq_tools::parseOption (argc, argv, "-render_steps", render_steps) ||
       !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-wildcard_fold", wildcard_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_convex", group_convex) ||
@@ -263,9 +257,6 @@ main (int argc, char **argv)
   if (anchor_depth != 0 && anchor_depth != 1)
     return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
   verification.anchor_depth = anchor_depth == 1;
-  if (wildcard_fold != 0 && wildcard_fold != 1)
-    return pcl_sq_tools::fail (kTool, "-wildcard_fold must be 0 or 1");
-  verification.reject_folded_wildcards = wildcard_fold == 1;
   if (!(group_parts >= 0 && group_parts <= 100))
     return pcl_sq_tools::fail (kTool, "-group_parts must be an RMS ratio in (0, 100], or 0 (off)");
   if (!(group_fold >= 0 && group_fold <= 180))
@@ -284,7 +275,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-chain", "-tolerance",
-                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
+                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-anchor_depth", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))

@@ -521,15 +521,6 @@ InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, 
       return reject (VerificationStage::CONFIGURATION,
                      what + fmt (offset) + whose + " configured position (tolerance " + fmt (tolerance) + ")");
   }
-  if (options_.reject_folded_wildcards)
-    for (std::size_t k = 0; k < model_.joints.size (); ++k)
-      if (wildcardFolds (static_cast<int> (k), assignment, result.configured))
-      {
-        const Joint &joint = model_.joints[k];
-        return reject (VerificationStage::JOINT_LIMITS, "wildcard '" + joint.child +
-                                                            "' cannot reach its matched child without folding into '" +
-                                                            joint.parent + "'");
-      }
   // Rigid joints: angle between the main axes of the matched parts against the model's.
   for (std::size_t k = 0; k < model_.joints.size (); ++k)
   {
@@ -573,65 +564,6 @@ InterpretationVerifier::firstMatchedChildJoint (int part, const std::vector<int>
     if (assignment[static_cast<std::size_t> (joint_child_[k])] >= 0)
       return k;
   return -1;
-}
-
-bool
-InterpretationVerifier::wildcardFolds (int joint, const std::vector<int> &assignment,
-                                       const std::vector<Superquadric> &configured) const
-{
-  const Joint &to_parent = model_.joints[static_cast<std::size_t> (joint)];
-  const int i = joint_parent_[joint];
-  const int j = joint_child_[joint];
-  if (i < 0 || j < 0 || to_parent.type == JointType::RIGID || assignment[static_cast<std::size_t> (j)] >= 0)
-    return false;
-  // The matched child configure() turned the wildcard towards.
-  const int k = firstMatchedChildJoint (j, assignment);
-  if (k < 0)
-    return false;
-  const Joint &to_child = model_.joints[static_cast<std::size_t> (k)];
-  const int g = joint_child_[k];
-  const Superquadric &parent = configured[static_cast<std::size_t> (i)];
-  const Eigen::Matrix3d r_i = parent.getRotation ();
-  const Eigen::Vector3d p = parent.getTranslation () + r_i * to_parent.parent_offset;
-  // In the wildcard's frame, its joint to the parent and to the child; the child's centre lies d2 from the latter.
-  const Eigen::Vector3d span = to_child.parent_offset - to_parent.child_offset;
-  const double d1 = span.norm ();
-  const double d2 = to_child.child_offset.norm ();
-  if (d1 < 1e-9)
-    return false;
-  const int axis = main_axis_[static_cast<std::size_t> (j)];
-  const double half = model_.parts[static_cast<std::size_t> (j)].size[axis];
-  // True when the wildcard, bent from its parent's orientation onto the span by the least rotation that puts its
-  // far joint at \a end, keeps its far end outside the parent.
-  const auto clear = [&] (const Eigen::Vector3d &end) {
-    const Eigen::Matrix3d r_j =
-        r_i * Eigen::Quaterniond::FromTwoVectors (span, r_i.transpose () * (end - p)).toRotationMatrix ();
-    const Eigen::Vector3d centre = p - r_j * to_parent.child_offset;
-    const Eigen::Vector3d a = centre + half * r_j.col (axis), b = centre - half * r_j.col (axis);
-    return parent.insideOutside ((a - p).squaredNorm () >= (b - p).squaredNorm () ? a : b) >= 1.0;
-  };
-  const Eigen::Vector3d towards = sceneCentre (g, assignment[static_cast<std::size_t> (g)]) - p;
-  const double distance = towards.norm ();
-  if (distance < 1e-9)
-    return !clear (p + r_i * span);
-  // The far joint where the sphere of radius d1 about the parent joint meets the sphere of radius d2 about the
-  // child's centre (24 points on that circle), or, where they do not meet, on the line towards the child.
-  const Eigen::Vector3d w = towards / distance;
-  const double along = (d1 * d1 - d2 * d2 + distance * distance) / (2.0 * distance);
-  const double radius2 = d1 * d1 - along * along;
-  if (radius2 <= 0.0)
-    return !clear (p + d1 * w);
-  const double radius = std::sqrt (radius2);
-  const Eigen::Vector3d b1 = w.unitOrthogonal ();
-  const Eigen::Vector3d b2 = w.cross (b1);
-  constexpr int kBends = 24;
-  for (int s = 0; s < kBends; ++s)
-  {
-    const double phi = 2.0 * M_PI * s / kBends;
-    if (clear (p + along * w + radius * (std::cos (phi) * b1 + std::sin (phi) * b2)))
-      return false;
-  }
-  return true;
 }
 
 bool

@@ -32,8 +32,7 @@ enum class VerificationStage
   CENTRAL_PART,   ///< the central part is a wildcard (the object pose cannot be configured)
   CONFIGURATION,  ///< a matched scene part is too far from where the configured model puts its part
   RIGID_JOINT,    ///< the angle between the main axes of rigidly joined parts differs from the model's
-  JOINT_LIMITS,   ///< a flexible joint's configured angles are outside the model's limits, or a wildcard cannot
-                  ///< reach its matched child without folding into its parent (reject_folded_wildcards)
+  JOINT_LIMITS,   ///< a flexible joint's configured angles are outside the model's limits
   FIT_ERROR,      ///< pose-only refit error above E (reliable parts)
   POLE_DISPLACEMENT, ///< pose-only refit moved a pole more than D_i (unreliable parts)
   SUPPORT,        ///< the object's up axis is tilted from the support plane's normal by more than the model allows
@@ -68,16 +67,6 @@ struct VerificationOptions
     * (LearningOptions::verification): the poles move less from an anchored configuration. On the benchmark sets
     * it gives more good fits and fewer detections end to end (README, "Recognition"), so it is not the default. */
   bool anchor_depth {false};
-  /** Folded wildcards (beyond the paper): Eq. 3 configures a wildcard whose child is matched along the line from
-    * its joint towards that child. The interpretation fails (JOINT_LIMITS) when no bend of the wildcard that
-    * reaches its matched child keeps the wildcard's far end (the end of its main axis away from its parent) out of
-    * its parent: an unseen part cannot pass through the part it hangs from. The bends tried are those that put the
-    * wildcard's far joint at the child's joint distance from the child's scene centre (24 on that circle; the
-    * nearest one where there is none). Without it a thigh the segmentation missed is configured up through the
-    * torso to a head taken for a shank. On the benchmark and held-out sets it gives more good fits and fewer
-    * misread heads, but on the held-out sets fewer figurines found and more false positives (a misread refused, another
-    * takes its place), so it is off by default; README, "Folded wildcards", has the counts. */
-  bool reject_folded_wildcards {false};
   /** Unseen wildcards (beyond the paper; only with a FreeSpaceCheck): a wildcard hanging from a matched part is
     * hidden or missing from the view, so somewhere it could hang must be out of sight. The interpretation fails
     * (FREE_SPACE) when every pose tried for it puts more than this fraction of its observed surface samples facing
@@ -329,9 +318,6 @@ private:
   FitResult refit (int part, int scene_index, const Eigen::Matrix3Xd &points, const Superquadric &initial,
                    const SuperquadricFitter &fitter) const;
   bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
-  // VerificationOptions::reject_folded_wildcards: true when the joint's child is a wildcard configured towards a
-  // matched grandchild and every bend that reaches it folds the wildcard into its parent.
-  bool wildcardFolds (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;
   // VerificationOptions::max_unseen_free_space_fraction: true when every pose tried for the wildcard child of the
   // joint lies where the sensor saw through; \a least gets the least violating fraction over those poses.
   bool wildcardSeenThrough (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &placed,
