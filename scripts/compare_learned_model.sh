@@ -16,7 +16,7 @@
 #   CLUTTER=1  also recognise, on ground-truth parts, in the complex and negatives sets (generated beside the
 #              isolated one unless SETS_DIR has them): none of their scans is learned from
 #   LEARN_OPTIONS  extra pcl_sq_learn_model options for both learned models (e.g. "-min_P 5 -all_constraints")
-#   RECOGNIZE_OPTIONS  extra pcl_sq_recognize options for every recognition (e.g. "-anchor_depth 1")
+#   RECOGNIZE_OPTIONS  extra pcl_sq_recognize options for every recognition (e.g. "-score_margin 0.5")
 # Segmentations are kept in OUT/seg and reused when present (segmenting one 450 x 450 scan takes 5-20 s).
 set -euo pipefail
 command -v python3 > /dev/null || { echo "compare_learned_model.sh: needs python3" >&2; exit 1; }

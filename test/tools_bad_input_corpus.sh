@@ -168,7 +168,7 @@ for m in $bad_models; do expect_fail "recognize: $m" "$t" "$ok_sq" "$c/$m.json" 
 for f in $bad_clouds; do
   expect_fail "recognize: -cloud $f" "$t" "$ok_sq" "$model" -cloud "$c/$f.pcd" -o "$out/new.json"
 done
-for o in "-max_detections 0" "-max_detections many" "-tolerance -1" "-tolerance nan" "-paper_order 2" "-anchor_depth 2" "-anchor_depth yes" "-unseen_free_space -1" "-unseen_free_space nan" "-smooth -1" "-smooth 1.5" "-smooth 99" "-threshold -1" "-threshold nan"; do
+for o in "-max_detections 0" "-max_detections many" "-tolerance -1" "-tolerance nan" "-paper_order 2" "-unseen_free_space -1" "-unseen_free_space nan" "-smooth -1" "-smooth 1.5" "-smooth 99" "-threshold -1" "-threshold nan"; do
   # shellcheck disable=SC2086
   expect_fail "recognize: $o" "$t" "$ok_sq" "$model" -o "$out/new.json" $o
 done
@@ -225,7 +225,7 @@ expect_fail "learn_model: scan without a label field" "$t" "$model" "$work/learn
 expect_fail "learn_model: no instance of the model" "$t" "$model" "$data/scans/simple_h_object_view1.pcd" -gt_parts -o "$out/new.json"
 expect_fail "learn_model: -segmented without the files" "$t" "$model" "$iso" -segmented "$work/nothing" -o "$out/new.json"
 for o in "-margin -1" "-margin nan" "-margin wide" "-trim 0.5" "-min_overlap 0" "-min_overlap 1.5" "-p_quantile 2" \
-         "-min_P 0" "-min_points 0" "-min_observations 0" "-verification 2" "-connected 2" "-anchor_depth 2" "-up_axis 2" "-outlier_factor -1" "-tolerance 0" "-max_centre_offset nan" "-object -1" "-threshold -1" "-smooth -1" "-smooth 99" "-smooth two" "-threads -2" \
+         "-min_P 0" "-min_points 0" "-min_observations 0" "-verification 2" "-connected 2" "-up_axis 2" "-outlier_factor -1" "-tolerance 0" "-max_centre_offset nan" "-object -1" "-threshold -1" "-smooth -1" "-smooth 99" "-smooth two" "-threads -2" \
          "-segmented $work -gt_parts"; do
   # shellcheck disable=SC2086
   expect_fail "learn_model: $o" "$t" "$model" "$iso" -gt_parts -o "$out/new.json" $o

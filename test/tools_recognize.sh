@@ -79,18 +79,9 @@ done
 json_ok "import json,sys; d=json.load(open(sys.argv[1]))['detections']; assert len(d) == 1 and d[0]['real_matches'] == 9 and 8 < d[0]['score'] < 9, d" "$work/det3score1.json"
 json_ok "import json,sys; d=json.load(open(sys.argv[1]))['detections']; assert d == [], d" "$work/det3score0.json"
 json_ok "import json,sys; d=json.load(open(sys.argv[1]))['detections']; s=json.load(open('$work/det3score1.json'))['detections'][0]['score']; assert len(d) == (1 if s >= 8.5 else 0), (d, s)" "$work/det3score0.5.json"
-# Depth anchoring (-anchor_depth 1) needs the range image: without it the result is the default's byte for byte;
-# with it the figurines are still found; -anchor_depth 0 is the default.
+# The figurine model alone without the labelled scan: the reference of the part-grouping check below.
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_nocloud.json" > /dev/null 2>&1
-"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_anchor_nocloud.json" -anchor_depth 1 > /dev/null 2>&1
 grep -q '"model": "figurine"' "$work/det_nocloud.json"
-cmp "$work/det_nocloud.json" "$work/det_anchor_nocloud.json"
-"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3_a0.json" -cloud "$scans/complex_scene02.pcd" -anchor_depth 0 > /dev/null 2>&1
-cmp "$work/det3.json" "$work/det3_a0.json"
-"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3_a1.json" -cloud "$scans/complex_scene02.pcd" -anchor_depth 1 > /dev/null 2>&1
-if command -v python3 > /dev/null; then
-  python3 -c "import json,sys; a=json.load(open(sys.argv[1]))['detections']; b=json.load(open(sys.argv[2]))['detections']; assert len(a) == len(b) >= 1 and all(x['model'] == 'figurine' for x in a), (a, b)" "$work/det3_a1.json" "$work/det3.json"
-else grep -q '"model": "figurine"' "$work/det3_a1.json"; fi
 # Part grouping (-group_parts R) needs the range image: without it the result is the default's byte for byte (with
 # a warning); with it the figurines are still found, no scene part is claimed twice (a group's members included),
 # and the result is the same for 1 and 2 threads.
@@ -213,7 +204,6 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -up_angle nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain 2
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain nan
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -anchor_depth 2
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts -1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts 101
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts nan

@@ -100,8 +100,6 @@ printHelp (const char *name)
               o.learn_up_axis ? 1 : 0);
   print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
               o.verification.centre_tolerance_factor);
-  print_info ("  -anchor_depth 0|1    E/D_i: depth anchoring, as pcl_sq_recognize's      (default: %d)\n",
-              o.verification.anchor_depth ? 1 : 0);
   print_info ("  -all_constraints     also learn S and H for every part and D to each joint parent\n");
   print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");
   print_info ("  -smooth R            segmentation: smooth quantised depth first over radius R pixels, 0 = off\n"
@@ -214,7 +212,6 @@ main (int argc, char **argv)
   sq::LearningOptions options;
   options.all_constraints = find_switch (argc, argv, "-all_constraints");
   int object = -1, verification = 1, connected = 1, threads = 0;
-  int anchor_depth = options.verification.anchor_depth ? 1 : 0;
   int up_axis = options.learn_up_axis ? 1 : 0;
   pcl_sq_tools::SensorPreset sensor;
   if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
@@ -236,7 +233,6 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-min_P", options.min_real_matches) ||
       !pcl_sq_tools::parseOption (argc, argv, "-verification", verification) ||
       !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-up_axis", up_axis) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth) ||
@@ -273,9 +269,6 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-verification must be 0 or 1");
   if (connected != 0 && connected != 1)
     return pcl_sq_tools::fail (kTool, "-connected must be 0 or 1");
-  if (anchor_depth != 0 && anchor_depth != 1)
-    return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
-  options.verification.anchor_depth = anchor_depth == 1;
   if (up_axis != 0 && up_axis != 1)
     return pcl_sq_tools::fail (kTool, "-up_axis must be 0 or 1");
   options.learn_up_axis = up_axis == 1;
@@ -300,7 +293,7 @@ main (int argc, char **argv)
   std::vector<std::string> scans, models;
   const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
                                       "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
-                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-anchor_depth", "-up_axis", "-threshold",
+                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-up_axis", "-threshold",
                                       "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-silhouette",
                                       "-fit_free_space", "-sensor"};
   std::string unexpected;

@@ -96,11 +96,6 @@ printHelp (const char *name)
               "                     scene's support plane (its largest plane part, the table); [0, 180],\n"
               "                     180 = off   (default: the model's verification.max_up_angle_deg;\n"
               "                     figurine_segmented.json's is learned)\n");
-  print_info ("  -anchor_depth 0|1  with a range image: 1 = the configuration takes each matched part's centre\n"
-              "                     along the line of sight from a pose-only refit of the model part to its\n"
-              "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
-              "                     0 = the scene superquadrics' centres (the paper's Eq. 3)  (default: %d)\n",
-              v.anchor_depth ? 1 : 0);
   print_info ("  -group_parts R     with a range image (-cloud, or a raw scan): also match touching scene parts\n"
               "                     (up to %d) that one superquadric fits with at most R x their own models'\n"
               "                     RMS distance, as one part (a part the segmentation split); its match\n"
@@ -174,7 +169,6 @@ main (int argc, char **argv)
   double group_convex = sq::PartGroupingOptions ().max_convex_fold_deg;
   const bool group_parts_given = find_argument (argc, argv, "-group_parts") >= 0;
   sq::VerificationOptions verification;
-  double anchor_depth = verification.anchor_depth ? 1 : 0;
   pcl_sq_tools::SensorPreset sensor;
   if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
     return 1;
@@ -194,7 +188,6 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-open_joint", open_joint) ||
       !pcl_sq_tools::parseOption (argc, argv, "-up_angle", up_angle) ||
       !pcl_sq_tools::parseOption (argc, argv, "-render_steps", render_steps) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_convex", group_convex) ||
@@ -254,9 +247,6 @@ main (int argc, char **argv)
     render_outputs.push_back (render_base + ".parts.png");
     render_outputs.push_back (render_base + ".selected.png");
   }
-  if (anchor_depth != 0 && anchor_depth != 1)
-    return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
-  verification.anchor_depth = anchor_depth == 1;
   if (!(group_parts >= 0 && group_parts <= 100))
     return pcl_sq_tools::fail (kTool, "-group_parts must be an RMS ratio in (0, 100], or 0 (off)");
   if (!(group_fold >= 0 && group_fold <= 180))
@@ -275,7 +265,7 @@ main (int argc, char **argv)
   std::vector<std::string> pcds, models;
   std::string unexpected;
   if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-chain", "-tolerance",
-                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-anchor_depth", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
+                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))

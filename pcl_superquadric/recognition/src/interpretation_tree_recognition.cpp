@@ -233,8 +233,6 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     verifier->setModel (model);
     verifier->setSceneParts (scene);
     verifier->setRegions (regions);
-    if (cloud_)
-      verifier->setSensorOrigin (cloud_->sensor_origin_.head<3> ().cast<double> ());
     verifier->setOptions (verification_options_);
     verifier->setFreeSpaceCheck (free_space);
     if (used_support_normal_)

@@ -204,21 +204,6 @@ InterpretationVerifier::forgetInterpretations ()
   refit_cache_.clear ();
   rejected_cache_.clear ();
   structure_cache_.clear ();
-  centre_cache_.clear ();
-}
-
-void
-InterpretationVerifier::setSensorOrigin (const Eigen::Vector3d &origin)
-{
-  has_origin_ = origin.allFinite ();
-  origin_ = has_origin_ ? origin : Eigen::Vector3d::Zero ();
-  forgetInterpretations ();
-}
-
-void
-InterpretationVerifier::clearSensorOrigin ()
-{
-  setSensorOrigin (Eigen::Vector3d::Constant (std::numeric_limits<double>::quiet_NaN ()));
 }
 
 void
@@ -242,41 +227,6 @@ InterpretationVerifier::alignedRotation (int part, int scene_index) const
          Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (main_axis_[part]),
                                              Eigen::Vector3d::Unit (scene_axis_index_[scene_index]))
              .toRotationMatrix ();
-}
-
-Eigen::Vector3d
-InterpretationVerifier::sceneCentre (int part, int scene_index) const
-{
-  if (scene_index < 0 || scene_index >= static_cast<int> (scene_.size ()))
-    return Eigen::Vector3d::Constant (std::numeric_limits<double>::quiet_NaN ());
-  const Superquadric &scene = scene_[scene_index].model;
-  const Eigen::Vector3d centre = scene.getTranslation ();
-  if (!options_.anchor_depth || !has_origin_ || regions_.size () != scene_.size () || part < 0 ||
-      part >= static_cast<int> (model_.parts.size ()))
-    return centre;
-  const auto key = std::make_pair (part, scene_index);
-  const auto cached = centre_cache_.find (key);
-  if (cached != centre_cache_.end ())
-    return cached->second;
-  Eigen::Vector3d anchored = centre;
-  const Eigen::Vector3d ray = centre - origin_;
-  if (ray.norm () > 0.0 && regionPoints (scene_index).cols () >= options_.min_region_points)
-  {
-    const Eigen::Matrix3Xd points = refitPoints (scene_index);
-    // The model part, its main axis along the scene part's, at the scene part's centre; refitted pose only.
-    const ModelPart &mp = model_.parts[part];
-    Superquadric initial (mp.size, mp.e1, mp.e2);
-    initial.setRotation (alignedRotation (part, scene_index));
-    initial.setTranslation (centre);
-    const FitResult fit = refitter ().fit (points, initial);
-    const Eigen::Vector3d d = ray.normalized ();
-    const double shift = fit.success ? (fit.model.getTranslation () - centre).dot (d) : 0.0;
-    // A refit that ran off (farther than the scene part is large) says nothing about the depth.
-    if (std::isfinite (shift) && std::abs (shift) <= scene.getSize ().maxCoeff ())
-      anchored = centre + shift * d;
-  }
-  centre_cache_.emplace (key, anchored);
-  return anchored;
 }
 
 Eigen::Matrix3Xd
@@ -328,7 +278,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
   // part's axes (the scene part's main axis when nothing else is known) and the roll about it is solved in
   // closed form so that the joints of the matched children come out nearest to where the scene says.
   const Superquadric &central_scene = scene_[assignment[central_]].model;
-  const Eigen::Vector3d c0 = sceneCentre (central_, assignment[central_]);
+  const Eigen::Vector3d c0 = central_scene.getTranslation ();
   const int kc = main_axis_[central_];
   std::vector<Eigen::Vector3d> v, w; // R v ~ w for each matched child
   for (const int k : child_joints_[central_])
@@ -337,7 +287,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
     const int j = joint_child_[k];
     if (assignment[j] < 0)
       continue;
-    const Eigen::Vector3d child_centre = sceneCentre (j, assignment[j]);
+    const Eigen::Vector3d child_centre = scene_[assignment[j]].model.getTranslation ();
     const Eigen::Vector3d t = child_centre - c0;
     if (joint.type == JointType::RIGID)
     {
@@ -439,12 +389,12 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
         else if (assignment[j] >= 0)
         {
           axis = scene_axis_[assignment[j]];
-          target = sceneCentre (j, assignment[j]);
+          target = scene_[assignment[j]].model.getTranslation ();
         }
         else if (const int g = firstMatchedChildJoint (j, assignment); g >= 0)
         {
           const int gi = joint_child_[g];
-          target = sceneCentre (gi, assignment[gi]);
+          target = scene_[assignment[gi]].model.getTranslation ();
           if ((target - p).norm () > 1e-9)
           {
             axis = (target - p).normalized ();
@@ -503,7 +453,6 @@ InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, 
     Eigen::Vector3d configured = result.configured[j].getTranslation ();
     double tolerance = options_.centre_tolerance_factor * model_.parts[j].size.maxCoeff ();
     std::string what = "part '" + model_.parts[j].name + "' (scene " + label (j) + ") lies ", whose = " from its";
-    int centre_part = static_cast<int> (j);
     if (k >= 0)
     {
       const int i = joint_parent_[k];
@@ -514,9 +463,8 @@ InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, 
       what = "parts '" + model_.parts[i].name + "' and '" + model_.parts[j].name + "' (one scene part, " + label (j) +
              ") lie ";
       whose = " from their";
-      centre_part = i;
     }
-    const double offset = (configured - sceneCentre (centre_part, assignment[j])).norm ();
+    const double offset = (configured - scene_[assignment[j]].model.getTranslation ()).norm ();
     if (offset > tolerance)
       return reject (VerificationStage::CONFIGURATION,
                      what + fmt (offset) + whose + " configured position (tolerance " + fmt (tolerance) + ")");

@@ -491,8 +491,6 @@ ModelLearning::learn (const std::vector<LearningExample> &examples, ObjectModel 
       verifier.setModel (open);
       verifier.setSceneParts (example.parts);
       verifier.setRegions (regions (example, overlaps));
-      if (example.cloud)
-        verifier.setSensorOrigin (example.cloud->sensor_origin_.head<3> ().cast<double> ());
       verifier.setOptions (verification_options);
       // The largest correct interpretation the recognition could accept: from the central part, each recovered
       // part in search order is kept when the interpretation still passes the structural checks.

@@ -57,16 +57,6 @@ struct VerificationOptions
   /** Configuration check: a matched scene part's centre may lie at most this factor times the model part's
     * largest semi-axis away from the centre the configured model gives that part. */
   double centre_tolerance_factor {1.0};
-  /** Configuration, beyond the paper: with regions (setRegions()) and a sensor origin (setSensorOrigin()), the
-    * centre of a matched scene part is taken along the line of sight from a pose-only refit of the model part to
-    * the part's region, not from the scene superquadric. A scan sees one side of a part; the recovered
-    * superquadric may be deeper than the part and its centre lie behind the true one, which moves the whole
-    * configured model along the ray. Only the
-    * component along the ray changes: across it the scene superquadric's centre is what the data fix. False (the
-    * default): the scene superquadrics' centres (the paper's Eq. 3). Learn the model's D_i with the same setting
-    * (LearningOptions::verification): the poles move less from an anchored configuration. On the benchmark sets
-    * it gives more good fits and fewer detections end to end (README, "Recognition"), so it is not the default. */
-  bool anchor_depth {false};
   /** Unseen wildcards (beyond the paper; only with a FreeSpaceCheck): a wildcard hanging from a matched part is
     * hidden or missing from the view, so somewhere it could hang must be out of sight. The interpretation fails
     * (FREE_SPACE) when every pose tried for it puts more than this fraction of its observed surface samples facing
@@ -203,8 +193,8 @@ struct VerificationResult
   */
 class InterpretationVerifier
 {
-  // verify (), checkStructure (), configure () and sceneCentre () are const but remember refits, centres and
-  // sampled surfaces: not for concurrent use of one object.
+  // verify () and checkStructure () are const but remember refits, rejections and sampled surfaces: not for
+  // concurrent use of one object.
 public:
   /** \brief Set the object model (validated, see loadObjectModel()). */
   void setModel (const ObjectModel &model);
@@ -222,12 +212,6 @@ public:
   /** \brief Get the regions (empty: surface points are used). */
   const std::vector<Eigen::Matrix3Xd> &getRegions () const { return regions_; }
 
-  /** \brief Set the sensor origin of the regions' range image (world frame; PointCloud::sensor_origin_), used by
-    * VerificationOptions::anchor_depth. Without it (the default) the centres are the scene superquadrics'. A
-    * non-finite origin is the same as clearSensorOrigin(). */
-  void setSensorOrigin (const Eigen::Vector3d &origin);
-  /** \brief Forget the sensor origin (centres are the scene superquadrics'). */
-  void clearSensorOrigin ();
   /** \brief The support plane's unit normal, pointing up (findSupportPlane()): with a model up axis
     * (VerificationParameters::up_axis), interpretations whose up axis is tilted from it by more than the limit fail
     * (VerificationStage::SUPPORT). Without one (the default, or after clearSupportNormal()) nothing is checked.
@@ -235,22 +219,6 @@ public:
   void setSupportNormal (const Eigen::Vector3d &normal);
   /** \brief Forget the support normal (no up-axis check). */
   void clearSupportNormal ();
-  /** \brief True when a sensor origin is set. */
-  bool hasSensorOrigin () const { return has_origin_; }
-  /** \brief Get the sensor origin (meaningful when hasSensorOrigin()). */
-  const Eigen::Vector3d &getSensorOrigin () const { return origin_; }
-
-  /** \brief The centre the configuration uses for scene part \a scene_index matched as model part \a part: the
-    * scene superquadric's centre, moved along the line of sight when VerificationOptions::anchor_depth applies
-    * (remembered per pair). The anchoring refit starts with the model part's main axis on the scene part's main
-    * axis, whatever axis the configuration later chooses for the central part (only the depth of its result is
-    * used). Not for concurrent use (it fills a cache), like verify(), checkStructure() and configure().
-    * \param[in] part index into the model's parts
-    * \param[in] scene_index index into the scene parts
-    * \return the centre; NaN when \a scene_index is out of range */
-  Eigen::Vector3d
-  sceneCentre (int part, int scene_index) const;
-
   /** \brief Set the free-space reasoning over the scene's range image (null, the default: no free-space check).
     * Shared, read only: several verifiers (one per model) may use one. */
   void setFreeSpaceCheck (const std::shared_ptr<const FreeSpaceCheck> &check);
@@ -345,10 +313,7 @@ private:
   mutable std::vector<bool> sampled_ready_;
   VerificationOptions options_;
   std::shared_ptr<const FreeSpaceCheck> free_space_;
-  bool has_origin_ {false};
-  Eigen::Vector3d origin_ {Eigen::Vector3d::Zero ()};
   std::optional<Eigen::Vector3d> support_normal_;
-  mutable std::map<std::pair<int, int>, Eigen::Vector3d> centre_cache_; // by (model part, scene part)
   int countConnected (const std::vector<int> &assignment, bool closed_only, int &open_joint) const;
   bool jointOpen (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;
   mutable std::vector<std::vector<SurfaceSample>> local_samples_; // per model part, at the identity pose

@@ -31,8 +31,7 @@ struct LearningExample
 {
   /** Recovered parts (SuperquadricPart::label must be unique; planes are never assigned). */
   std::vector<SuperquadricPart> parts;
-  /** The scan's points, label = the recovered part they belong to (0 = none); its sensor_origin_ is the origin of
-    * the verification's depth anchoring (VerificationOptions::anchor_depth). */
+  /** The scan's points, label = the recovered part they belong to (0 = none). */
   pcl::PointCloud<pcl::PointXYZL>::ConstPtr cloud;
   /** Per point of \c cloud: the index of the model part it belongs to in ObjectModel::parts, or -1. */
   std::vector<int> truth;
