@@ -1,7 +1,7 @@
 # Short example programs, one per feature; built in CI and run on the bundled data by ctest.
 foreach(name fit_superquadric ransac_superquadric object_model_kinematics simulate_scan recognize_figurine
              make_single_part_model learn_model_constraints free_space_check segment_and_evaluate
-             smooth_quantised_depth depth_prior silhouette_prior part_grouping part_seams chain_matches
+             smooth_quantised_depth depth_prior silhouette_prior part_grouping part_seams
              unseen_wildcards support_plane)
   add_executable(example_${name} ${name}.cpp)
   target_link_libraries(example_${name} PRIVATE pcl_superquadric)
@@ -42,11 +42,6 @@ if(PCL_SQ_BUILD_TESTS)
            COMMAND example_segment_and_evaluate ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd
                    ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.gt.pcd)
   set_tests_properties(example_segment_and_evaluate PROPERTIES PASS_REGULAR_EXPRESSION "correct [1-9].*\n  part [0-9]+ as [0-9]+: volume x")
-  add_test(NAME example_chain_matches
-           COMMAND example_chain_matches ${PROJECT_SOURCE_DIR}/data/models/figurine.json
-                   ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.gt.pcd ${PROJECT_SOURCE_DIR}/data/scans/complex_scene02.pcd)
-  set_tests_properties(example_chain_matches PROPERTIES PASS_REGULAR_EXPRESSION
-                       "merged '[a-z_0-9]+' and '[a-z_0-9]+'[^\n]*\npaper: [^\n]*\nchain matches: [^\n]*\\(matched to both\\)")
   add_test(NAME example_support_plane
            COMMAND example_support_plane ${PROJECT_SOURCE_DIR}/data/models/figurine_segmented.json
                    ${PROJECT_SOURCE_DIR}/data/scans/isolated_walking_view1.pcd)

@@ -61,10 +61,6 @@ printHelp (const char *name)
   print_info ("  -max_detections N  largest number of detections                        (default: 16)\n");
   print_info ("  -paper_order 0|1   1 = scene order and verification at the leaves only (Algorithm 1); 0 = best\n"
               "                     first, object-size bound, interleaved structural checks   (default: 0)\n");
-  print_info ("  -chain 0|1         1 = a scene part matched to a part may also be its child across a flexible\n"
-              "                     joint (one superquadric recovered for a straight limb), verified as a\n"
-              "                     straight chain, each part refitted to its side of the joint (default: %d)\n",
-              s.chain_matches ? 1 : 0);
   print_info ("  -tolerance F       configuration check: centre offset <= F x the part's largest semi-axis\n"
               "                                                                         (default: %g)\n",
               v.centre_tolerance_factor);
@@ -164,7 +160,7 @@ main (int argc, char **argv)
   parse_argument (argc, argv, "-o", out_path);
   parse_argument (argc, argv, "-cloud", cloud_path);
   parse_argument (argc, argv, "-render", render_path);
-  double max_detections = 16, paper_order = 0, chain = sq::SearchOptions ().chain_matches ? 1 : 0, group_parts = sq::PartGroupingOptions ().max_rms_ratio;
+  double max_detections = 16, paper_order = 0, group_parts = sq::PartGroupingOptions ().max_rms_ratio;
   double group_fold = sq::PartGroupingOptions ().max_concave_fold_deg;
   double group_convex = sq::PartGroupingOptions ().max_convex_fold_deg;
   const bool group_parts_given = find_argument (argc, argv, "-group_parts") >= 0;
@@ -179,7 +175,6 @@ main (int argc, char **argv)
   double render_steps = 0;
   if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
       !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-chain", chain) ||
       !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
       !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-object_free_space", verification.max_object_free_space_fraction) ||
@@ -202,8 +197,6 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-max_detections must be an integer in [1, 100000]");
   if (paper_order != 0 && paper_order != 1)
     return pcl_sq_tools::fail (kTool, "-paper_order must be 0 or 1");
-  if (chain != 0 && chain != 1)
-    return pcl_sq_tools::fail (kTool, "-chain must be 0 or 1");
   if (!(verification.centre_tolerance_factor > 0) || !std::isfinite (verification.centre_tolerance_factor))
     return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
   if (!(verification.max_free_space_fraction >= 0) || !std::isfinite (verification.max_free_space_fraction))
@@ -264,7 +257,7 @@ main (int argc, char **argv)
   // Positional arguments: the scene (.pcd, not an option's value) and the models (.json).
   std::vector<std::string> pcds, models;
   std::string unexpected;
-  if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-chain", "-tolerance",
+  if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
                                                    "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio", "-silhouette", "-fit_free_space",
                                                    "-sensor"},
@@ -384,7 +377,6 @@ main (int argc, char **argv)
     recognition.setInputCloud (labelled);
   sq::SearchOptions search;
   search.trace_inconsistent = trace_all;
-  search.chain_matches = chain == 1;
   if (paper_order == 1)
   {
     search.best_first = false;

@@ -32,8 +32,6 @@ toString (SearchEvent event)
 struct InterpretationTreeSearch::State
 {
   std::vector<std::vector<int>> candidates; // per level: unary-consistent scene parts
-  std::vector<std::vector<std::vector<int>>> chain_candidates; // per level, per chain child: scene parts for both
-  std::vector<double> slack; // per level: how far its part's centre may lie from its scene part's (chain matches)
   std::vector<int> remaining;               // per level: levels >= it with any candidate
   std::vector<int> level_scene;             // per level: the matched scene part or -1
   std::vector<int> assignment;              // per model part: the matched scene part or -1
@@ -45,50 +43,6 @@ struct InterpretationTreeSearch::State
   bool stop {false};
   bool tracing {false};
 };
-
-namespace
-{
-/** A straight chain of two parts looks like one superquadric only when they are about as thick: the sizes across
-  * their main axes (sorted) within a factor 1.5 of each other (upper arm and forearm, thigh and shank; not the torso
-  * and a limb). */
-bool
-sameCrossSection (const InertiaOrderedDescriptor &a, const InertiaOrderedDescriptor &b)
-{
-  const double a_lo = std::min (a.size[1], a.size[2]), a_hi = std::max (a.size[1], a.size[2]);
-  const double b_lo = std::min (b.size[1], b.size[2]), b_hi = std::max (b.size[1], b.size[2]);
-  const auto close = [] (double x, double y) { return x <= 1.5 * y && y <= 1.5 * x; };
-  return close (a_lo, b_lo) && close (a_hi, b_hi);
-}
-
-/** The constraints of a chain match: a parent and its child across a flexible joint recovered as one scene part. Its
-  * volume and its size along the main axis are the sums of the two parts' intervals, its cross-section sizes and
-  * shapes their hulls (absent when either part lacks them); no extended volume (that is for a part split in pieces).
-  * Distances are the search's (widened there by the other part's main semi-axis: the scene part's centre is the
-  * chain's, neither part's). */
-PartConstraints
-chainConstraints (const PartConstraints &parent, const PartConstraints &child)
-{
-  using Range = std::optional<Interval>;
-  const auto sum = [] (const Range &a, const Range &b) -> Range {
-    if (!a || !b)
-      return std::nullopt;
-    return Interval {a->min + b->min, a->max + b->max};
-  };
-  const auto hull = [] (const Range &a, const Range &b) -> Range {
-    if (!a || !b)
-      return std::nullopt;
-    return Interval {std::min (a->min, b->min), std::max (a->max, b->max)};
-  };
-  PartConstraints chain;
-  chain.volume = sum (parent.volume, child.volume);
-  chain.size[0] = sum (parent.size[0], child.size[0]);
-  for (int l = 1; l < 3; ++l)
-    chain.size[l] = hull (parent.size[l], child.size[l]);
-  for (int m = 0; m < 2; ++m)
-    chain.shape[m] = hull (parent.shape[m], child.shape[m]);
-  return chain;
-}
-} // namespace
 
 void
 InterpretationTreeSearch::setModel (const ObjectModel &model)
@@ -102,19 +56,6 @@ InterpretationTreeSearch::setModel (const ObjectModel &model)
   model_descriptors_.clear ();
   for (const ModelPart &part : model_.parts)
     model_descriptors_.push_back (inertiaOrderedDescriptor (part));
-  chain_children_.assign (level_part_.size (), {});
-  chainable_.assign (level_part_.size (), false);
-  for (std::size_t level = 0; level < level_part_.size (); ++level)
-    for (const Joint &joint : model_.joints)
-      if (level_part_[level] >= 0 && level_part_[level] != central_ && joint.type == JointType::FLEXIBLE &&
-          joint.parent == model_.parts[level_part_[level]].name)
-        for (std::size_t l = level + 1; l < level_part_.size (); ++l)
-          if (level_part_[l] >= 0 && model_.parts[level_part_[l]].name == joint.child &&
-              sameCrossSection (model_descriptors_[level_part_[level]], model_descriptors_[level_part_[l]]))
-          {
-            chain_children_[level].push_back (static_cast<int> (l));
-            chainable_[l] = true;
-          }
 
   level_distances_.assign (level_part_.size (), {});
   for (std::size_t level = 0; level < level_part_.size (); ++level)
@@ -130,13 +71,6 @@ InterpretationTreeSearch::setModel (const ObjectModel &model)
         level_distances_[level].push_back ({other_level, d});
     }
   }
-  // Chain matches: per level and chain child, the two parts' constraints as one part.
-  chain_constraints_.assign (level_part_.size (), {});
-  for (std::size_t level = 0; level < level_part_.size (); ++level)
-    for (const int child_level : chain_children_[level])
-      chain_constraints_[level].push_back (
-          chainConstraints (constraintsOf (level_part_[level]), constraintsOf (level_part_[child_level])));
-
   // Object-size bound: the joint-chain length between two part centres (|r_ij| + |r_ji| per joint on the
   // path) plus both parts' largest semi-axes.
   std::vector<int> parent (n, -1);
@@ -314,25 +248,9 @@ InterpretationTreeSearch::search (const std::vector<bool> &excluded) const
     for (const auto &entry : list)
       state.candidates[level].push_back (entry.second);
   }
-  state.slack.assign (levels, 0.0);
-  state.chain_candidates.assign (levels, {});
-  if (options_.chain_matches)
-    for (std::size_t level = 0; level < levels; ++level)
-      for (std::size_t c = 0; c < chain_children_[level].size (); ++c)
-      {
-        std::vector<int> list;
-        for (std::size_t s = 0; s < n; ++s)
-          if (matchable_[s] && (excluded.empty () || !excluded[s]) &&
-              canChain (level, static_cast<std::size_t> (chain_children_[level][c]), static_cast<int> (s)) &&
-              checkUnaryConstraints (chain_constraints_[level][c], features_[s], 0.0, 0, false).ok ())
-            list.push_back (static_cast<int> (s));
-        state.chain_candidates[level].push_back (list);
-      }
   state.remaining.assign (levels + 1, 0);
   for (std::size_t level = levels; level-- > 0;)
-    state.remaining[level] =
-        state.remaining[level + 1] +
-        (!state.candidates[level].empty () || (options_.chain_matches && chainable_[level]) ? 1 : 0);
+    state.remaining[level] = state.remaining[level + 1] + (state.candidates[level].empty () ? 0 : 1);
   state.result.assignment.assign (model_.parts.size (), -1);
   state.assignment.assign (model_.parts.size (), -1);
   expand (state, 0, 0);
@@ -344,14 +262,6 @@ InterpretationTreeSearch::constraintsOf (int part) const
 {
   const auto c = model_.constraints.find (model_.parts[part].name);
   return c != model_.constraints.end () ? c->second : no_constraints_;
-}
-
-bool
-InterpretationTreeSearch::canChain (std::size_t level, std::size_t child_level, int scene) const
-{
-  // Long enough along its main axis to hold the parent and a good part of the child (main-axis half-lengths).
-  return features_[scene].descriptor.size[0] >=
-         model_descriptors_[level_part_[level]].size[0] + 0.5 * model_descriptors_[level_part_[child_level]].size[0];
 }
 
 void
@@ -385,21 +295,15 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
   };
   std::vector<Entry> entries;
   const bool explain = state.tracing && options_.trace_inconsistent;
-  // own_slack, and each earlier level's slack: a chain match's scene part centre is neither part's centre, so the
-  // distances to and from it widen by the other part's main semi-axis; a chain's two parts have none between them.
-  const auto binary = [&] (int s, double &misfit, double own_slack) -> ConstraintCheck {
+  const auto binary = [&] (int s, double &misfit) -> ConstraintCheck {
     misfit = 0.0;
     for (const LevelDistance &ld : level_distances_[level])
     {
       const int other = state.level_scene[ld.level];
-      if (other < 0 || other == s)
+      if (other < 0)
         continue;
       const double d = (centres_[s] - centres_[other]).norm ();
-      DistanceConstraint widened = ld.constraint;
-      const double w = own_slack + state.slack[ld.level];
-      widened.distance.min = std::max (0.0, widened.distance.min - w);
-      widened.distance.max += w;
-      ConstraintCheck check = checkDistanceConstraint (widened, d, explain);
+      ConstraintCheck check = checkDistanceConstraint (ld.constraint, d, explain);
       if (!check.ok ())
         return check;
       const double half = 0.5 * (ld.constraint.distance.max - ld.constraint.distance.min);
@@ -410,10 +314,10 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       for (std::size_t l = 0; l < level; ++l)
       {
         const int other = state.level_scene[l];
-        if (other < 0 || other == s)
+        if (other < 0)
           continue;
         const double d = (centres_[s] - centres_[other]).norm ();
-        const double bound = pair_bound_[part][level_part_[l]] + own_slack + state.slack[l];
+        const double bound = pair_bound_[part][level_part_[l]];
         if (d > bound)
         {
           ConstraintCheck check;
@@ -426,21 +330,6 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       }
     return {};
   };
-
-  if (state.assignment[part] >= 0)
-  {
-    // The child of a chain match made at its parent's level: already matched; its distances to earlier levels.
-    const int s = state.assignment[part];
-    double misfit = 0.0;
-    const ConstraintCheck check = binary (s, misfit, state.slack[level]);
-    state.level_scene.push_back (s);
-    if (check.ok ())
-      expand (state, level + 1, real + 1);
-    else
-      emit (state, SearchEvent::INCONSISTENT, check.reason, VerificationStage::ACCEPTED, 0.0);
-    state.level_scene.pop_back ();
-    return;
-  }
 
   if (explain)
   {
@@ -466,7 +355,7 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       else
       {
         double misfit = 0.0;
-        entry.check = binary (static_cast<int> (s), misfit, 0.0);
+        entry.check = binary (static_cast<int> (s), misfit);
         entry.key = !entry.check.ok () ? (options_.best_first ? -1.0 : static_cast<double> (s))
                     : (options_.best_first
                            ? partDissimilarity (model_descriptors_[part], features_[s].descriptor) + misfit
@@ -484,7 +373,7 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
       if (!isFree (state.used, s))
         continue;
       double misfit = 0.0;
-      if (!binary (s, misfit, 0.0).ok ())
+      if (!binary (s, misfit).ok ())
         continue;
       // Best first: unary dissimilarity plus the normalised misfit of the distance constraints; otherwise the
       // scene order (the candidates are in scene order then).
@@ -497,13 +386,10 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
   std::stable_sort (entries.begin (), entries.end (), [] (const Entry &a, const Entry &b) {
     return a.key < b.key || (a.key == b.key && a.scene < b.scene);
   });
-  // Match scene part s at this level (and, with chain_level, the child of that level too), check the structure so
-  // far (interleaved verification), go deeper.
-  const auto descend = [&] (int s, int chain_level) {
+  // Match scene part s at this level, check the structure so far (interleaved verification), go deeper.
+  const auto descend = [&] (int s) {
     state.level_scene.push_back (s);
     state.assignment[part] = s;
-    if (chain_level >= 0)
-      state.assignment[level_part_[static_cast<std::size_t> (chain_level)]] = s;
     bool sound = true;
     if (options_.interleave_verification && options_.verify && verifier_ && central_ >= 0 &&
         state.assignment[central_] >= 0 && level + 1 < level_part_.size ())
@@ -518,8 +404,6 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
     if (sound)
       expand (state, level + 1, real + 1);
     state.assignment[part] = -1;
-    if (chain_level >= 0)
-      state.assignment[level_part_[static_cast<std::size_t> (chain_level)]] = -1;
     state.level_scene.pop_back ();
   };
 
@@ -535,33 +419,10 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
     if (!can_beat (bound_if_matched))
       break;
     setUsed (state.used, entry.scene, true);
-    descend (entry.scene, -1);
+    descend (entry.scene);
     setUsed (state.used, entry.scene, false);
     if (state.stop)
       return;
-  }
-  // Chain matches: one scene part for this part and one of its later children at once (after this part's own
-  // candidates; scene order).
-  for (std::size_t c = 0; c < state.chain_candidates[level].size (); ++c)
-  {
-    const int child_level = chain_children_[level][c];
-    const double child_half = model_descriptors_[level_part_[static_cast<std::size_t> (child_level)]].size[0];
-    for (const int s : state.chain_candidates[level][c])
-    {
-      if (!can_beat (bound_if_matched))
-        break;
-      double misfit = 0.0;
-      if (!isFree (state.used, s) || !binary (s, misfit, child_half).ok ())
-        continue;
-      setUsed (state.used, s, true);
-      state.slack[level] = child_half;
-      state.slack[static_cast<std::size_t> (child_level)] = model_descriptors_[part].size[0];
-      descend (s, child_level);
-      state.slack[level] = state.slack[static_cast<std::size_t> (child_level)] = 0.0;
-      setUsed (state.used, s, false);
-      if (state.stop)
-        return;
-    }
   }
   // A wildcard for the central part can never be verified (the object pose cannot be configured).
   if (can_beat (bound_if_wildcard) && part != central_)
@@ -592,8 +453,8 @@ InterpretationTreeSearch::leaf (State &state, int real) const
     verification = verifier_->verify (assignment);
   else
   {
-    verification.real_matches = distinctSceneParts (assignment); // a chain match's one scene part is one match
-    verification.score = verification.real_matches;
+    verification.real_matches = real;
+    verification.score = real;
   }
   if (!verification.accepted ())
   {

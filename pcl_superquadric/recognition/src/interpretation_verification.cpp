@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <sstream>
 
 namespace pcl
@@ -369,24 +368,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
         Eigen::Vector3d axis = Eigen::Vector3d::Zero ();
         Eigen::Vector3d target = Eigen::Vector3d::Zero ();
         const Joint *grandchild_joint = nullptr;
-        const bool chain = assignment[j] >= 0 && assignment[j] == assignment[i];
-        if (chain)
-        {
-          // A chain match: straight on along the parent's main axis, away from the parent.
-          const Eigen::Vector3d along = r_i.col (main_axis_[i]);
-          double farthest = -1.0;
-          for (const double sigma : {1.0, -1.0})
-          {
-            const Eigen::Matrix3d candidate = r_i * alignAxis (main_axis_[j], r_i.transpose () * (sigma * along));
-            const double reach = (p - candidate * joint.child_offset - c_i).norm ();
-            if (reach > farthest + 1e-12)
-            {
-              farthest = reach;
-              r_j = candidate;
-            }
-          }
-        }
-        else if (assignment[j] >= 0)
+        if (assignment[j] >= 0)
         {
           axis = scene_axis_[assignment[j]];
           target = scene_[assignment[j]].model.getTranslation ();
@@ -440,34 +422,18 @@ InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, 
     return std::to_string (scene_[assignment[part]].label);
   };
   result.configured = configure (assignment);
-  // Configuration: each matched part near where the configured model puts it; a chain match (a part and its child
-  // in one scene part) as one: the configured chain's centre (the parts' centres weighted by their main-axis
-  // lengths) near the scene part's.
+  // Configuration: each matched part near where the configured model puts it.
   for (std::size_t j = 0; j < n; ++j)
   {
     if (assignment[j] < 0)
       continue;
-    const int k = chainJoint (static_cast<int> (j), assignment);
-    if (k >= 0 && joint_parent_[k] == static_cast<int> (j))
-      continue; // judged with its child
-    Eigen::Vector3d configured = result.configured[j].getTranslation ();
-    double tolerance = options_.centre_tolerance_factor * model_.parts[j].size.maxCoeff ();
-    std::string what = "part '" + model_.parts[j].name + "' (scene " + label (j) + ") lies ", whose = " from its";
-    if (k >= 0)
-    {
-      const int i = joint_parent_[k];
-      const double li = model_.parts[i].size[main_axis_[i]], lj = model_.parts[j].size[main_axis_[j]];
-      configured = (li * result.configured[i].getTranslation () + lj * configured) / (li + lj);
-      tolerance = options_.centre_tolerance_factor *
-                  std::max (model_.parts[i].size.maxCoeff (), model_.parts[j].size.maxCoeff ());
-      what = "parts '" + model_.parts[i].name + "' and '" + model_.parts[j].name + "' (one scene part, " + label (j) +
-             ") lie ";
-      whose = " from their";
-    }
-    const double offset = (configured - scene_[assignment[j]].model.getTranslation ()).norm ();
+    const double offset =
+        (result.configured[j].getTranslation () - scene_[assignment[j]].model.getTranslation ()).norm ();
+    const double tolerance = options_.centre_tolerance_factor * model_.parts[j].size.maxCoeff ();
     if (offset > tolerance)
       return reject (VerificationStage::CONFIGURATION,
-                     what + fmt (offset) + whose + " configured position (tolerance " + fmt (tolerance) + ")");
+                     "part '" + model_.parts[j].name + "' (scene " + label (j) + ") lies " + fmt (offset) +
+                         " from its configured position (tolerance " + fmt (tolerance) + ")");
   }
   // Rigid joints: angle between the main axes of the matched parts against the model's.
   for (std::size_t k = 0; k < model_.joints.size (); ++k)
@@ -622,7 +588,8 @@ InterpretationVerifier::verify (const std::vector<int> &assignment) const
   if (cached != rejected_cache_.end ())
   {
     VerificationResult result;
-    result.real_matches = distinctSceneParts (assignment);
+    for (const int s : assignment)
+      result.real_matches += s >= 0;
     result.stage = cached->second.stage;
     result.reason = cached->second.reason;
     return result;
@@ -644,52 +611,11 @@ InterpretationVerifier::refitter () const
   return SuperquadricFitter (fit_options);
 }
 
-int
-InterpretationVerifier::chainJoint (int part, const std::vector<int> &assignment) const
-{
-  const int s = assignment[static_cast<std::size_t> (part)];
-  if (s < 0)
-    return -1;
-  const auto chained = [&] (int k) {
-    return model_.joints[static_cast<std::size_t> (k)].type == JointType::FLEXIBLE &&
-           joint_parent_[k] >= 0 && joint_child_[k] >= 0 &&
-           assignment[static_cast<std::size_t> (joint_parent_[k])] == s &&
-           assignment[static_cast<std::size_t> (joint_child_[k])] == s;
-  };
-  const int up = parent_joint_[static_cast<std::size_t> (part)];
-  if (up >= 0 && chained (up))
-    return up;
-  for (const int k : child_joints_[static_cast<std::size_t> (part)])
-    if (chained (k))
-      return k;
-  return -1;
-}
-
 Eigen::Vector3d
 InterpretationVerifier::jointPoint (int joint, const std::vector<Superquadric> &configured) const
 {
   const Superquadric &frame = configured[static_cast<std::size_t> (joint_parent_[static_cast<std::size_t> (joint)])];
   return frame.getRotation () * model_.joints[static_cast<std::size_t> (joint)].parent_offset + frame.getTranslation ();
-}
-
-Eigen::Matrix3Xd
-InterpretationVerifier::chainSidePoints (int part, int joint, int scene_index,
-                                         const std::vector<Superquadric> &configured) const
-{
-  const int child = joint_child_[static_cast<std::size_t> (joint)];
-  const Eigen::Vector3d at = jointPoint (joint, configured);
-  // The child's side: along the child's configured main axis, oriented from the joint towards the child.
-  Eigen::Vector3d u = configured[static_cast<std::size_t> (child)].getRotation ().col (main_axis_[child]);
-  if ((configured[static_cast<std::size_t> (child)].getTranslation () - at).dot (u) < 0.0)
-    u = -u;
-  const bool child_side = part == child;
-  const Eigen::Matrix3Xd &all = regionPoints (scene_index);
-  Eigen::Matrix3Xd side (3, all.cols ());
-  Eigen::Index kept = 0;
-  for (Eigen::Index c = 0; c < all.cols (); ++c)
-    if (((all.col (c) - at).dot (u) >= 0.0) == child_side)
-      side.col (kept++) = all.col (c);
-  return stridedSubset (side.leftCols (kept), options_.max_region_points);
 }
 
 bool
@@ -704,18 +630,11 @@ InterpretationVerifier::refitPart (int j, const std::vector<int> &assignment, co
   };
   const int scene_index = assignment[static_cast<std::size_t> (j)];
   const std::string what = "part '" + model_.parts[j].name + "' (scene " + std::to_string (scene_[scene_index].label) + ")";
-  // A chain match refits each of its two model parts to the region's points on its side of the joint.
-  const int chain = chainJoint (j, assignment);
-  const Eigen::Matrix3Xd points =
-      chain >= 0 ? chainSidePoints (j, chain, scene_index, result.configured) : refitPoints (scene_index);
-  const Eigen::Index available = chain >= 0 ? points.cols () : regionPoints (scene_index).cols ();
+  const Eigen::Index available = regionPoints (scene_index).cols ();
   if (available < options_.min_region_points)
-    return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (available) + " points" +
-                                                     (chain >= 0 ? " on its side of the joint" : ""));
-  // The refit cache is keyed by the part: a chain's side (of which joint, which side) is another point set than the
-  // whole region.
-  const int key = chain >= 0 ? static_cast<int> (model_.parts.size ()) + 2 * chain + (joint_child_[chain] == j) : j;
-  const FitResult fit = refit (key, scene_index, points, result.configured[j], fitter);
+    return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (available) + " points");
+  const Eigen::Matrix3Xd points = refitPoints (scene_index);
+  const FitResult fit = refit (j, scene_index, points, result.configured[j], fitter);
   if (!fit.success)
     return reject (VerificationStage::NO_POINTS, what + ": refit failed: " + fit.message);
   result.refitted[j] = fit.model;
@@ -820,12 +739,12 @@ InterpretationVerifier::countConnected (const std::vector<int> &assignment, bool
   const std::vector<Superquadric> configured = judge ? configure (assignment) : std::vector<Superquadric> ();
   // The joints form a tree rooted at the central part (loadObjectModel checks it): walk the matched subtree.
   std::vector<int> stack {central_};
-  std::set<int> connected; // scene parts: a chain match's one scene part counts once
+  int connected = 0;
   while (!stack.empty ())
   {
     const int p = stack.back ();
     stack.pop_back ();
-    connected.insert (assignment[static_cast<std::size_t> (p)]);
+    ++connected;
     for (const int k : child_joints_[static_cast<std::size_t> (p)])
     {
       const int child = joint_child_[k];
@@ -840,17 +759,7 @@ InterpretationVerifier::countConnected (const std::vector<int> &assignment, bool
       stack.push_back (child);
     }
   }
-  return static_cast<int> (connected.size ());
-}
-
-int
-distinctSceneParts (const std::vector<int> &assignment)
-{
-  std::set<int> scene;
-  for (const int s : assignment)
-    if (s >= 0)
-      scene.insert (s);
-  return static_cast<int> (scene.size ());
+  return connected;
 }
 
 bool
@@ -928,7 +837,8 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
     result.reason = "assignment does not cover the model's parts";
     return result;
   }
-  result.real_matches = distinctSceneParts (assignment);
+  for (const int s : assignment)
+    result.real_matches += s >= 0;
   const auto reject = [&result] (VerificationStage stage, const std::string &reason) -> VerificationResult & {
     result.stage = stage;
     result.reason = reason;
@@ -1011,8 +921,7 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
                            " of its visible surface samples lie where the sensor saw through (> " +
                            fmt (options_.max_unseen_free_space_fraction) + ")");
     }
-  const auto matched = std::count_if (assignment.begin (), assignment.end (), [] (int s) { return s >= 0; });
-  result.score = result.real_matches - normalised_sum / static_cast<double> (matched);
+  result.score = result.real_matches - normalised_sum / result.real_matches;
   const double margin = options_.scoreMargin (model_.verification);
   const double min_score = model_.verification.min_real_matches - margin;
   // Only where one more part could pay for the error: a model of P parts (a one-part model) is left to E and D_i.

@@ -45,7 +45,7 @@ struct RecognitionHypothesis
   int model_index {0};
   /** Real matches minus the mean normalised refit error (see VerificationResult::score). */
   double score {0.0};
-  /** Real matches: the distinct scene parts matched (VerificationResult::real_matches). */
+  /** Real (non-wildcard) matches (VerificationResult::real_matches). */
   int real_matches {0};
   /** One per model part, in the model's part order. */
   std::vector<PartMatch> matches;

@@ -72,18 +72,6 @@ struct SearchOptions
   /** Verify interpretations (off: every consistent leaf counts as verified with score = real matches, which
     * measures the bare tree search; the size threshold P still applies, P_c, a verification step, does not). */
   bool verify {true};
-  /** Chain matches (beyond the paper; off by default): one scene part matched to a part and to its child across a
-    * flexible joint at once, which the segmentation recovered as one superquadric (a straight limb is one to a
-    * sensor). Only for two parts about as thick (sizes across their main axes within a factor 1.5) and a scene part
-    * longer along its main axis than the upper part by at least half the child's length; it must meet the two
-    * parts' constraints as one (volume and main-axis size: sums of the intervals; cross-section sizes and shapes:
-    * hulls; the upper part's distances widened by the child's main semi-axis). The verifier configures the child
-    * straight on from its parent, checks the chain's centre against the scene part's and refits each model part to
-    * the region's points on its side of the joint. The scene part is one real match (P, P_c, the score); distances
-    * to and from it widen by the other part's main semi-axis (its centre is the chain's). The central part is no
-    * chain's upper part. Tried after the part's own candidates, in scene order. README, Recognition, "Chain
-    * matches". */
-  bool chain_matches {false};
   /** Largest number of tree nodes expanded per search. */
   std::uint64_t max_nodes {20000000};
   /** Largest number of interpretations verified per search. */
@@ -154,7 +142,6 @@ private:
   struct State;
   void expand (State &state, std::size_t level, int real) const;
   void leaf (State &state, int real) const;
-  bool canChain (std::size_t level, std::size_t child_level, int scene) const; // scene part long enough for both
   const PartConstraints &constraintsOf (int part) const; // the model's, or none
   bool isSingle (int s) const;                                     // s covers itself only
   bool isFree (const std::vector<bool> &used, int s) const;        // none of s's members used
@@ -170,9 +157,6 @@ private:
   SearchTraceCallback trace_;
   // Derived.
   std::vector<int> level_part_;                  // model part index of each level
-  std::vector<std::vector<int>> chain_children_; // per level: later levels of the part's children across flexible joints
-  std::vector<bool> chainable_;                  // per level: a child that a chain match at an earlier level may fill
-  std::vector<std::vector<PartConstraints>> chain_constraints_; // per level, per chain child: the two parts as one
   PartConstraints no_constraints_;               // a part without constraints (constraintsOf())
   int central_ {-1};
   std::vector<InertiaOrderedDescriptor> model_descriptors_;

@@ -45,12 +45,6 @@ enum class VerificationStage
 const char *
 toString (VerificationStage stage);
 
-/** \brief Real matches of an assignment (per model part, a scene part index or -1): the distinct scene parts it
-  * matches (a chain match, SearchOptions::chain_matches, gives one scene part to two model parts).
-  * \param[in] assignment per model part, the matched scene part's index, or -1 for a wildcard */
-int
-distinctSceneParts (const std::vector<int> &assignment);
-
 /** \brief Tunables of the verification that the paper leaves open (defaults documented per member). */
 struct VerificationOptions
 {
@@ -148,8 +142,7 @@ struct VerificationResult
   VerificationStage stage {VerificationStage::ACCEPTED};
   /** Why it was rejected (empty when accepted). */
   std::string reason;
-  /** Real (non-wildcard) matches: the distinct scene parts matched (a chain match, SearchOptions::chain_matches,
-    * matches one scene part to two model parts: one real match). */
+  /** Real (non-wildcard) matches. */
   int real_matches {0};
   /** Score: real matches minus the mean normalised refit error of the matched model parts (error / E or pole
     * displacement / D_i, each in [0, 1]); in (real - 1, real]. */
@@ -275,12 +268,6 @@ private:
   SuperquadricFitter refitter () const;
   bool refitPart (int part, const std::vector<int> &assignment, const SuperquadricFitter &fitter,
                   VerificationResult &result, double &normalised, FreeSpaceCounts &judged) const;
-  // Chain matches (SearchOptions::chain_matches): a part and its child across a flexible joint matched to one scene
-  // part. The joint linking \a part with the other part of its chain, or -1.
-  int chainJoint (int part, const std::vector<int> &assignment) const;
-  // The points of the part's region on its side of the chain's joint (configured), strided as refitPoints().
-  Eigen::Matrix3Xd chainSidePoints (int part, int joint, int scene_index,
-                                    const std::vector<Superquadric> &configured) const;
   // Where the configured model puts a joint (the parent's end of it).
   Eigen::Vector3d jointPoint (int joint, const std::vector<Superquadric> &configured) const;
   FitResult refit (int part, int scene_index, const Eigen::Matrix3Xd &points, const Superquadric &initial,
