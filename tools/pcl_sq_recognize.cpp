@@ -61,10 +61,6 @@ printHelp (const char *name)
   print_info ("  -max_detections N  largest number of detections                        (default: 16)\n");
   print_info ("  -paper_order 0|1   1 = scene order and verification at the leaves only (Algorithm 1); 0 = best\n"
               "                     first, object-size bound, interleaved structural checks   (default: 0)\n");
-  print_info ("  -chain 0|1         1 = a scene part matched to a part may also be its child across a flexible\n"
-              "                     joint (one superquadric recovered for a straight limb), verified as a\n"
-              "                     straight chain, each part refitted to its side of the joint (default: %d)\n",
-              s.chain_matches ? 1 : 0);
   print_info ("  -tolerance F       configuration check: centre offset <= F x the part's largest semi-axis\n"
               "                                                                         (default: %g)\n",
               v.centre_tolerance_factor);
@@ -96,15 +92,6 @@ printHelp (const char *name)
               "                     scene's support plane (its largest plane part, the table); [0, 180],\n"
               "                     180 = off   (default: the model's verification.max_up_angle_deg;\n"
               "                     figurine_segmented.json's is learned)\n");
-  print_info ("  -anchor_depth 0|1  with a range image: 1 = the configuration takes each matched part's centre\n"
-              "                     along the line of sight from a pose-only refit of the model part to its\n"
-              "                     points (a one-sided view does not fix the recovered superquadric's depth);\n"
-              "                     0 = the scene superquadrics' centres (the paper's Eq. 3)  (default: %d)\n",
-              v.anchor_depth ? 1 : 0);
-  print_info ("  -wildcard_fold 0|1 1 = an interpretation fails when a wildcard (an unmatched part) cannot reach\n"
-              "                     its matched child without folding into the part it hangs from (a missed\n"
-              "                     thigh configured up through the torso); 0 = no check     (default: %d)\n",
-              v.reject_folded_wildcards ? 1 : 0);
   print_info ("  -group_parts R     with a range image (-cloud, or a raw scan): also match touching scene parts\n"
               "                     (up to %d) that one superquadric fits with at most R x their own models'\n"
               "                     RMS distance, as one part (a part the segmentation split); its match\n"
@@ -118,11 +105,6 @@ printHelp (const char *name)
               "                     boundary (a ridge: two faces of a box, not a smooth part cut in two)\n"
               "                     are never grouped; 180 = no check                         (default: %g)\n",
               sq::PartGroupingOptions ().max_convex_fold_deg);
-  print_info ("  -group_planes G    with part grouping: also match a plane scene part alone as the superquadric\n"
-              "                     fitted to its points when that fits with at most 1/G x the plane's RMS\n"
-              "                     distance (a curved strip, such as a limb's side, taken for a plane);\n"
-              "                     0 = off, else G >= 1                                      (default: %g)\n",
-              sq::PartGroupingOptions ().min_plane_recast_gain);
   print_info ("  -threshold D       raw range image: the segmentation's distance threshold, 0 = estimate\n"
               "                     (pcl_sq_segment -threshold)                                (default: 0)\n");
   print_info ("  -smooth R          raw range image: smooth quantised depth first, radius R pixels, 0 = off\n"
@@ -178,14 +160,11 @@ main (int argc, char **argv)
   parse_argument (argc, argv, "-o", out_path);
   parse_argument (argc, argv, "-cloud", cloud_path);
   parse_argument (argc, argv, "-render", render_path);
-  double max_detections = 16, paper_order = 0, chain = sq::SearchOptions ().chain_matches ? 1 : 0, group_parts = sq::PartGroupingOptions ().max_rms_ratio;
+  double max_detections = 16, paper_order = 0, group_parts = sq::PartGroupingOptions ().max_rms_ratio;
   double group_fold = sq::PartGroupingOptions ().max_concave_fold_deg;
   double group_convex = sq::PartGroupingOptions ().max_convex_fold_deg;
-  double group_planes = sq::PartGroupingOptions ().min_plane_recast_gain;
   const bool group_parts_given = find_argument (argc, argv, "-group_parts") >= 0;
   sq::VerificationOptions verification;
-  double anchor_depth = verification.anchor_depth ? 1 : 0;
-  double wildcard_fold = verification.reject_folded_wildcards ? 1 : 0;
   pcl_sq_tools::SensorPreset sensor;
   if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
     return 1;
@@ -196,7 +175,6 @@ main (int argc, char **argv)
   double render_steps = 0;
   if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
       !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-chain", chain) ||
       !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
       !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
       !pcl_sq_tools::parseOption (argc, argv, "-object_free_space", verification.max_object_free_space_fraction) ||
@@ -205,12 +183,9 @@ main (int argc, char **argv)
       !pcl_sq_tools::parseOption (argc, argv, "-open_joint", open_joint) ||
       !pcl_sq_tools::parseOption (argc, argv, "-up_angle", up_angle) ||
       !pcl_sq_tools::parseOption (argc, argv, "-render_steps", render_steps) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-anchor_depth", anchor_depth) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-wildcard_fold", wildcard_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-group_convex", group_convex) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-group_planes", group_planes) ||
       !pcl_sq_tools::parseOption (argc, argv, "-threshold", segment_threshold) ||
       !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth))
     return 1;
@@ -222,8 +197,6 @@ main (int argc, char **argv)
     return pcl_sq_tools::fail (kTool, "-max_detections must be an integer in [1, 100000]");
   if (paper_order != 0 && paper_order != 1)
     return pcl_sq_tools::fail (kTool, "-paper_order must be 0 or 1");
-  if (chain != 0 && chain != 1)
-    return pcl_sq_tools::fail (kTool, "-chain must be 0 or 1");
   if (!(verification.centre_tolerance_factor > 0) || !std::isfinite (verification.centre_tolerance_factor))
     return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
   if (!(verification.max_free_space_fraction >= 0) || !std::isfinite (verification.max_free_space_fraction))
@@ -267,20 +240,12 @@ main (int argc, char **argv)
     render_outputs.push_back (render_base + ".parts.png");
     render_outputs.push_back (render_base + ".selected.png");
   }
-  if (anchor_depth != 0 && anchor_depth != 1)
-    return pcl_sq_tools::fail (kTool, "-anchor_depth must be 0 or 1");
-  verification.anchor_depth = anchor_depth == 1;
-  if (wildcard_fold != 0 && wildcard_fold != 1)
-    return pcl_sq_tools::fail (kTool, "-wildcard_fold must be 0 or 1");
-  verification.reject_folded_wildcards = wildcard_fold == 1;
   if (!(group_parts >= 0 && group_parts <= 100))
     return pcl_sq_tools::fail (kTool, "-group_parts must be an RMS ratio in (0, 100], or 0 (off)");
   if (!(group_fold >= 0 && group_fold <= 180))
     return pcl_sq_tools::fail (kTool, "-group_fold must be an angle in [0, 180] degrees (180 = no check)");
   if (!(group_convex >= 0 && group_convex <= 180))
     return pcl_sq_tools::fail (kTool, "-group_convex must be an angle in [0, 180] degrees (180 = no check)");
-  if (!(group_planes == 0 || (group_planes >= 1 && group_planes <= 100)))
-    return pcl_sq_tools::fail (kTool, "-group_planes must be an RMS gain in [1, 100], or 0 (off)");
   if (!(segment_threshold >= 0) || !std::isfinite (segment_threshold))
     return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
   if (!(smooth >= 0 && smooth <= 50) || std::floor (smooth) != smooth)
@@ -292,8 +257,8 @@ main (int argc, char **argv)
   // Positional arguments: the scene (.pcd, not an option's value) and the models (.json).
   std::vector<std::string> pcds, models;
   std::string unexpected;
-  if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-chain", "-tolerance",
-                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-anchor_depth", "-wildcard_fold", "-group_parts", "-group_fold", "-group_convex", "-group_planes", "-threshold", "-smooth",
+  if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
+                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
                                                    "-depth_prior", "-depth_ratio",
                                                    "-sensor"},
                                       {"-trace", "-trace_all"}, pcds, models, unexpected))
@@ -412,7 +377,6 @@ main (int argc, char **argv)
     recognition.setInputCloud (labelled);
   sq::SearchOptions search;
   search.trace_inconsistent = trace_all;
-  search.chain_matches = chain == 1;
   if (paper_order == 1)
   {
     search.best_first = false;
@@ -429,7 +393,6 @@ main (int argc, char **argv)
     grouping.max_rms_ratio = group_parts;
     grouping.max_concave_fold_deg = group_fold;
     grouping.max_convex_fold_deg = group_convex;
-    grouping.min_plane_recast_gain = group_planes;
     recognition.setPartGrouping (true);
     recognition.setPartGroupingOptions (grouping);
   }

@@ -79,18 +79,9 @@ done
 json_ok "import json,sys; d=json.load(open(sys.argv[1]))['detections']; assert len(d) == 1 and d[0]['real_matches'] == 9 and 8 < d[0]['score'] < 9, d" "$work/det3score1.json"
 json_ok "import json,sys; d=json.load(open(sys.argv[1]))['detections']; assert d == [], d" "$work/det3score0.json"
 json_ok "import json,sys; d=json.load(open(sys.argv[1]))['detections']; s=json.load(open('$work/det3score1.json'))['detections'][0]['score']; assert len(d) == (1 if s >= 8.5 else 0), (d, s)" "$work/det3score0.5.json"
-# Depth anchoring (-anchor_depth 1) needs the range image: without it the result is the default's byte for byte;
-# with it the figurines are still found; -anchor_depth 0 is the default.
+# The figurine model alone without the labelled scan: the reference of the part-grouping check below.
 "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_nocloud.json" > /dev/null 2>&1
-"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det_anchor_nocloud.json" -anchor_depth 1 > /dev/null 2>&1
 grep -q '"model": "figurine"' "$work/det_nocloud.json"
-cmp "$work/det_nocloud.json" "$work/det_anchor_nocloud.json"
-"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3_a0.json" -cloud "$scans/complex_scene02.pcd" -anchor_depth 0 > /dev/null 2>&1
-cmp "$work/det3.json" "$work/det3_a0.json"
-"$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/det3_a1.json" -cloud "$scans/complex_scene02.pcd" -anchor_depth 1 > /dev/null 2>&1
-if command -v python3 > /dev/null; then
-  python3 -c "import json,sys; a=json.load(open(sys.argv[1]))['detections']; b=json.load(open(sys.argv[2]))['detections']; assert len(a) == len(b) >= 1 and all(x['model'] == 'figurine' for x in a), (a, b)" "$work/det3_a1.json" "$work/det3.json"
-else grep -q '"model": "figurine"' "$work/det3_a1.json"; fi
 # Part grouping (-group_parts R) needs the range image: without it the result is the default's byte for byte (with
 # a warning); with it the figurines are still found, no scene part is claimed twice (a group's members included),
 # and the result is the same for 1 and 2 threads.
@@ -140,19 +131,6 @@ fi
 grep -q '"detections": \[\]' "$work/det_s02up0.json"
 "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -cloud "$work/s02.labels.pcd" -o "$work/det_s02up180.json" -up_angle 180 > /dev/null 2>&1
 both_found "$work/det_s02up180.json"
-# The same with the silhouette pipeline (run_experiments.sh PIPELINE=silhouette, README "Held-out sets"; its options
-# and model from scripts/pipelines.sh): the scan segmented with the silhouette prior and the free-space term,
-# searched with figurine_silhouette.json, depth anchoring, chain matches, curved planes and the folded-wildcard check.
-# shellcheck source=scripts/pipelines.sh
-. "$data/../scripts/pipelines.sh"
-pipeline_options silhouette
-# shellcheck disable=SC2086 # the pipeline's options, word-split on purpose
-"$bin/pcl_sq_segment" "$scans/complex_scene02.pcd" "$work/s02s.labels.pcd" "$work/s02s.parts.pcd" $pipeline_segment \
-  > /dev/null 2>&1
-# shellcheck disable=SC2086 # the pipeline's options, word-split on purpose
-"$tool" "$work/s02s.parts.pcd" "$models/$pipeline_model" -cloud "$work/s02s.labels.pcd" -o "$work/det_s02s.json" \
-  $pipeline_recognize > /dev/null 2>&1
-both_found "$work/det_s02s.json"
 # -group_convex likewise for ridges (outward folds; two faces of a box), on the segmented scan (the ground-truth parts
 # have no piece of one part beside another), at R = 3 with the inward check off: 0 keeps fewer groups than 180, the
 # default lies between (measured: 1, 7, 8; at R = 100 over 500 groups, a minute a run).
@@ -163,30 +141,12 @@ ridge_groups_with () {
 c0=$(ridge_groups_with 0); c45=$(ridge_groups_with 45); c180=$(ridge_groups_with 180)
 echo "groups of the segmented scan at R = 3 without the fold check: ridge 0: $c0, 45: $c45, 180: $c180"
 [ -n "$c0" ] && [ -n "$c180" ] && [ "$c0" -le "$c45" ] && [ "$c45" -le "$c180" ] && [ "$c0" -lt "$c180" ]
-# -group_planes: a plane a superquadric fits G times better is also offered as that superquadric (one more group
-# at G = 1.1 on this segmentation than off: measured 5 and 6).
-recast_groups_with () {
-  "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -o "$work/det_fold.json" -cloud "$work/s02.labels.pcd" \
-    -group_planes "$1" 2>/dev/null | sed -n 's/.* \([0-9][0-9]*\) part groups.*/\1/p'
-}
-p0=$(recast_groups_with 0); p11=$(recast_groups_with 1.1)
-echo "groups of the segmented scan: plane recast off: $p0, G = 1.1: $p11"
-[ -n "$p0" ] && [ -n "$p11" ] && [ "$p0" -lt "$p11" ]
 # rejections_with NAME PHRASE OPTION VALUE: on the segmented scan, the trace's rejections saying PHRASE with OPTION
 # VALUE (detections in $work/NAME.json).
 rejections_with () {
   "$tool" "$work/s02.parts.pcd" "$models/figurine_segmented.json" -o "$work/$1.json" -cloud "$work/s02.labels.pcd" \
     -trace "$3" "$4" 2>&1 | grep -c "$2" || true
 }
-# -wildcard_fold 1 (default 0): interpretations whose unmatched part could only reach its matched child folded into
-# its parent are rejected, and said so in the trace (measured on this segmentation: 3 at 1, none at 0); the
-# figurines found stay the same.
-w0=$(rejections_with det_wf0 "without folding into" -wildcard_fold 0)
-w1=$(rejections_with det_wf1 "without folding into" -wildcard_fold 1)
-echo "folded-wildcard rejections on the segmented scan: off $w0, on $w1"
-[ "$w0" -eq 0 ] && [ "$w1" -gt 0 ]
-grep -c '"model": "figurine"' "$work/det_wf0.json" | grep -qx 2
-grep -c '"model": "figurine"' "$work/det_wf1.json" | grep -qx 2
 # -unseen_free_space F (default 0.3): an interpretation whose unmatched part hanging from a matched one would lie
 # where the sensor saw through wherever it could hang is rejected, and said so in the trace (measured on this
 # segmentation: none at 1 and at the default, 13 at 0, which allows no seen-through sample at all); the figurines
@@ -242,11 +202,6 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -up_angle -1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -up_angle 181
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -up_angle nan
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain 2
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -chain nan
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -anchor_depth 2
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -wildcard_fold 2
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -wildcard_fold nan
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts -1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts 101
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_parts nan
@@ -256,9 +211,6 @@ expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_convex -1
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_convex 181
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_convex nan
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_planes 0.5
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_planes 101
-expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -group_planes nan
 expect_fail "$tool" "$data/clouds/superellipsoid_one_sided.pcd" "$models/figurine.json" -o "$work/keep.json" # unorganized
 printf '# .PCD v0.7\nVERSION 0.7\nFIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nCOUNT 1 1 1\nWIDTH 2\nHEIGHT 1\nVIEWPOINT 0 0 0 1 0 0 0\nPOINTS 2\nDATA ascii\n0 0 0\n1 1 1\n' > "$work/xyz.pcd"
 expect_fail "$tool" "$scans/complex_scene02.gt.pcd" "$models/figurine.json" -o "$work/keep.json" -cloud "$work/xyz.pcd" # no label

@@ -12,7 +12,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <set>
 #include <sstream>
 
 namespace pcl
@@ -204,21 +203,6 @@ InterpretationVerifier::forgetInterpretations ()
   refit_cache_.clear ();
   rejected_cache_.clear ();
   structure_cache_.clear ();
-  centre_cache_.clear ();
-}
-
-void
-InterpretationVerifier::setSensorOrigin (const Eigen::Vector3d &origin)
-{
-  has_origin_ = origin.allFinite ();
-  origin_ = has_origin_ ? origin : Eigen::Vector3d::Zero ();
-  forgetInterpretations ();
-}
-
-void
-InterpretationVerifier::clearSensorOrigin ()
-{
-  setSensorOrigin (Eigen::Vector3d::Constant (std::numeric_limits<double>::quiet_NaN ()));
 }
 
 void
@@ -242,41 +226,6 @@ InterpretationVerifier::alignedRotation (int part, int scene_index) const
          Eigen::Quaterniond::FromTwoVectors (Eigen::Vector3d::Unit (main_axis_[part]),
                                              Eigen::Vector3d::Unit (scene_axis_index_[scene_index]))
              .toRotationMatrix ();
-}
-
-Eigen::Vector3d
-InterpretationVerifier::sceneCentre (int part, int scene_index) const
-{
-  if (scene_index < 0 || scene_index >= static_cast<int> (scene_.size ()))
-    return Eigen::Vector3d::Constant (std::numeric_limits<double>::quiet_NaN ());
-  const Superquadric &scene = scene_[scene_index].model;
-  const Eigen::Vector3d centre = scene.getTranslation ();
-  if (!options_.anchor_depth || !has_origin_ || regions_.size () != scene_.size () || part < 0 ||
-      part >= static_cast<int> (model_.parts.size ()))
-    return centre;
-  const auto key = std::make_pair (part, scene_index);
-  const auto cached = centre_cache_.find (key);
-  if (cached != centre_cache_.end ())
-    return cached->second;
-  Eigen::Vector3d anchored = centre;
-  const Eigen::Vector3d ray = centre - origin_;
-  if (ray.norm () > 0.0 && regionPoints (scene_index).cols () >= options_.min_region_points)
-  {
-    const Eigen::Matrix3Xd points = refitPoints (scene_index);
-    // The model part, its main axis along the scene part's, at the scene part's centre; refitted pose only.
-    const ModelPart &mp = model_.parts[part];
-    Superquadric initial (mp.size, mp.e1, mp.e2);
-    initial.setRotation (alignedRotation (part, scene_index));
-    initial.setTranslation (centre);
-    const FitResult fit = refitter ().fit (points, initial);
-    const Eigen::Vector3d d = ray.normalized ();
-    const double shift = fit.success ? (fit.model.getTranslation () - centre).dot (d) : 0.0;
-    // A refit that ran off (farther than the scene part is large) says nothing about the depth.
-    if (std::isfinite (shift) && std::abs (shift) <= scene.getSize ().maxCoeff ())
-      anchored = centre + shift * d;
-  }
-  centre_cache_.emplace (key, anchored);
-  return anchored;
 }
 
 Eigen::Matrix3Xd
@@ -328,7 +277,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
   // part's axes (the scene part's main axis when nothing else is known) and the roll about it is solved in
   // closed form so that the joints of the matched children come out nearest to where the scene says.
   const Superquadric &central_scene = scene_[assignment[central_]].model;
-  const Eigen::Vector3d c0 = sceneCentre (central_, assignment[central_]);
+  const Eigen::Vector3d c0 = central_scene.getTranslation ();
   const int kc = main_axis_[central_];
   std::vector<Eigen::Vector3d> v, w; // R v ~ w for each matched child
   for (const int k : child_joints_[central_])
@@ -337,7 +286,7 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
     const int j = joint_child_[k];
     if (assignment[j] < 0)
       continue;
-    const Eigen::Vector3d child_centre = sceneCentre (j, assignment[j]);
+    const Eigen::Vector3d child_centre = scene_[assignment[j]].model.getTranslation ();
     const Eigen::Vector3d t = child_centre - c0;
     if (joint.type == JointType::RIGID)
     {
@@ -419,32 +368,15 @@ InterpretationVerifier::configure (const std::vector<int> &assignment) const
         Eigen::Vector3d axis = Eigen::Vector3d::Zero ();
         Eigen::Vector3d target = Eigen::Vector3d::Zero ();
         const Joint *grandchild_joint = nullptr;
-        const bool chain = assignment[j] >= 0 && assignment[j] == assignment[i];
-        if (chain)
-        {
-          // A chain match: straight on along the parent's main axis, away from the parent.
-          const Eigen::Vector3d along = r_i.col (main_axis_[i]);
-          double farthest = -1.0;
-          for (const double sigma : {1.0, -1.0})
-          {
-            const Eigen::Matrix3d candidate = r_i * alignAxis (main_axis_[j], r_i.transpose () * (sigma * along));
-            const double reach = (p - candidate * joint.child_offset - c_i).norm ();
-            if (reach > farthest + 1e-12)
-            {
-              farthest = reach;
-              r_j = candidate;
-            }
-          }
-        }
-        else if (assignment[j] >= 0)
+        if (assignment[j] >= 0)
         {
           axis = scene_axis_[assignment[j]];
-          target = sceneCentre (j, assignment[j]);
+          target = scene_[assignment[j]].model.getTranslation ();
         }
         else if (const int g = firstMatchedChildJoint (j, assignment); g >= 0)
         {
           const int gi = joint_child_[g];
-          target = sceneCentre (gi, assignment[gi]);
+          target = scene_[assignment[gi]].model.getTranslation ();
           if ((target - p).norm () > 1e-9)
           {
             axis = (target - p).normalized ();
@@ -490,46 +422,19 @@ InterpretationVerifier::checkStructureInto (const std::vector<int> &assignment, 
     return std::to_string (scene_[assignment[part]].label);
   };
   result.configured = configure (assignment);
-  // Configuration: each matched part near where the configured model puts it; a chain match (a part and its child
-  // in one scene part) as one: the configured chain's centre (the parts' centres weighted by their main-axis
-  // lengths) near the scene part's.
+  // Configuration: each matched part near where the configured model puts it.
   for (std::size_t j = 0; j < n; ++j)
   {
     if (assignment[j] < 0)
       continue;
-    const int k = chainJoint (static_cast<int> (j), assignment);
-    if (k >= 0 && joint_parent_[k] == static_cast<int> (j))
-      continue; // judged with its child
-    Eigen::Vector3d configured = result.configured[j].getTranslation ();
-    double tolerance = options_.centre_tolerance_factor * model_.parts[j].size.maxCoeff ();
-    std::string what = "part '" + model_.parts[j].name + "' (scene " + label (j) + ") lies ", whose = " from its";
-    int centre_part = static_cast<int> (j);
-    if (k >= 0)
-    {
-      const int i = joint_parent_[k];
-      const double li = model_.parts[i].size[main_axis_[i]], lj = model_.parts[j].size[main_axis_[j]];
-      configured = (li * result.configured[i].getTranslation () + lj * configured) / (li + lj);
-      tolerance = options_.centre_tolerance_factor *
-                  std::max (model_.parts[i].size.maxCoeff (), model_.parts[j].size.maxCoeff ());
-      what = "parts '" + model_.parts[i].name + "' and '" + model_.parts[j].name + "' (one scene part, " + label (j) +
-             ") lie ";
-      whose = " from their";
-      centre_part = i;
-    }
-    const double offset = (configured - sceneCentre (centre_part, assignment[j])).norm ();
+    const double offset =
+        (result.configured[j].getTranslation () - scene_[assignment[j]].model.getTranslation ()).norm ();
+    const double tolerance = options_.centre_tolerance_factor * model_.parts[j].size.maxCoeff ();
     if (offset > tolerance)
       return reject (VerificationStage::CONFIGURATION,
-                     what + fmt (offset) + whose + " configured position (tolerance " + fmt (tolerance) + ")");
+                     "part '" + model_.parts[j].name + "' (scene " + label (j) + ") lies " + fmt (offset) +
+                         " from its configured position (tolerance " + fmt (tolerance) + ")");
   }
-  if (options_.reject_folded_wildcards)
-    for (std::size_t k = 0; k < model_.joints.size (); ++k)
-      if (wildcardFolds (static_cast<int> (k), assignment, result.configured))
-      {
-        const Joint &joint = model_.joints[k];
-        return reject (VerificationStage::JOINT_LIMITS, "wildcard '" + joint.child +
-                                                            "' cannot reach its matched child without folding into '" +
-                                                            joint.parent + "'");
-      }
   // Rigid joints: angle between the main axes of the matched parts against the model's.
   for (std::size_t k = 0; k < model_.joints.size (); ++k)
   {
@@ -573,65 +478,6 @@ InterpretationVerifier::firstMatchedChildJoint (int part, const std::vector<int>
     if (assignment[static_cast<std::size_t> (joint_child_[k])] >= 0)
       return k;
   return -1;
-}
-
-bool
-InterpretationVerifier::wildcardFolds (int joint, const std::vector<int> &assignment,
-                                       const std::vector<Superquadric> &configured) const
-{
-  const Joint &to_parent = model_.joints[static_cast<std::size_t> (joint)];
-  const int i = joint_parent_[joint];
-  const int j = joint_child_[joint];
-  if (i < 0 || j < 0 || to_parent.type == JointType::RIGID || assignment[static_cast<std::size_t> (j)] >= 0)
-    return false;
-  // The matched child configure() turned the wildcard towards.
-  const int k = firstMatchedChildJoint (j, assignment);
-  if (k < 0)
-    return false;
-  const Joint &to_child = model_.joints[static_cast<std::size_t> (k)];
-  const int g = joint_child_[k];
-  const Superquadric &parent = configured[static_cast<std::size_t> (i)];
-  const Eigen::Matrix3d r_i = parent.getRotation ();
-  const Eigen::Vector3d p = parent.getTranslation () + r_i * to_parent.parent_offset;
-  // In the wildcard's frame, its joint to the parent and to the child; the child's centre lies d2 from the latter.
-  const Eigen::Vector3d span = to_child.parent_offset - to_parent.child_offset;
-  const double d1 = span.norm ();
-  const double d2 = to_child.child_offset.norm ();
-  if (d1 < 1e-9)
-    return false;
-  const int axis = main_axis_[static_cast<std::size_t> (j)];
-  const double half = model_.parts[static_cast<std::size_t> (j)].size[axis];
-  // True when the wildcard, bent from its parent's orientation onto the span by the least rotation that puts its
-  // far joint at \a end, keeps its far end outside the parent.
-  const auto clear = [&] (const Eigen::Vector3d &end) {
-    const Eigen::Matrix3d r_j =
-        r_i * Eigen::Quaterniond::FromTwoVectors (span, r_i.transpose () * (end - p)).toRotationMatrix ();
-    const Eigen::Vector3d centre = p - r_j * to_parent.child_offset;
-    const Eigen::Vector3d a = centre + half * r_j.col (axis), b = centre - half * r_j.col (axis);
-    return parent.insideOutside ((a - p).squaredNorm () >= (b - p).squaredNorm () ? a : b) >= 1.0;
-  };
-  const Eigen::Vector3d towards = sceneCentre (g, assignment[static_cast<std::size_t> (g)]) - p;
-  const double distance = towards.norm ();
-  if (distance < 1e-9)
-    return !clear (p + r_i * span);
-  // The far joint where the sphere of radius d1 about the parent joint meets the sphere of radius d2 about the
-  // child's centre (24 points on that circle), or, where they do not meet, on the line towards the child.
-  const Eigen::Vector3d w = towards / distance;
-  const double along = (d1 * d1 - d2 * d2 + distance * distance) / (2.0 * distance);
-  const double radius2 = d1 * d1 - along * along;
-  if (radius2 <= 0.0)
-    return !clear (p + d1 * w);
-  const double radius = std::sqrt (radius2);
-  const Eigen::Vector3d b1 = w.unitOrthogonal ();
-  const Eigen::Vector3d b2 = w.cross (b1);
-  constexpr int kBends = 24;
-  for (int s = 0; s < kBends; ++s)
-  {
-    const double phi = 2.0 * M_PI * s / kBends;
-    if (clear (p + along * w + radius * (std::cos (phi) * b1 + std::sin (phi) * b2)))
-      return false;
-  }
-  return true;
 }
 
 bool
@@ -742,7 +588,8 @@ InterpretationVerifier::verify (const std::vector<int> &assignment) const
   if (cached != rejected_cache_.end ())
   {
     VerificationResult result;
-    result.real_matches = distinctSceneParts (assignment);
+    for (const int s : assignment)
+      result.real_matches += s >= 0;
     result.stage = cached->second.stage;
     result.reason = cached->second.reason;
     return result;
@@ -764,52 +611,11 @@ InterpretationVerifier::refitter () const
   return SuperquadricFitter (fit_options);
 }
 
-int
-InterpretationVerifier::chainJoint (int part, const std::vector<int> &assignment) const
-{
-  const int s = assignment[static_cast<std::size_t> (part)];
-  if (s < 0)
-    return -1;
-  const auto chained = [&] (int k) {
-    return model_.joints[static_cast<std::size_t> (k)].type == JointType::FLEXIBLE &&
-           joint_parent_[k] >= 0 && joint_child_[k] >= 0 &&
-           assignment[static_cast<std::size_t> (joint_parent_[k])] == s &&
-           assignment[static_cast<std::size_t> (joint_child_[k])] == s;
-  };
-  const int up = parent_joint_[static_cast<std::size_t> (part)];
-  if (up >= 0 && chained (up))
-    return up;
-  for (const int k : child_joints_[static_cast<std::size_t> (part)])
-    if (chained (k))
-      return k;
-  return -1;
-}
-
 Eigen::Vector3d
 InterpretationVerifier::jointPoint (int joint, const std::vector<Superquadric> &configured) const
 {
   const Superquadric &frame = configured[static_cast<std::size_t> (joint_parent_[static_cast<std::size_t> (joint)])];
   return frame.getRotation () * model_.joints[static_cast<std::size_t> (joint)].parent_offset + frame.getTranslation ();
-}
-
-Eigen::Matrix3Xd
-InterpretationVerifier::chainSidePoints (int part, int joint, int scene_index,
-                                         const std::vector<Superquadric> &configured) const
-{
-  const int child = joint_child_[static_cast<std::size_t> (joint)];
-  const Eigen::Vector3d at = jointPoint (joint, configured);
-  // The child's side: along the child's configured main axis, oriented from the joint towards the child.
-  Eigen::Vector3d u = configured[static_cast<std::size_t> (child)].getRotation ().col (main_axis_[child]);
-  if ((configured[static_cast<std::size_t> (child)].getTranslation () - at).dot (u) < 0.0)
-    u = -u;
-  const bool child_side = part == child;
-  const Eigen::Matrix3Xd &all = regionPoints (scene_index);
-  Eigen::Matrix3Xd side (3, all.cols ());
-  Eigen::Index kept = 0;
-  for (Eigen::Index c = 0; c < all.cols (); ++c)
-    if (((all.col (c) - at).dot (u) >= 0.0) == child_side)
-      side.col (kept++) = all.col (c);
-  return stridedSubset (side.leftCols (kept), options_.max_region_points);
 }
 
 bool
@@ -824,18 +630,11 @@ InterpretationVerifier::refitPart (int j, const std::vector<int> &assignment, co
   };
   const int scene_index = assignment[static_cast<std::size_t> (j)];
   const std::string what = "part '" + model_.parts[j].name + "' (scene " + std::to_string (scene_[scene_index].label) + ")";
-  // A chain match refits each of its two model parts to the region's points on its side of the joint.
-  const int chain = chainJoint (j, assignment);
-  const Eigen::Matrix3Xd points =
-      chain >= 0 ? chainSidePoints (j, chain, scene_index, result.configured) : refitPoints (scene_index);
-  const Eigen::Index available = chain >= 0 ? points.cols () : regionPoints (scene_index).cols ();
+  const Eigen::Index available = regionPoints (scene_index).cols ();
   if (available < options_.min_region_points)
-    return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (available) + " points" +
-                                                     (chain >= 0 ? " on its side of the joint" : ""));
-  // The refit cache is keyed by the part: a chain's side (of which joint, which side) is another point set than the
-  // whole region.
-  const int key = chain >= 0 ? static_cast<int> (model_.parts.size ()) + 2 * chain + (joint_child_[chain] == j) : j;
-  const FitResult fit = refit (key, scene_index, points, result.configured[j], fitter);
+    return reject (VerificationStage::NO_POINTS, what + ": " + std::to_string (available) + " points");
+  const Eigen::Matrix3Xd points = refitPoints (scene_index);
+  const FitResult fit = refit (j, scene_index, points, result.configured[j], fitter);
   if (!fit.success)
     return reject (VerificationStage::NO_POINTS, what + ": refit failed: " + fit.message);
   result.refitted[j] = fit.model;
@@ -940,12 +739,12 @@ InterpretationVerifier::countConnected (const std::vector<int> &assignment, bool
   const std::vector<Superquadric> configured = judge ? configure (assignment) : std::vector<Superquadric> ();
   // The joints form a tree rooted at the central part (loadObjectModel checks it): walk the matched subtree.
   std::vector<int> stack {central_};
-  std::set<int> connected; // scene parts: a chain match's one scene part counts once
+  int connected = 0;
   while (!stack.empty ())
   {
     const int p = stack.back ();
     stack.pop_back ();
-    connected.insert (assignment[static_cast<std::size_t> (p)]);
+    ++connected;
     for (const int k : child_joints_[static_cast<std::size_t> (p)])
     {
       const int child = joint_child_[k];
@@ -960,17 +759,7 @@ InterpretationVerifier::countConnected (const std::vector<int> &assignment, bool
       stack.push_back (child);
     }
   }
-  return static_cast<int> (connected.size ());
-}
-
-int
-distinctSceneParts (const std::vector<int> &assignment)
-{
-  std::set<int> scene;
-  for (const int s : assignment)
-    if (s >= 0)
-      scene.insert (s);
-  return static_cast<int> (scene.size ());
+  return connected;
 }
 
 bool
@@ -1048,7 +837,8 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
     result.reason = "assignment does not cover the model's parts";
     return result;
   }
-  result.real_matches = distinctSceneParts (assignment);
+  for (const int s : assignment)
+    result.real_matches += s >= 0;
   const auto reject = [&result] (VerificationStage stage, const std::string &reason) -> VerificationResult & {
     result.stage = stage;
     result.reason = reason;
@@ -1131,8 +921,7 @@ InterpretationVerifier::verifyUncached (const std::vector<int> &assignment) cons
                            " of its visible surface samples lie where the sensor saw through (> " +
                            fmt (options_.max_unseen_free_space_fraction) + ")");
     }
-  const auto matched = std::count_if (assignment.begin (), assignment.end (), [] (int s) { return s >= 0; });
-  result.score = result.real_matches - normalised_sum / static_cast<double> (matched);
+  result.score = result.real_matches - normalised_sum / result.real_matches;
   const double margin = options_.scoreMargin (model_.verification);
   const double min_score = model_.verification.min_real_matches - margin;
   // Only where one more part could pay for the error: a model of P parts (a one-part model) is left to E and D_i.

@@ -32,8 +32,7 @@ enum class VerificationStage
   CENTRAL_PART,   ///< the central part is a wildcard (the object pose cannot be configured)
   CONFIGURATION,  ///< a matched scene part is too far from where the configured model puts its part
   RIGID_JOINT,    ///< the angle between the main axes of rigidly joined parts differs from the model's
-  JOINT_LIMITS,   ///< a flexible joint's configured angles are outside the model's limits, or a wildcard cannot
-                  ///< reach its matched child without folding into its parent (reject_folded_wildcards)
+  JOINT_LIMITS,   ///< a flexible joint's configured angles are outside the model's limits
   FIT_ERROR,      ///< pose-only refit error above E (reliable parts)
   POLE_DISPLACEMENT, ///< pose-only refit moved a pole more than D_i (unreliable parts)
   SUPPORT,        ///< the object's up axis is tilted from the support plane's normal by more than the model allows
@@ -46,38 +45,12 @@ enum class VerificationStage
 const char *
 toString (VerificationStage stage);
 
-/** \brief Real matches of an assignment (per model part, a scene part index or -1): the distinct scene parts it
-  * matches (a chain match, SearchOptions::chain_matches, gives one scene part to two model parts).
-  * \param[in] assignment per model part, the matched scene part's index, or -1 for a wildcard */
-int
-distinctSceneParts (const std::vector<int> &assignment);
-
 /** \brief Tunables of the verification that the paper leaves open (defaults documented per member). */
 struct VerificationOptions
 {
   /** Configuration check: a matched scene part's centre may lie at most this factor times the model part's
     * largest semi-axis away from the centre the configured model gives that part. */
   double centre_tolerance_factor {1.0};
-  /** Configuration, beyond the paper: with regions (setRegions()) and a sensor origin (setSensorOrigin()), the
-    * centre of a matched scene part is taken along the line of sight from a pose-only refit of the model part to
-    * the part's region, not from the scene superquadric. A scan sees one side of a part; the recovered
-    * superquadric may be deeper than the part and its centre lie behind the true one, which moves the whole
-    * configured model along the ray. Only the
-    * component along the ray changes: across it the scene superquadric's centre is what the data fix. False (the
-    * default): the scene superquadrics' centres (the paper's Eq. 3). Learn the model's D_i with the same setting
-    * (LearningOptions::verification): the poles move less from an anchored configuration. On the benchmark sets
-    * it gives more good fits and fewer detections end to end (README, "Recognition"), so it is not the default. */
-  bool anchor_depth {false};
-  /** Folded wildcards (beyond the paper): Eq. 3 configures a wildcard whose child is matched along the line from
-    * its joint towards that child. The interpretation fails (JOINT_LIMITS) when no bend of the wildcard that
-    * reaches its matched child keeps the wildcard's far end (the end of its main axis away from its parent) out of
-    * its parent: an unseen part cannot pass through the part it hangs from. The bends tried are those that put the
-    * wildcard's far joint at the child's joint distance from the child's scene centre (24 on that circle; the
-    * nearest one where there is none). Without it a thigh the segmentation missed is configured up through the
-    * torso to a head taken for a shank. On the benchmark and held-out sets it gives more good fits and fewer
-    * misread heads, but on the held-out sets fewer figurines found and more false positives (a misread refused, another
-    * takes its place), so it is off by default; README, "Folded wildcards", has the counts. */
-  bool reject_folded_wildcards {false};
   /** Unseen wildcards (beyond the paper; only with a FreeSpaceCheck): a wildcard hanging from a matched part is
     * hidden or missing from the view, so somewhere it could hang must be out of sight. The interpretation fails
     * (FREE_SPACE) when every pose tried for it puts more than this fraction of its observed surface samples facing
@@ -169,8 +142,7 @@ struct VerificationResult
   VerificationStage stage {VerificationStage::ACCEPTED};
   /** Why it was rejected (empty when accepted). */
   std::string reason;
-  /** Real (non-wildcard) matches: the distinct scene parts matched (a chain match, SearchOptions::chain_matches,
-    * matches one scene part to two model parts: one real match). */
+  /** Real (non-wildcard) matches. */
   int real_matches {0};
   /** Score: real matches minus the mean normalised refit error of the matched model parts (error / E or pole
     * displacement / D_i, each in [0, 1]); in (real - 1, real]. */
@@ -214,8 +186,8 @@ struct VerificationResult
   */
 class InterpretationVerifier
 {
-  // verify (), checkStructure (), configure () and sceneCentre () are const but remember refits, centres and
-  // sampled surfaces: not for concurrent use of one object.
+  // verify () and checkStructure () are const but remember refits, rejections and sampled surfaces: not for
+  // concurrent use of one object.
 public:
   /** \brief Set the object model (validated, see loadObjectModel()). */
   void setModel (const ObjectModel &model);
@@ -233,12 +205,6 @@ public:
   /** \brief Get the regions (empty: surface points are used). */
   const std::vector<Eigen::Matrix3Xd> &getRegions () const { return regions_; }
 
-  /** \brief Set the sensor origin of the regions' range image (world frame; PointCloud::sensor_origin_), used by
-    * VerificationOptions::anchor_depth. Without it (the default) the centres are the scene superquadrics'. A
-    * non-finite origin is the same as clearSensorOrigin(). */
-  void setSensorOrigin (const Eigen::Vector3d &origin);
-  /** \brief Forget the sensor origin (centres are the scene superquadrics'). */
-  void clearSensorOrigin ();
   /** \brief The support plane's unit normal, pointing up (findSupportPlane()): with a model up axis
     * (VerificationParameters::up_axis), interpretations whose up axis is tilted from it by more than the limit fail
     * (VerificationStage::SUPPORT). Without one (the default, or after clearSupportNormal()) nothing is checked.
@@ -246,22 +212,6 @@ public:
   void setSupportNormal (const Eigen::Vector3d &normal);
   /** \brief Forget the support normal (no up-axis check). */
   void clearSupportNormal ();
-  /** \brief True when a sensor origin is set. */
-  bool hasSensorOrigin () const { return has_origin_; }
-  /** \brief Get the sensor origin (meaningful when hasSensorOrigin()). */
-  const Eigen::Vector3d &getSensorOrigin () const { return origin_; }
-
-  /** \brief The centre the configuration uses for scene part \a scene_index matched as model part \a part: the
-    * scene superquadric's centre, moved along the line of sight when VerificationOptions::anchor_depth applies
-    * (remembered per pair). The anchoring refit starts with the model part's main axis on the scene part's main
-    * axis, whatever axis the configuration later chooses for the central part (only the depth of its result is
-    * used). Not for concurrent use (it fills a cache), like verify(), checkStructure() and configure().
-    * \param[in] part index into the model's parts
-    * \param[in] scene_index index into the scene parts
-    * \return the centre; NaN when \a scene_index is out of range */
-  Eigen::Vector3d
-  sceneCentre (int part, int scene_index) const;
-
   /** \brief Set the free-space reasoning over the scene's range image (null, the default: no free-space check).
     * Shared, read only: several verifiers (one per model) may use one. */
   void setFreeSpaceCheck (const std::shared_ptr<const FreeSpaceCheck> &check);
@@ -318,20 +268,11 @@ private:
   SuperquadricFitter refitter () const;
   bool refitPart (int part, const std::vector<int> &assignment, const SuperquadricFitter &fitter,
                   VerificationResult &result, double &normalised, FreeSpaceCounts &judged) const;
-  // Chain matches (SearchOptions::chain_matches): a part and its child across a flexible joint matched to one scene
-  // part. The joint linking \a part with the other part of its chain, or -1.
-  int chainJoint (int part, const std::vector<int> &assignment) const;
-  // The points of the part's region on its side of the chain's joint (configured), strided as refitPoints().
-  Eigen::Matrix3Xd chainSidePoints (int part, int joint, int scene_index,
-                                    const std::vector<Superquadric> &configured) const;
   // Where the configured model puts a joint (the parent's end of it).
   Eigen::Vector3d jointPoint (int joint, const std::vector<Superquadric> &configured) const;
   FitResult refit (int part, int scene_index, const Eigen::Matrix3Xd &points, const Superquadric &initial,
                    const SuperquadricFitter &fitter) const;
   bool checkStructureInto (const std::vector<int> &assignment, VerificationResult &result) const;
-  // VerificationOptions::reject_folded_wildcards: true when the joint's child is a wildcard configured towards a
-  // matched grandchild and every bend that reaches it folds the wildcard into its parent.
-  bool wildcardFolds (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;
   // VerificationOptions::max_unseen_free_space_fraction: true when every pose tried for the wildcard child of the
   // joint lies where the sensor saw through; \a least gets the least violating fraction over those poses.
   bool wildcardSeenThrough (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &placed,
@@ -359,10 +300,7 @@ private:
   mutable std::vector<bool> sampled_ready_;
   VerificationOptions options_;
   std::shared_ptr<const FreeSpaceCheck> free_space_;
-  bool has_origin_ {false};
-  Eigen::Vector3d origin_ {Eigen::Vector3d::Zero ()};
   std::optional<Eigen::Vector3d> support_normal_;
-  mutable std::map<std::pair<int, int>, Eigen::Vector3d> centre_cache_; // by (model part, scene part)
   int countConnected (const std::vector<int> &assignment, bool closed_only, int &open_joint) const;
   bool jointOpen (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;
   mutable std::vector<std::vector<SurfaceSample>> local_samples_; // per model part, at the identity pose
