@@ -193,6 +193,14 @@ OptionTable::custom (const std::string &name, const std::string &placeholder, co
 }
 
 OptionTable &
+OptionTable::defaultText (const std::string &text)
+{
+  if (!entries_.empty ())
+    entries_.back ().default_text = text;
+  return *this;
+}
+
+OptionTable &
 OptionTable::experimental ()
 {
   if (!entries_.empty ())

@@ -43,6 +43,11 @@ public:
   custom (const std::string &name, const std::string &placeholder, const std::string &help,
           const std::string &default_text, std::function<bool (const std::string &, std::string &)> parse);
 
+  /** The default -h prints for the option added last, where its variable's value is not it (e.g. "model's" for an
+    * option that overrides a model file's value only when given). */
+  OptionTable &
+  defaultText (const std::string &text);
+
   /** Marks the option added last as experimental: hidden from -h, listed by -help_experimental. */
   OptionTable &
   experimental ();

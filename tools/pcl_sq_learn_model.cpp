@@ -4,6 +4,7 @@
  * reconstructions"; this makes that a tool).
  */
 #include "depth_prior_options.h"
+#include "option_table.h"
 #include "sensor_preset.h"
 #include "tool_common.h"
 
@@ -27,6 +28,7 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <cstring>
 #include <sys/stat.h>
 
 using namespace pcl::console;
@@ -35,81 +37,6 @@ namespace sq = pcl::superquadric;
 namespace
 {
 const char *const kTool = "pcl_sq_learn_model";
-
-void
-printHelp (const char *name)
-{
-  const sq::LearningOptions o;
-  print_info ("Learn an object model's match constraints (V, V', S, H, D) and verification parameters (P, E, D_i)\n"
-              "from labelled example scans (Krivic & Solina 2004, Sec. 2.5-2.6 and 3.2).\n\n"
-              "Usage: %s model.json scan.pcd [scan.pcd ...] -o learned.json [options]\n\n", name);
-  print_info ("  model.json: the object model (docs/object_model_format.md); it names the constraints to learn and\n"
-              "              supplies every value that cannot be learned (S_i, joints, unseen parts).\n"
-              "  scan.pcd:   organized scans with the ground-truth 'label' field pcl_sq_synth writes (object o,\n"
-              "              part p: 100 o + p + 1, p = the part's index in the model). The model's instances are\n"
-              "              the objects of X.gt.json named like the model (or -object).\n"
-              "  learned.json: the input model with the learned intervals and thresholds.\n\n");
-  print_info ("Each scan is segmented (recover-and-select, pcl_sq_segment's defaults), every recovered superquadric\n"
-              "is assigned to the model part holding most of its points (at least -min_overlap of them), and per\n"
-              "model part the best-overlapping one gives the observations; intervals are the observed range with\n"
-              "far outliers and -trim of each tail dropped, widened to [lo (1 - M), hi (1 + M)].\n\n");
-  print_info ("Options:\n");
-  print_info ("  -o F.json            output model (required)\n");
-  print_info ("  -gt_parts            use the ground-truth superquadrics X.gt.pcd (labels = the scan's) instead of\n"
-              "                       segmenting: fast, the paper's 'reconstruction' statistics\n");
-  print_info ("  -segmented DIR       use DIR/X.labels.pcd and DIR/X.parts.pcd (pcl_sq_segment's outputs for X.pcd)\n"
-              "                       instead of segmenting again\n");
-  print_info ("  -object O            the model instance's object index in the labels, for scans without X.gt.json\n");
-  print_info ("  -margin M            relative margin of the intervals, E and D_i        (default: %g)\n", o.margin);
-  print_info ("  -trim T              fraction of observations dropped on each side       (default: %g)\n", o.trim);
-  print_info ("  -outlier_factor K    far outliers dropped: |log v - median| > K robust sigmas and > log 10,\n"
-              "                       0 = keep all                                        (default: %g)\n",
-              o.outlier_factor);
-  print_info ("  -min_overlap F       assignment: least fraction of a part's points        (default: %g)\n",
-              o.min_overlap);
-  print_info ("  -max_centre_offset F assignment: a part's centre within F RMS radii of its points' centroid,\n"
-              "                       0 = any                                             (default: %g)\n",
-              o.max_centre_offset);
-  print_info ("  -min_points N        assignment: recovered parts with fewer points ignored (default: %d)\n",
-              o.min_points);
-  print_info ("  -min_observations N  fewer observations keep the input's value           (default: %d)\n",
-              o.min_observations);
-  print_info ("  -p_quantile Q        P = this quantile of the parts recovered per example (default: %g)\n",
-              o.p_quantile);
-  print_info ("  -min_P N             ... but at least N                                   (default: %d)\n",
-              o.min_real_matches);
-  print_info ("  -connected 0|1       learn P_c, the least number of matches joined to the central part\n"
-              "                       through matched joints (the same quantile, at most P - 1: none when\n"
-              "                       P = 1); 0 writes none (P_c not checked, even if the input has one)\n"
-              "                                                                        (default: 1)\n");
-  print_info ("  -verification 0|1    learn E and D_i from refits of the correct interpretation (default: 1)\n");
-  print_info ("  -score_margin M      with -verification 1: the model's score margin, an interpretation\n"
-              "                       scoring below P - M fails (pcl_sq_recognize -score_margin); [0, 1],\n"
-              "                       1 = none (figurine_segmented.json: -margin 0.4 -score_margin 0.5)\n"
-              "                                                                        (default: %g)\n",
-              o.score_margin);
-  print_info ("  -open_joint N        with -verification 1: the model's open-joint sample count, a child\n"
-              "                       across a joint seen open does not count towards P_c\n"
-              "                       (pcl_sq_recognize -open_joint); 0 = none (figurine_segmented.json: 3)\n"
-              "                                                                        (default: %d)\n",
-              o.open_joint_samples);
-  print_info ("  -up_axis 0|1         with -verification 1: learn the model's up axis, the direction away from\n"
-              "                       the scans' support plane (their largest plane part) in the central part's\n"
-              "                       frame, and the largest angle it may tilt (pcl_sq_recognize -up_angle)\n"
-              "                       (figurine_segmented.json: 1)                      (default: %d)\n",
-              o.learn_up_axis ? 1 : 0);
-  print_info ("  -tolerance F         E/D_i: the configuration check, as pcl_sq_recognize's (default: %g)\n",
-              o.verification.centre_tolerance_factor);
-  print_info ("  -all_constraints     also learn S and H for every part and D to each joint parent\n");
-  print_info ("  -threshold D         segmentation distance threshold, 0 = estimate       (default: 0)\n");
-  print_info ("  -smooth R            segmentation: smooth quantised depth first over radius R pixels, 0 = off\n"
-              "                       (as pcl_sq_segment -smooth; people at Kinect range: 3)  (default: 0)\n");
-  print_info ("  the tool's own segmentation, as pcl_sq_segment:\n");
-  pcl_sq_tools::printSensorPresetHelp ();
-  pcl_sq_tools::printDepthPriorHelp ();
-  print_info ("  -threads N           segmentation threads, 0 = all cores (no effect on results) (default: 0)\n");
-  print_info ("  -h                   this help\n");
-}
 
 std::string
 stripPcd (const std::string &path)
@@ -193,111 +120,93 @@ loadLabelled (const std::string &path, pcl::PointCloud<pcl::PointXYZL>::Ptr &clo
   return true;
 }
 
-bool
-inRange (double v, double lo, double hi)
-{
-  return std::isfinite (v) && v >= lo && v <= hi;
-}
 } // namespace
 
 int
 main (int argc, char **argv)
 {
-  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
-    return status;
-  std::string out_path, segmented_dir;
-  parse_argument (argc, argv, "-o", out_path);
-  parse_argument (argc, argv, "-segmented", segmented_dir);
-  const bool gt_parts = find_switch (argc, argv, "-gt_parts");
+  std::string out_path, segmented_dir, sensor_name = "auto";
+  bool gt_parts = false;
   sq::LearningOptions options;
-  options.all_constraints = find_switch (argc, argv, "-all_constraints");
-  int object = -1, verification = 1, connected = 1, threads = 0;
-  int up_axis = options.learn_up_axis ? 1 : 0;
-  pcl_sq_tools::SensorPreset sensor;
-  if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
+  int object = -1, threads = 0, smooth = 0;
+  double threshold = 0.0;
+  pcl_sq_tools::DepthPriorOptions depth_prior;
+  pcl_sq_tools::OptionTable table (
+      kTool,
+      "Learn an object model's match constraints (V, V', S, H, D) and verification parameters (P, E, D_i) from\n"
+      "labelled example scans (Krivic & Solina 2004, Sec. 2.5-2.6 and 3.2; docs/learning.md).\n\n"
+      "Usage: pcl_sq_learn_model model.json scan.pcd [scan.pcd ...] -o learned.json [options]\n"
+      "  model.json: the model (docs/formats/object_model_format.md): the constraints to learn, and every value\n"
+      "              that cannot be learned. scan.pcd: organized scans with pcl_sq_synth's ground-truth 'label'\n"
+      "              (object o, part p: 100 o + p + 1); the instances are X.gt.json's objects named like the model.\n"
+      "  Each scan is segmented as pcl_sq_segment does; intervals are the observed range, trimmed, widened by -margin.\n");
+  table.section ("Options:");
+  table.add ("-o", "F.json", out_path, "output model (required)");
+  table.flag ("-gt_parts", gt_parts, "use the ground-truth superquadrics X.gt.pcd instead of segmenting");
+  table.add ("-segmented", "DIR", segmented_dir, "use DIR/X.labels.pcd and DIR/X.parts.pcd instead of segmenting");
+  table.add ("-object", "O", object, "the instance's object index, for scans without X.gt.json", 0, 9999999)
+      .defaultText ("from X.gt.json");
+  table.add ("-margin", "M", options.margin, "relative margin of the intervals, E and D_i", 0.0, 10.0);
+  table.add ("-trim", "T", options.trim, "fraction of observations dropped on each side", 0.0, 0.4999);
+  table.add ("-outlier_factor", "K", options.outlier_factor, "far outliers dropped beyond K robust sigmas; 0 = keep",
+             0.0, 1e6);
+  table.add ("-min_overlap", "F", options.min_overlap, "assignment: least fraction of a part's points", 1e-12, 1.0);
+  table.add ("-max_centre_offset", "F", options.max_centre_offset,
+             "assignment: centre within F RMS radii of its points; 0 = any", 0.0, 1e6);
+  table.add ("-min_points", "N", options.min_points, "assignment: recovered parts with fewer points ignored", 1);
+  table.add ("-min_observations", "N", options.min_observations, "fewer observations keep the input's value", 1);
+  table.add ("-p_quantile", "Q", options.p_quantile, "P = this quantile of the parts recovered per example", 0.0, 1.0);
+  table.add ("-min_P", "N", options.min_real_matches, "... but at least N", 1);
+  table.add ("-connected", options.learn_min_connected, "learn P_c, the matches joined to the central part");
+  table.add ("-verification", options.learn_verification, "learn E and D_i from refits of the correct interpretation");
+  table.add ("-score_margin", "M", options.score_margin, "the model's score margin (pcl_sq_recognize -score_margin)",
+             0.0, 1.0);
+  table.add ("-open_joint", "N", options.open_joint_samples, "the model's open-joint samples; 0 = none", 0, 1000);
+  table.add ("-up_axis", options.learn_up_axis, "learn the up axis from the scans' support plane, and its tilt");
+  table.add ("-tolerance", "F", options.verification.centre_tolerance_factor,
+             "E/D_i: the configuration check, as pcl_sq_recognize's", 1e-12, 1e6);
+  table.flag ("-all_constraints", options.all_constraints, "also learn S and H for every part and D to each parent");
+  table.section ("The tool's own segmentation (as pcl_sq_segment):");
+  pcl_sq_tools::addSensorPresetOption (table, sensor_name);
+  table.add ("-threshold", "D", threshold, "segmentation distance threshold; 0 = estimate", 0.0, 1e15);
+  table.add ("-smooth", "R", smooth, "smooth quantised depth first, radius R pixels; 0 = off", 0, 50);
+  pcl_sq_tools::addDepthPriorOptions (table, depth_prior);
+  table.add ("-threads", "N", threads, "segmentation threads, 0 = all cores (no effect on results)", 0, 1024);
+  if (const int status = table.handleHelp (argc, argv); status >= 0)
+    return status;
+  std::vector<std::string> positional, scans, models;
+  if (!table.parse (argc, argv, positional))
     return 1;
-  double threshold = sensor.threshold;
-  int smooth = sensor.smooth;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-object", object) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-margin", options.margin) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-trim", options.trim) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-outlier_factor", options.outlier_factor) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-max_centre_offset", options.max_centre_offset) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-tolerance", options.verification.centre_tolerance_factor) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-min_overlap", options.min_overlap) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-min_points", options.min_points) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-min_observations", options.min_observations) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-p_quantile", options.p_quantile) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-score_margin", options.score_margin) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-open_joint", options.open_joint_samples) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-min_P", options.min_real_matches) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-verification", verification) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-connected", connected) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-up_axis", up_axis) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-threshold", threshold) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-threads", threads))
-    return 1;
-  options.learn_verification = verification == 1;
-  options.learn_min_connected = connected == 1;
+  for (const std::string &arg : positional)
+  {
+    const auto ends_with = [&arg] (const char *suffix) {
+      const std::size_t n = std::strlen (suffix);
+      return arg.size () > n && arg.compare (arg.size () - n, n, suffix) == 0;
+    };
+    if (ends_with (".pcd"))
+      scans.push_back (arg);
+    else if (ends_with (".json"))
+      models.push_back (arg);
+    else
+      return pcl_sq_tools::fail (kTool, "unexpected argument '" + arg + "' (see -h)");
+  }
   if (out_path.empty ())
     return pcl_sq_tools::fail (kTool, "missing -o learned.json (see -h)");
-  if (find_argument (argc, argv, "-object") >= 0 && !(object >= 0 && object < 10000000))
-    return pcl_sq_tools::fail (kTool, "-object must be an object index >= 0");
-  if (!inRange (options.margin, 0.0, 10.0))
-    return pcl_sq_tools::fail (kTool, "-margin must be a number in [0, 10]");
-  if (!inRange (options.trim, 0.0, 0.4999))
-    return pcl_sq_tools::fail (kTool, "-trim must be a number in [0, 0.5)");
-  if (!inRange (options.max_centre_offset, 0.0, 1e6))
-    return pcl_sq_tools::fail (kTool, "-max_centre_offset must be a non-negative number");
-  if (!inRange (options.outlier_factor, 0.0, 1e6))
-    return pcl_sq_tools::fail (kTool, "-outlier_factor must be a non-negative number");
-  const double tolerance = options.verification.centre_tolerance_factor;
-  if (!(tolerance > 0.0) || !inRange (tolerance, 0.0, 1e6))
-    return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
-  if (!(options.min_overlap > 0.0) || !inRange (options.min_overlap, 0.0, 1.0))
-    return pcl_sq_tools::fail (kTool, "-min_overlap must be a number in (0, 1]");
-  if (!inRange (options.p_quantile, 0.0, 1.0))
-    return pcl_sq_tools::fail (kTool, "-p_quantile must be a number in [0, 1]");
-  if (!inRange (options.score_margin, 0.0, 1.0))
-    return pcl_sq_tools::fail (kTool, "-score_margin must be a number in [0, 1] (1: no score threshold)");
-  if (options.open_joint_samples < 0 || options.open_joint_samples > 1000)
-    return pcl_sq_tools::fail (kTool, "-open_joint must be an integer in [0, 1000] (0: none)");
-  if (options.min_points < 1 || options.min_observations < 1 || options.min_real_matches < 1)
-    return pcl_sq_tools::fail (kTool, "-min_points, -min_observations and -min_P must be >= 1");
-  if (verification != 0 && verification != 1)
-    return pcl_sq_tools::fail (kTool, "-verification must be 0 or 1");
-  if (connected != 0 && connected != 1)
-    return pcl_sq_tools::fail (kTool, "-connected must be 0 or 1");
-  if (up_axis != 0 && up_axis != 1)
-    return pcl_sq_tools::fail (kTool, "-up_axis must be 0 or 1");
-  options.learn_up_axis = up_axis == 1;
-  if (!inRange (threshold, 0.0, 1e15))
-    return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
-  if (smooth < 0 || smooth > 50)
-    return pcl_sq_tools::fail (kTool, "-smooth must be a radius in [0, 50] pixels (0 = off)");
-  pcl_sq_tools::DepthPriorOptions depth_prior;
-  if (!pcl_sq_tools::parseDepthPriorOptions (argc, argv, kTool, depth_prior))
-    return 1;
+  // -sensor sets the segmentation's threshold and smoothing; -threshold and -smooth override it.
+  const pcl_sq_tools::SensorPreset sensor = pcl_sq_tools::sensorPreset (sensor_name, table.given ("-sensor"));
+  if (!table.given ("-threshold"))
+    threshold = sensor.threshold;
+  if (!table.given ("-smooth"))
+    smooth = sensor.smooth;
+  depth_prior.given = pcl_sq_tools::depthPriorGiven (table);
   if ((gt_parts || !segmented_dir.empty ()) && (smooth > 0 || threshold > 0 || depth_prior.given || sensor.given))
     print_warn ("Note: -sensor, -threshold, -smooth, -depth_prior and -depth_ratio apply to "
                 "the tool's own segmentation only "
                 "(not with -gt_parts or -segmented).\n");
-  if (threads < 0 || threads > 1024)
-    return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
   if (gt_parts && !segmented_dir.empty ())
     return pcl_sq_tools::fail (kTool, "-gt_parts and -segmented exclude each other");
   if (threads > 0)
     omp_set_num_threads (threads);
-
-  std::vector<std::string> scans, models;
-  const std::set<std::string> valued {"-o", "-segmented", "-object", "-margin", "-trim", "-outlier_factor",
-                                      "-tolerance", "-max_centre_offset", "-min_overlap", "-min_points",
-                                      "-min_observations", "-p_quantile", "-score_margin", "-open_joint", "-min_P", "-verification", "-connected", "-up_axis", "-threshold",
-                                      "-smooth", "-threads", "-depth_prior", "-depth_ratio", "-sensor"};
-  std::string unexpected;
-  if (!pcl_sq_tools::splitPositional (argc, argv, valued, {"-gt_parts", "-all_constraints"}, scans, models, unexpected))
-    return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
   if (models.size () != 1)
     return pcl_sq_tools::fail (kTool, "expected one model .json file (see -h)");
   if (scans.empty ())

@@ -3,6 +3,7 @@
  * segmented first) with interpretation trees and verification (Krivic & Solina 2004).
  */
 #include "depth_prior_options.h"
+#include "option_table.h"
 #include "sensor_preset.h"
 #include "tool_common.h"
 
@@ -26,6 +27,7 @@
 #include <climits>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <set>
 
 using namespace pcl::console;
@@ -34,90 +36,6 @@ namespace sq = pcl::superquadric;
 namespace
 {
 const char *const kTool = "pcl_sq_recognize";
-
-void
-printHelp (const char *name)
-{
-  const sq::SearchOptions s;
-  const sq::VerificationOptions v;
-  print_info ("Recognise part-level object models (interpretation trees with verification, Krivic & Solina 2004).\n\n"
-              "Usage: %s scene.pcd model.json [more_models.json ...] -o detections.json [options]\n\n", name);
-  print_info ("  scene.pcd: a superquadric set (PointSuperquadric fields: x y z a1 a2 a3 e1 e2 phi theta psi label\n"
-              "             ...), or a raw organized range image, which is segmented first (recover-and-select,\n"
-              "             as pcl_sq_segment; -threshold and -smooth as there).\n"
-              "  model.json: object models (docs/object_model_format.md); scene and models in the same units.\n"
-              "  detections.json: {\"detections\": [{\"model\", \"score\", \"real_matches\", \"matches\": [{\"model_part\",\n"
-              "             \"scene_part\": label or null}], \"pose\": 4x4 row-major, \"parts\": [{\"model_part\", \"a\", \"e\",\n"
-              "             \"t\", \"euler_zyz\" (radians), \"error\"}]}]}\n\n");
-  print_info ("Options:\n");
-  print_info ("  -o F.json          output detections (required)\n");
-  print_info ("  -cloud L.pcd       labelled range image (x y z label; labels = the scene parts' labels) for the\n"
-              "                     verification refit; without it (and for a superquadric scene) verification uses\n"
-              "                     points on each scene superquadric's own surface\n");
-  print_info ("  -render F.png      snapshot of the scene points with the recognised model parts (pcl_sq_render)\n");
-  print_info ("  -render_steps 0|1  1 = with -render F.png also F.parts.png (the scene's parts) and F.selected.png\n"
-              "                     (the scene parts the detections matched), framed like F.png: the panels of\n"
-              "                     the paper's Figs. 9-11                                     (default: 0)\n");
-  print_info ("  -max_detections N  largest number of detections                        (default: 16)\n");
-  print_info ("  -paper_order 0|1   1 = scene order and verification at the leaves only (Algorithm 1); 0 = best\n"
-              "                     first, object-size bound, interleaved structural checks   (default: 0)\n");
-  print_info ("  -tolerance F       configuration check: centre offset <= F x the part's largest semi-axis\n"
-              "                                                                         (default: %g)\n",
-              v.centre_tolerance_factor);
-  print_info ("  -free_space F      with a range image (-cloud, or a raw scan): a matched part fails when more\n"
-              "                     than this fraction of its visible surface lies where the sensor saw\n"
-              "                     through it (the scan's VIEWPOINT is the sensor); 1 = off  (default: %g)\n",
-              v.max_free_space_fraction);
-  print_info ("  -object_free_space F  with a range image: an interpretation fails when more than this\n"
-              "                     fraction of the visible surface of all its judged parts together lies\n"
-              "                     where the sensor saw through it; 1 = off             (default: %g)\n",
-              v.max_object_free_space_fraction);
-  print_info ("  -unseen_free_space F  with a range image: an interpretation fails when a wildcard (an unmatched\n"
-              "                     part) hanging from a matched part has more than this fraction of its\n"
-              "                     visible surface where the sensor saw through it wherever it could hang\n"
-              "                     (a missing head where the sensor saw the table); 1 = off (default: %g)\n",
-              v.max_unseen_free_space_fraction);
-  print_info ("  -open_joint N      with a range image and a model with P_c: a matched joint whose regions do\n"
-              "                     not touch is open when N or more samples of the bridge between them lie\n"
-              "                     where the sensor saw through; a child across an open joint does not count\n"
-              "                     towards P_c; 0 = off   (default: the model's verification.open_joint_samples,\n"
-              "                     0 if it has none; figurine_segmented.json: 3)\n");
-  print_info ("  -score_margin M    an interpretation scoring below P - M fails (score: real matches minus\n"
-              "                     their mean normalised refit error, error / E or pole displacement / D_i;\n"
-              "                     P: the model's size threshold); [0, 1], 1 = off   (default: the\n"
-              "                     model's verification.score_margin, 1 if it has none; figurine_segmented.json:\n"
-              "                     0.5)\n");
-  print_info ("  -up_angle A        for a model with an up axis (verification.up_axis): an interpretation\n"
-              "                     fails when that axis is tilted more than A degrees from the normal of the\n"
-              "                     scene's support plane (its largest plane part, the table); [0, 180],\n"
-              "                     180 = off   (default: the model's verification.max_up_angle_deg;\n"
-              "                     figurine_segmented.json's is learned)\n");
-  print_info ("  -group_parts R     with a range image (-cloud, or a raw scan): also match touching scene parts\n"
-              "                     (up to %d) that one superquadric fits with at most R x their own models'\n"
-              "                     RMS distance, as one part (a part the segmentation split); its match\n"
-              "                     lists every member (\"scene_parts\"); 0 = off             (default: %g)\n",
-              sq::PartGroupingOptions ().max_members, sq::PartGroupingOptions ().max_rms_ratio);
-  print_info ("  -group_fold A      parts whose surface folds inward by more than A degrees across their\n"
-              "                     boundary (two solids meeting, as a limb meets the torso) are never\n"
-              "                     grouped; 180 = no check                                   (default: %g)\n",
-              sq::PartGroupingOptions ().max_concave_fold_deg);
-  print_info ("  -group_convex A    parts whose surface folds outward by more than A degrees across their\n"
-              "                     boundary (a ridge: two faces of a box, not a smooth part cut in two)\n"
-              "                     are never grouped; 180 = no check                         (default: %g)\n",
-              sq::PartGroupingOptions ().max_convex_fold_deg);
-  print_info ("  -threshold D       raw range image: the segmentation's distance threshold, 0 = estimate\n"
-              "                     (pcl_sq_segment -threshold)                                (default: 0)\n");
-  print_info ("  -smooth R          raw range image: smooth quantised depth first, radius R pixels, 0 = off\n"
-              "                     (pcl_sq_segment -smooth; people at Kinect range: 3)        (default: 0)\n");
-  print_info ("  raw range image, as pcl_sq_segment:\n");
-  pcl_sq_tools::printSensorPresetHelp ();
-  pcl_sq_tools::printDepthPriorHelp ();
-  print_info ("  -trace             print every verified or rejected interpretation to stderr\n");
-  print_info ("  -trace_all         as -trace, and also every inconsistent match with the constraint it\n"
-              "                     fails and every structural prune (long: for diagnosing a miss)\n");
-  print_info ("  -h                 this help\n");
-  (void) s;
-}
 
 bool
 isSuperquadricSet (const pcl::PCLPointCloud2 &blob)
@@ -154,78 +72,97 @@ struct TempDir
 int
 main (int argc, char **argv)
 {
-  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
-    return status;
-  std::string out_path, cloud_path, render_path;
-  parse_argument (argc, argv, "-o", out_path);
-  parse_argument (argc, argv, "-cloud", cloud_path);
-  parse_argument (argc, argv, "-render", render_path);
-  double max_detections = 16, paper_order = 0, group_parts = sq::PartGroupingOptions ().max_rms_ratio;
-  double group_fold = sq::PartGroupingOptions ().max_concave_fold_deg;
-  double group_convex = sq::PartGroupingOptions ().max_convex_fold_deg;
-  const bool group_parts_given = find_argument (argc, argv, "-group_parts") >= 0;
+  std::string out_path, cloud_path, render_path, sensor_name = "auto";
+  int max_detections = 16, open_joint = 0;
+  bool paper_order = false, render_steps = false, trace = false, trace_all = false;
+  sq::PartGroupingOptions grouping;
   sq::VerificationOptions verification;
-  pcl_sq_tools::SensorPreset sensor;
-  if (!pcl_sq_tools::parseSensorPreset (argc, argv, kTool, sensor))
+  double score_margin = 1.0, up_angle = 180.0; // override the models' own when given
+  double segment_threshold = 0.0;
+  int smooth = 0;
+  pcl_sq_tools::DepthPriorOptions depth_prior;
+  pcl_sq_tools::OptionTable options (
+      kTool,
+      "Recognise part-level object models (interpretation trees with verification, Krivic & Solina 2004).\n\n"
+      "Usage: pcl_sq_recognize scene.pcd model.json [more_models.json ...] -o detections.json [options]\n"
+      "  scene.pcd: a superquadric set (docs/formats/superquadric_pcd_format.md), or a raw organized range image,\n"
+      "             segmented first as pcl_sq_segment does. model.json: object models\n"
+      "             (docs/formats/object_model_format.md), in the scene's units. Detections: docs/recognition.md.\n");
+  options.section ("Options:");
+  options.add ("-o", "F.json", out_path, "output detections (required)");
+  options.add ("-cloud", "L.pcd", cloud_path, "labelled range image of a superquadric scene, for refits and free space");
+  options.add ("-render", "F.png", render_path, "snapshot of the scene with the recognised parts (pcl_sq_render)");
+  options.add ("-max_detections", "N", max_detections, "largest number of detections", 1, 100000);
+  options.add ("-tolerance", "F", verification.centre_tolerance_factor,
+               "configuration check: centre offset <= F x the part's largest semi-axis", 1e-9);
+  options.add ("-free_space", "F", verification.max_free_space_fraction,
+               "a matched part fails with more of its surface where the sensor saw through; 1 = off", 0.0);
+  options.add ("-object_free_space", "F", verification.max_object_free_space_fraction,
+               "the same for all matched parts together; 1 = off", 0.0);
+  options.add ("-unseen_free_space", "F", verification.max_unseen_free_space_fraction,
+               "the same for an unmatched part wherever it could hang; 1 = off", 0.0);
+  options.custom ("-open_joint", "N", "bridge samples in seen free space that open a joint; 0 = off", "model's",
+                  [&open_joint] (const std::string &text, std::string &why) {
+                    char *end = nullptr;
+                    const long v = std::strtol (text.c_str (), &end, 10);
+                    if (text.empty () || *end != '\0' || v < 0 || v > 1000)
+                    {
+                      why = "must be a whole number in [0, 1000], got '" + text + "'";
+                      return false;
+                    }
+                    open_joint = static_cast<int> (v);
+                    return true;
+                  });
+  options.add ("-score_margin", "M", score_margin, "an interpretation scoring below P - M fails; 1 = off", 0.0, 1.0)
+      .defaultText ("model's");
+  options.add ("-up_angle", "A", up_angle, "largest tilt (deg) of the model's up axis from the support normal; 180 = off",
+               0.0, 180.0)
+      .defaultText ("model's");
+  options.add ("-group_parts", "R", grouping.max_rms_ratio,
+               "also match touching parts one superquadric fits within R x their RMS; 0 = off", 0.0, 100.0);
+  options.add ("-group_fold", "A", grouping.max_concave_fold_deg, "never group across an inward fold over A degrees",
+               0.0, 180.0);
+  options.add ("-group_convex", "A", grouping.max_convex_fold_deg, "never group across an outward fold over A degrees",
+               0.0, 180.0);
+  options.section ("Raw range image (segmented first, as pcl_sq_segment):");
+  pcl_sq_tools::addSensorPresetOption (options, sensor_name);
+  options.add ("-threshold", "D", segment_threshold, "the segmentation's distance threshold; 0 = estimate", 0.0);
+  options.add ("-smooth", "R", smooth, "smooth quantised depth first, radius R pixels; 0 = off", 0, 50);
+  pcl_sq_tools::addDepthPriorOptions (options, depth_prior);
+  options.section ("Diagnostics:");
+  options.add ("-paper_order", paper_order, "scene order, verification at the leaves only (Algorithm 1)");
+  options.add ("-render_steps", render_steps, "with -render F.png also F.parts.png and F.selected.png");
+  options.flag ("-trace", trace, "print every verified or rejected interpretation to stderr");
+  options.flag ("-trace_all", trace_all, "as -trace, and every inconsistent match and structural prune");
+  // The model files' own -score_margin, -open_joint and -up_angle apply unless given here.
+  if (const int status = options.handleHelp (argc, argv); status >= 0)
+    return status;
+  std::vector<std::string> positional, pcds, models;
+  if (!options.parse (argc, argv, positional))
     return 1;
-  double segment_threshold = sensor.threshold, smooth = sensor.smooth;
-  double score_margin = 1.0; // -score_margin: overrides the models' own when given
-  double open_joint = 0.0; // -open_joint: overrides the models' own when given
-  double up_angle = 180.0; // -up_angle: overrides the models' own when given
-  double render_steps = 0;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-max_detections", max_detections) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-paper_order", paper_order) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-tolerance", verification.centre_tolerance_factor) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-free_space", verification.max_free_space_fraction) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-object_free_space", verification.max_object_free_space_fraction) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-unseen_free_space", verification.max_unseen_free_space_fraction) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-score_margin", score_margin) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-open_joint", open_joint) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-up_angle", up_angle) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-render_steps", render_steps) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-group_parts", group_parts) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-group_fold", group_fold) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-group_convex", group_convex) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-threshold", segment_threshold) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-smooth", smooth))
-    return 1;
-  const bool trace_all = find_switch (argc, argv, "-trace_all");
-  const bool trace = trace_all || find_switch (argc, argv, "-trace");
+  for (const std::string &arg : positional)
+  {
+    const auto ends_with = [&arg] (const char *suffix) {
+      const std::size_t n = std::strlen (suffix);
+      return arg.size () > n && arg.compare (arg.size () - n, n, suffix) == 0;
+    };
+    if (ends_with (".pcd"))
+      pcds.push_back (arg);
+    else if (ends_with (".json"))
+      models.push_back (arg);
+    else
+      return pcl_sq_tools::fail (kTool, "unexpected argument '" + arg + "' (see -h)");
+  }
+  trace = trace || trace_all;
   if (out_path.empty ())
     return pcl_sq_tools::fail (kTool, "missing -o detections.json (see -h)");
-  if (!(max_detections >= 1 && max_detections <= 100000) || std::floor (max_detections) != max_detections)
-    return pcl_sq_tools::fail (kTool, "-max_detections must be an integer in [1, 100000]");
-  if (paper_order != 0 && paper_order != 1)
-    return pcl_sq_tools::fail (kTool, "-paper_order must be 0 or 1");
-  if (!(verification.centre_tolerance_factor > 0) || !std::isfinite (verification.centre_tolerance_factor))
-    return pcl_sq_tools::fail (kTool, "-tolerance must be a positive number");
-  if (!(verification.max_free_space_fraction >= 0) || !std::isfinite (verification.max_free_space_fraction))
-    return pcl_sq_tools::fail (kTool, "-free_space must be a number >= 0 (1 or more: no free-space check)");
-  if (!(verification.max_object_free_space_fraction >= 0) || !std::isfinite (verification.max_object_free_space_fraction))
-    return pcl_sq_tools::fail (kTool, "-object_free_space must be a number >= 0 (1 or more: no object check)");
-  if (!(verification.max_unseen_free_space_fraction >= 0) || !std::isfinite (verification.max_unseen_free_space_fraction))
-    return pcl_sq_tools::fail (kTool, "-unseen_free_space must be a number >= 0 (1 or more: no unseen-part check)");
-  if (find_argument (argc, argv, "-open_joint") >= 0)
-  {
-    if (!(open_joint >= 0 && open_joint <= 1000) || std::floor (open_joint) != open_joint)
-      return pcl_sq_tools::fail (kTool, "-open_joint must be an integer in [0, 1000] (0: no open-joint check)");
-    verification.open_joint_samples = static_cast<int> (open_joint);
-  }
-  if (find_argument (argc, argv, "-score_margin") >= 0)
-  {
-    if (!(score_margin >= 0 && score_margin <= 1))
-      return pcl_sq_tools::fail (kTool, "-score_margin must be a number in [0, 1] (1: no score threshold)");
+  if (options.given ("-open_joint"))
+    verification.open_joint_samples = open_joint;
+  if (options.given ("-score_margin"))
     verification.score_margin = score_margin;
-  }
-  if (find_argument (argc, argv, "-up_angle") >= 0)
-  {
-    if (!(up_angle >= 0 && up_angle <= 180))
-      return pcl_sq_tools::fail (kTool, "-up_angle must be an angle in [0, 180] degrees (180: no up-axis check)");
+  if (options.given ("-up_angle"))
     verification.max_up_angle = up_angle * M_PI / 180.0;
-  }
-  if (render_steps != 0 && render_steps != 1)
-    return pcl_sq_tools::fail (kTool, "-render_steps must be 0 or 1");
-  if (render_steps == 1 && render_path.empty ())
+  if (render_steps && render_path.empty ())
     return pcl_sq_tools::fail (kTool, "-render_steps 1 needs -render F.png");
   // The step panels beside F.png: F.parts.png and F.selected.png.
   const std::string render_base =
@@ -235,34 +172,18 @@ main (int argc, char **argv)
   std::vector<std::string> render_outputs;
   if (!render_path.empty ())
     render_outputs.push_back (render_path);
-  if (render_steps == 1)
+  if (render_steps)
   {
     render_outputs.push_back (render_base + ".parts.png");
     render_outputs.push_back (render_base + ".selected.png");
   }
-  if (!(group_parts >= 0 && group_parts <= 100))
-    return pcl_sq_tools::fail (kTool, "-group_parts must be an RMS ratio in (0, 100], or 0 (off)");
-  if (!(group_fold >= 0 && group_fold <= 180))
-    return pcl_sq_tools::fail (kTool, "-group_fold must be an angle in [0, 180] degrees (180 = no check)");
-  if (!(group_convex >= 0 && group_convex <= 180))
-    return pcl_sq_tools::fail (kTool, "-group_convex must be an angle in [0, 180] degrees (180 = no check)");
-  if (!(segment_threshold >= 0) || !std::isfinite (segment_threshold))
-    return pcl_sq_tools::fail (kTool, "-threshold must be a non-negative number (0 = estimate)");
-  if (!(smooth >= 0 && smooth <= 50) || std::floor (smooth) != smooth)
-    return pcl_sq_tools::fail (kTool, "-smooth must be a radius in [0, 50] pixels (0 = off)");
-  pcl_sq_tools::DepthPriorOptions depth_prior;
-  if (!pcl_sq_tools::parseDepthPriorOptions (argc, argv, kTool, depth_prior))
-    return 1;
-
-  // Positional arguments: the scene (.pcd, not an option's value) and the models (.json).
-  std::vector<std::string> pcds, models;
-  std::string unexpected;
-  if (!pcl_sq_tools::splitPositional (argc, argv, {"-o", "-cloud", "-render", "-max_detections", "-paper_order", "-tolerance",
-                                                   "-free_space", "-object_free_space", "-unseen_free_space", "-score_margin", "-open_joint", "-up_angle", "-render_steps", "-group_parts", "-group_fold", "-group_convex", "-threshold", "-smooth",
-                                                   "-depth_prior", "-depth_ratio",
-                                                   "-sensor"},
-                                      {"-trace", "-trace_all"}, pcds, models, unexpected))
-    return pcl_sq_tools::fail (kTool, "unexpected argument '" + unexpected + "' (see -h)");
+  // -sensor sets the segmentation's threshold and smoothing; -threshold and -smooth override it.
+  const pcl_sq_tools::SensorPreset sensor = pcl_sq_tools::sensorPreset (sensor_name, options.given ("-sensor"));
+  if (!options.given ("-threshold"))
+    segment_threshold = sensor.threshold;
+  if (!options.given ("-smooth"))
+    smooth = sensor.smooth;
+  depth_prior.given = pcl_sq_tools::depthPriorGiven (options);
   if (pcds.size () != 1)
     return pcl_sq_tools::fail (kTool, "expected one scene .pcd file (see -h)");
   if (models.empty ())
@@ -327,7 +248,7 @@ main (int argc, char **argv)
     segmentation.setFamilies (pcl_sq_tools::segmentationFamilies (depth_prior));
     segmentation.setInputCloud (cloud);
     segmentation.setDistanceThreshold (segment_threshold);
-    segmentation.setSmoothingRadius (static_cast<int> (smooth));
+    segmentation.setSmoothingRadius (smooth);
     std::vector<pcl::PointIndices> clusters;
     if (!segmentation.segment (clusters, parts))
       return pcl_sq_tools::fail (kTool, "segmentation failed (see the message above)");
@@ -375,27 +296,16 @@ main (int argc, char **argv)
   recognition.setSceneParts (parts);
   if (labelled)
     recognition.setInputCloud (labelled);
-  sq::SearchOptions search;
-  search.trace_inconsistent = trace_all;
-  if (paper_order == 1)
-  {
-    search.best_first = false;
-    search.bound_by_object_size = false;
-    search.interleave_verification = false;
-  }
-  recognition.setSearchOptions (search);
+  recognition.setSearchOptions (paper_order ? sq::SearchOptions::paperAlgorithm () : sq::SearchOptions ());
   recognition.setVerificationOptions (verification);
-  recognition.setMaxDetections (static_cast<int> (max_detections));
-  // On by default with a range image; asked for without one, the library says why there are no groups.
-  if (group_parts > 0 && (labelled || group_parts_given))
-  {
-    sq::PartGroupingOptions grouping;
-    grouping.max_rms_ratio = group_parts;
-    grouping.max_concave_fold_deg = group_fold;
-    grouping.max_convex_fold_deg = group_convex;
+  recognition.setMaxDetections (max_detections);
+  // Part grouping is on by default (with a range image); asked for without one, the library says why there are
+  // no groups.
+  recognition.setPartGroupingOptions (grouping);
+  if (grouping.max_rms_ratio == 0.0)
+    recognition.setPartGrouping (false);
+  else if (options.given ("-group_parts"))
     recognition.setPartGrouping (true);
-    recognition.setPartGroupingOptions (grouping);
-  }
   if (trace)
     recognition.setTraceCallback ([trace_all] (const sq::SearchTraceEntry &e) {
       if (!trace_all && (e.event == sq::SearchEvent::INCONSISTENT || e.event == sq::SearchEvent::PRUNED_STRUCTURE))
@@ -412,7 +322,7 @@ main (int argc, char **argv)
       }
       std::fprintf (stderr, "  %s (%s) %s [%s] %s\n", e.model.c_str (), labels.c_str (), sq::toString (e.event),
                     sq::toString (e.stage), reason.c_str ());
-    });
+    }, trace_all);
   std::vector<sq::RecognitionHypothesis> detections;
   if (!recognition.recognize (detections))
     return pcl_sq_tools::fail (kTool, "recognition failed (see the message above)");
@@ -508,14 +418,14 @@ main (int argc, char **argv)
                       scene_tmp = tmp.path + "/scene_parts.pcd", frame_tmp = tmp.path + "/frame.pcd";
     if (pcl::io::savePCDFileBinary (cloud_tmp, points) != 0 || !sq::saveSuperquadricPCD (overlay_tmp, overlay, error) ||
         !sq::saveSuperquadricPCD (frame_tmp, framed, error) ||
-        (render_steps == 1 && (!sq::saveSuperquadricPCD (scene_tmp, parts, error) ||
+        (render_steps && (!sq::saveSuperquadricPCD (scene_tmp, parts, error) ||
                                !sq::saveSuperquadricPCD (tmp.path + "/selected.pcd", selected, error))))
       return pcl_sq_tools::fail (kTool, "cannot write the temporary files for rendering " + error);
     const std::vector<std::string> framing =
         framed.empty () ? std::vector<std::string> {} : std::vector<std::string> {"-frame", frame_tmp};
     if (pcl_sq_tools::runSiblingRenderer (cloud_tmp, overlay.empty () ? "" : overlay_tmp, render_path, framing) != 0)
       return pcl_sq_tools::fail (kTool, "pcl_sq_render could not write " + render_path + " (detections are written)");
-    if (render_steps == 1 &&
+    if (render_steps &&
         (pcl_sq_tools::runSiblingRenderer (cloud_tmp, parts.empty () ? "" : scene_tmp, render_outputs[1], framing) != 0 ||
          pcl_sq_tools::runSiblingRenderer (cloud_tmp, selected.empty () ? "" : tmp.path + "/selected.pcd",
                                            render_outputs[2], framing) != 0))

@@ -284,16 +284,16 @@ struct Trace
 sq::SearchOptions
 paperOptions ()
 {
-  sq::SearchOptions options;
-  options.best_first = false;              // scene order, as Fig. 7
-  options.interleave_verification = false; // verify at the leaves, as Algorithm 1
-  options.bound_by_object_size = false;
-  options.trace_inconsistent = true;
+  // Scene order, as Fig. 7; verification at the leaves, as Algorithm 1; no object-size bound.
+  const sq::SearchOptions options = sq::SearchOptions::paperAlgorithm ();
+  EXPECT_FALSE (options.best_first);
+  EXPECT_FALSE (options.interleave_verification);
+  EXPECT_FALSE (options.bound_by_object_size);
   return options;
 }
 
 std::vector<sq::RecognitionHypothesis>
-recognizeH (const HScene &scene, const sq::SearchOptions &options, Trace &trace)
+recognizeH (const HScene &scene, const sq::SearchOptions &options, Trace &trace, bool trace_inconsistent = false)
 {
   sq::InterpretationTreeRecognition recognition;
   recognition.setObjectModels ({scene.model});
@@ -302,7 +302,8 @@ recognizeH (const HScene &scene, const sq::SearchOptions &options, Trace &trace)
   sq::VerificationOptions verification;
   verification.centre_tolerance_factor = 0.5; // the H-object is small: half a part's length
   recognition.setVerificationOptions (verification);
-  recognition.setTraceCallback ([&trace] (const sq::SearchTraceEntry &e) { trace.entries.push_back (e); });
+  recognition.setTraceCallback ([&trace] (const sq::SearchTraceEntry &e) { trace.entries.push_back (e); },
+                                trace_inconsistent);
   std::vector<sq::RecognitionHypothesis> detections;
   EXPECT_TRUE (recognition.recognize (detections));
   return detections;
@@ -313,7 +314,7 @@ TEST (PaperExample, InterpretationsAreRejectedInThePapersOrder)
 {
   const HScene scene = makeHScene ();
   Trace trace;
-  const auto detections = recognizeH (scene, paperOptions (), trace);
+  const auto detections = recognizeH (scene, paperOptions (), trace, true);
 
   // The first nodes: A against 0 and 1 is inconsistent (shape: blocks, not a cylinder), A against 2 is
   // consistent and the search goes deeper.
@@ -367,7 +368,7 @@ TEST (PaperExample, WithTheTruePartCOccludedTheWildcardInterpretationWins)
   // "Let us imagine that part 0 is occluded ... (2, 3, #) is structurally sound": here the true C is missing.
   const HScene scene = makeHScene (false);
   Trace trace;
-  const auto detections = recognizeH (scene, paperOptions (), trace);
+  const auto detections = recognizeH (scene, paperOptions (), trace, true);
   ASSERT_EQ (detections.size (), 1u);
   EXPECT_EQ (detections[0].real_matches, 2);
   EXPECT_EQ (*detections[0].matches[1].scene_label, 4u);

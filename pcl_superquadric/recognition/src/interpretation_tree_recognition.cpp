@@ -74,8 +74,9 @@ InterpretationTreeRecognition::appendPartGroups (std::vector<SuperquadricPart> &
 {
   if (!cloud_ || !cloud_->isOrganized ())
   {
-    PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] part grouping needs the organized "
-              "labelled range image (setInputCloud): no groups\n");
+    if (group_parts_asked_)
+      PCL_WARN ("[pcl::superquadric::InterpretationTreeRecognition::recognize] part grouping needs the organized "
+                "labelled range image (setInputCloud): no groups\n");
     return;
   }
   std::string error;
@@ -243,7 +244,7 @@ InterpretationTreeRecognition::recognize (std::vector<RecognitionHypothesis> &hy
     search->setPartMembers (members);
     search->setVerifier (verifier.get ());
     search->setOptions (search_options_);
-    search->setTraceCallback (trace_);
+    search->setTraceCallback (trace_, trace_inconsistent_);
     verifiers.push_back (std::move (verifier));
     searches.push_back (std::move (search));
   }

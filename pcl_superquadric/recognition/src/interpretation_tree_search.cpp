@@ -294,7 +294,7 @@ InterpretationTreeSearch::expand (State &state, std::size_t level, int real) con
     ConstraintCheck check;
   };
   std::vector<Entry> entries;
-  const bool explain = state.tracing && options_.trace_inconsistent;
+  const bool explain = state.tracing && trace_inconsistent_;
   const auto binary = [&] (int s, double &misfit) -> ConstraintCheck {
     misfit = 0.0;
     for (const LevelDistance &ld : level_distances_[level])

@@ -121,11 +121,17 @@ public:
 
   /** \brief Also match groups of touching scene parts that one superquadric explains (groupAdjacentParts()): a model
     * part may then match a part the segmentation split in two or more pieces (a torso covered by plane strips).
-    * Needs the organized labelled range image (setInputCloud()); without it there are no groups (with a warning).
-    * A group competes with its members (no interpretation or two detections use a part twice); its match reports
-    * all its members' labels (PartMatch::scene_labels). Off by default.
+    * Needs the organized labelled range image (setInputCloud()); without it there are no groups (with a warning
+    * when grouping was asked for with setPartGrouping (true)). A group competes with its members (no
+    * interpretation or two detections use a part twice); its match reports all its members' labels
+    * (PartMatch::scene_labels). On by default (pcl_sq_recognize's default too).
     * \param[in] enable true to group */
-  void setPartGrouping (bool enable) { group_parts_ = enable; }
+  void
+  setPartGrouping (bool enable)
+  {
+    group_parts_ = enable;
+    group_parts_asked_ = enable;
+  }
   /** \brief Get whether groups of scene parts are matched. */
   bool getPartGrouping () const { return group_parts_; }
 
@@ -162,8 +168,13 @@ public:
   int getMaxDetections () const { return max_detections_; }
 
   /** \brief Set a callback that receives the search trace (interpretations tried, verified, rejected with the
-    * reason; with SearchOptions::trace_inconsistent also every inconsistent match). */
-  void setTraceCallback (const SearchTraceCallback &callback) { trace_ = callback; }
+    * reason; with \a with_inconsistent also every inconsistent match). */
+  void
+  setTraceCallback (const SearchTraceCallback &callback, bool with_inconsistent = false)
+  {
+    trace_ = callback;
+    trace_inconsistent_ = with_inconsistent;
+  }
   /** \brief Get the trace callback. */
   const SearchTraceCallback &getTraceCallback () const { return trace_; }
 
@@ -190,12 +201,14 @@ private:
   SearchOptions search_options_;
   VerificationOptions verification_options_;
   int max_detections_ {16};
-  bool group_parts_ {false};
+  bool group_parts_ {true};
+  bool group_parts_asked_ {false}; // setPartGrouping (true): warn when there is no range image to group on
   PartGroupingOptions grouping_options_;
   std::vector<ScenePartGroup> groups_;
   std::optional<Eigen::Vector3d> support_normal_;      // setSupportNormal()
   std::optional<Eigen::Vector3d> used_support_normal_; // the last recognize()'s
   SearchTraceCallback trace_;
+  bool trace_inconsistent_ {false};
   std::uint64_t nodes_ {0};
   std::uint64_t verifications_ {0};
 };

@@ -67,8 +67,6 @@ struct SearchOptions
     * (configuration, rigid joints, joint limits) of the partial interpretation, and a failing subtree is pruned.
     * Off = verify only at the leaves, as Algorithm 1. */
   bool interleave_verification {true};
-  /** Trace INCONSISTENT events as well (many in large scenes; off by default). */
-  bool trace_inconsistent {false};
   /** Verify interpretations (off: every consistent leaf counts as verified with score = real matches, which
     * measures the bare tree search; the size threshold P still applies, P_c, a verification step, does not). */
   bool verify {true};
@@ -76,6 +74,18 @@ struct SearchOptions
   std::uint64_t max_nodes {20000000};
   /** Largest number of interpretations verified per search. */
   std::uint64_t max_verifications {20000};
+
+  /** \brief The paper's Algorithm 1 (pcl_sq_recognize -paper_order 1): scene order, no object-size bound,
+    * verification at the leaves only. */
+  static SearchOptions
+  paperAlgorithm ()
+  {
+    SearchOptions options;
+    options.best_first = false;
+    options.bound_by_object_size = false;
+    options.interleave_verification = false;
+    return options;
+  }
 };
 
 /** \brief The best interpretation found by a search. */
@@ -127,8 +137,14 @@ public:
   void setOptions (const SearchOptions &options) { options_ = options; }
   /** \brief Get the options. */
   const SearchOptions &getOptions () const { return options_; }
-  /** \brief Set a trace callback (empty = no trace). */
-  void setTraceCallback (const SearchTraceCallback &callback) { trace_ = callback; }
+  /** \brief Set a trace callback (empty = no trace); \a with_inconsistent: INCONSISTENT events too (many in large
+    * scenes: for diagnosing a miss). */
+  void
+  setTraceCallback (const SearchTraceCallback &callback, bool with_inconsistent = false)
+  {
+    trace_ = callback;
+    trace_inconsistent_ = with_inconsistent;
+  }
   /** \brief Get the trace callback. */
   const SearchTraceCallback &getTraceCallback () const { return trace_; }
 
@@ -155,6 +171,7 @@ private:
   const InterpretationVerifier *verifier_ {nullptr};
   SearchOptions options_;
   SearchTraceCallback trace_;
+  bool trace_inconsistent_ {false};
   // Derived.
   std::vector<int> level_part_;                  // model part index of each level
   PartConstraints no_constraints_;               // a part without constraints (constraintsOf())
