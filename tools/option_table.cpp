@@ -5,6 +5,7 @@
 
 #include <pcl/console/print.h>
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -54,13 +55,21 @@ toInt (const std::string &text, int &value)
 }
 
 std::string
-rangeText (double low, double high)
+rangeText (double low, bool low_inclusive, double high)
 {
   if (low <= -1e300)
     return "<= " + formatDefault (high);
   if (high >= 1e300)
-    return ">= " + formatDefault (low);
-  return "in [" + formatDefault (low) + ", " + formatDefault (high) + "]";
+    return (low_inclusive ? ">= " : "> ") + formatDefault (low);
+  return (low_inclusive ? "in [" : "in (") + formatDefault (low) + ", " + formatDefault (high) + "]";
+}
+
+std::string
+lowered (std::string text)
+{
+  for (char &c : text)
+    c = static_cast<char> (std::tolower (static_cast<unsigned char> (c)));
+  return text;
 }
 } // namespace
 
@@ -98,17 +107,31 @@ OptionTable &
 OptionTable::add (const std::string &name, const std::string &placeholder, double &value, const std::string &help,
                   double low, double high)
 {
+  return addDouble (name, placeholder, value, help, low, true, high);
+}
+
+OptionTable &
+OptionTable::add (const std::string &name, const std::string &placeholder, double &value, const std::string &help,
+                  Above low, double high)
+{
+  return addDouble (name, placeholder, value, help, low.value, false, high);
+}
+
+OptionTable &
+OptionTable::addDouble (const std::string &name, const std::string &placeholder, double &value,
+                        const std::string &help, double low, bool low_inclusive, double high)
+{
   return custom (name, placeholder, help, formatDefault (value),
-                 [&value, low, high] (const std::string &text, std::string &why) {
+                 [&value, low, low_inclusive, high] (const std::string &text, std::string &why) {
                    double v = 0.0;
                    if (!toDouble (text, v))
                    {
                      why = "needs a finite number, got '" + text + "'";
                      return false;
                    }
-                   if (v < low || v > high)
+                   if (v < low || (!low_inclusive && v == low) || v > high)
                    {
-                     why = "must be " + rangeText (low, high) + ", got " + text;
+                     why = "must be " + rangeText (low, low_inclusive, high) + ", got " + text;
                      return false;
                    }
                    value = v;
@@ -130,7 +153,7 @@ OptionTable::add (const std::string &name, const std::string &placeholder, int &
                    }
                    if (v < low || v > high)
                    {
-                     why = "must be " + rangeText (low, high) + ", got " + text;
+                     why = "must be " + rangeText (low, true, high) + ", got " + text;
                      return false;
                    }
                    value = v;
@@ -190,6 +213,18 @@ OptionTable::custom (const std::string &name, const std::string &placeholder, co
   e.parse = std::move (parse);
   push (std::move (e));
   return *this;
+}
+
+OptionTable &
+OptionTable::showDefault (const std::string &name, const std::string &text)
+{
+  for (Entry &e : entries_)
+    if (!e.name.empty () && e.name == name)
+    {
+      e.default_text = text;
+      return *this;
+    }
+  throw std::logic_error (tool_ + ": showDefault of an undeclared option " + name);
 }
 
 OptionTable &
@@ -285,5 +320,22 @@ OptionTable::printHelp (bool experimental) const
   if (hidden)
     pcl::console::print_info ("  -help_experimental   options still under study\n");
   pcl::console::print_info ("  -h                   this help\n");
+}
+
+bool
+hasExtension (const std::string &file, const std::string &extension)
+{
+  return file.size () > extension.size () &&
+         lowered (file.substr (file.size () - extension.size ())) == lowered (extension);
+}
+
+std::vector<std::string>
+withExtension (const std::vector<std::string> &positional, const std::string &extension)
+{
+  std::vector<std::string> out;
+  for (const std::string &file : positional)
+    if (hasExtension (file, extension))
+      out.push_back (file);
+  return out;
 }
 } // namespace pcl_sq_tools

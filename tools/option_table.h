@@ -3,6 +3,17 @@
  * The same table prints -h, parses the command line (an unknown option or a bad value is an error, never ignored)
  * and answers whether an option was given. Experimental options are hidden from -h and shown by
  * -help_experimental.
+ *
+ *   pcl_sq_tools::OptionTable options ("pcl_sq_x", "What it does.\n\nUsage: pcl_sq_x in.pcd out.pcd [options]\n");
+ *   options.add ("-k", "N", k, "neighbours", 1, 1000);           // -h: "-k N   neighbours (default: 10)"
+ *   options.add ("-radius", "R", radius, "search radius", OptionTable::Above {0.0});  // refuses R <= 0
+ *   options.add ("-label", "L", label, "only label L", 0).showDefault ("-label", "all points");
+ *   if (const int status = options.handleHelp (argc, argv); status >= 0)
+ *     return status;
+ *   std::vector<std::string> files;
+ *   if (!options.parse (argc, argv, files))
+ *     return 1;
+ *   // then the checks across options, and of the positional files (hasExtension, withExtension)
  */
 #pragma once
 
@@ -27,6 +38,15 @@ public:
   OptionTable &
   add (const std::string &name, const std::string &placeholder, double &value, const std::string &help,
        double low = -1e300, double high = 1e300);
+  /** A lower bound that is itself refused: add (..., Above {0.0}) takes only values > 0. */
+  struct Above
+  {
+    double value;
+  };
+  /** A double in (low.value, high]. */
+  OptionTable &
+  add (const std::string &name, const std::string &placeholder, double &value, const std::string &help, Above low,
+       double high = 1e300);
   OptionTable &
   add (const std::string &name, const std::string &placeholder, int &value, const std::string &help,
        int low = -2147483647, int high = 2147483647);
@@ -42,6 +62,11 @@ public:
   OptionTable &
   custom (const std::string &name, const std::string &placeholder, const std::string &help,
           const std::string &default_text, std::function<bool (const std::string &, std::string &)> parse);
+
+  /** -h shows \a text as the default of option \a name instead of its variable's initial value: for a sentinel
+    * ("all points" for -1, "all cores" for 0) or a default that depends on other options. */
+  OptionTable &
+  showDefault (const std::string &name, const std::string &text);
 
   /** Marks the option added last as experimental: hidden from -h, listed by -help_experimental. */
   OptionTable &
@@ -82,6 +107,9 @@ private:
   push (Entry entry);
   const Entry *
   find (const std::string &name) const;
+  OptionTable &
+  addDouble (const std::string &name, const std::string &placeholder, double &value, const std::string &help,
+             double low, bool low_inclusive, double high);
 
   std::string tool_;
   std::string usage_;
@@ -91,4 +119,14 @@ private:
 /** A number as -h prints a default ("%g"). */
 std::string
 formatDefault (double value);
+
+/** True when \a file is longer than \a extension (".pcd") and ends with it, ignoring case (as PCL's
+  * parse_file_extension_argument). */
+bool
+hasExtension (const std::string &file, const std::string &extension);
+
+/** The files of \a positional with \a extension (see hasExtension), in order: for tools whose files of different
+  * kinds may come in any order; compare the sizes with positional.size () to refuse anything else. */
+std::vector<std::string>
+withExtension (const std::vector<std::string> &positional, const std::string &extension);
 } // namespace pcl_sq_tools

@@ -4,13 +4,13 @@
  * (NormalEstimationOMP, k neighbours), keypoints (UniformSampling), SHOT352 descriptors (SHOTEstimationOMP),
  * nearest-descriptor matching (KdTreeFLANN), GeometricConsistencyGrouping. Writes the instances' poses as JSON.
  */
+#include "option_table.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/io/atomic_file.h>
 #include <pcl/superquadric/io/superquadric_io.h>
 
 #include <pcl/common/time.h>
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/conversions.h>
 #include <pcl/correspondence.h>
@@ -46,32 +46,6 @@ struct Parameters
   double cg_thresh {5.0};
   int threads {0}; // 0 = OpenMP's default
 };
-
-void
-printHelp (const char *name)
-{
-  const Parameters d;
-  print_info ("PCL's correspondence-grouping tutorial pipeline (SHOT descriptors + geometric consistency) as a\n"
-              "baseline: find instances of a model cloud in a scene cloud.\n\n"
-              "Usage: %s model.pcd scene.pcd -o poses.json [options]\n\n", name);
-  print_info ("Options (defaults are the tutorial's, in the clouds' units):\n");
-  print_info ("  -o F.json            output (required): instances with their model-to-scene poses\n");
-  print_info ("  -normal_k K          neighbours of the normal estimation                  (default: %d)\n", d.normal_k);
-  print_info ("  -model_ss R          uniform-sampling radius of the model keypoints       (default: %g)\n", d.model_ss);
-  print_info ("  -scene_ss R          uniform-sampling radius of the scene keypoints       (default: %g)\n", d.scene_ss);
-  print_info ("  -descr_rad R         SHOT support radius                                  (default: %g)\n", d.descr_rad);
-  print_info ("  -max_descr_dist2 D   squared SHOT distance below which a match is kept    (default: %g)\n",
-              d.max_descr_dist2);
-  print_info ("  -cg_size S           geometric-consistency size (consensus set resolution) (default: %g)\n", d.cg_size);
-  print_info ("  -cg_thresh N         least correspondences of an instance                 (default: %g)\n", d.cg_thresh);
-  print_info ("  -threads N           OpenMP threads of normals and SHOT, 0 = all          (default: 0)\n");
-  print_info ("  -model_sq F.pcd      a superquadric set in the model cloud's frame (e.g. pcl_sq_fit of model.pcd):\n"
-              "                       each instance also lists these superquadrics carried into the scene by its pose\n");
-  print_info ("  -h                   this help\n\n");
-  print_info ("poses.json: {\"model_points\", \"scene_points\", \"model_keypoints\", \"scene_keypoints\", \"correspondences\",\n"
-              "  \"parameters\", \"timings_ms\": {stage: ms}, \"instances\": [{\"correspondences\", \"pose\": 4x4 row-major\n"
-              "  model-to-scene, \"parts\": [{\"a\", \"e\", \"t\", \"euler_zyz\" (radians), \"main_axis\"}]}]}, largest first.\n");
-}
 
 using Point = pcl::PointXYZ;
 using Cloud = pcl::PointCloud<Point>;
@@ -115,41 +89,40 @@ toJsonVector (const Eigen::Vector3d &v)
 int
 main (int argc, char **argv)
 {
-  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
-    return status;
   std::string out_path, model_sq_path;
-  parse_argument (argc, argv, "-o", out_path);
-  parse_argument (argc, argv, "-model_sq", model_sq_path);
   Parameters p;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-normal_k", p.normal_k) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-model_ss", p.model_ss) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-scene_ss", p.scene_ss) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-descr_rad", p.descr_rad) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-max_descr_dist2", p.max_descr_dist2) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-cg_size", p.cg_size) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-cg_thresh", p.cg_thresh) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-threads", p.threads))
+  const pcl_sq_tools::OptionTable::Above positive {0.0};
+  pcl_sq_tools::OptionTable table (
+      kTool,
+      "PCL's correspondence-grouping tutorial pipeline (SHOT descriptors + geometric consistency) as a\n"
+      "baseline: find instances of a model cloud in a scene cloud.\n\n"
+      "Usage: pcl_sq_correspondence_grouping model.pcd scene.pcd -o poses.json [options]\n"
+      "  poses.json: {\"model_points\", \"scene_points\", \"model_keypoints\", \"scene_keypoints\",\n"
+      "  \"correspondences\", \"parameters\", \"timings_ms\": {stage: ms}, \"instances\": [{\"correspondences\",\n"
+      "  \"pose\": 4x4 row-major model-to-scene, \"parts\": [{\"a\", \"e\", \"t\", \"euler_zyz\" (radians),\n"
+      "  \"main_axis\"}]}]}, largest first.\n");
+  table.section ("Options (defaults are the tutorial's, in the clouds' units):");
+  table.add ("-o", "F.json", out_path, "output (required): instances with their model-to-scene poses");
+  table.add ("-normal_k", "K", p.normal_k, "neighbours of the normal estimation", 3, 1000);
+  table.add ("-model_ss", "R", p.model_ss, "uniform-sampling radius of the model keypoints", positive);
+  table.add ("-scene_ss", "R", p.scene_ss, "uniform-sampling radius of the scene keypoints", positive);
+  table.add ("-descr_rad", "R", p.descr_rad, "SHOT support radius", positive);
+  table.add ("-max_descr_dist2", "D", p.max_descr_dist2, "squared SHOT distance below which a match is kept", positive);
+  table.add ("-cg_size", "S", p.cg_size, "geometric-consistency size (consensus set resolution)", positive);
+  table.add ("-cg_thresh", "N", p.cg_thresh, "least correspondences of an instance (a pose needs three)", 3.0);
+  table.add ("-threads", "N", p.threads, "OpenMP threads of normals and SHOT, 0 = all", 0, 1024);
+  table.add ("-model_sq", "F.pcd", model_sq_path,
+             "superquadrics in the model's frame (pcl_sq_fit of model.pcd), listed per instance, posed")
+      .showDefault ("-model_sq", "none");
+  if (const int status = table.handleHelp (argc, argv); status >= 0)
+    return status;
+  std::vector<std::string> pcds;
+  if (!table.parse (argc, argv, pcds))
     return 1;
   if (out_path.empty ())
     return pcl_sq_tools::fail (kTool, "missing -o poses.json (see -h)");
-  if (p.normal_k < 3 || p.normal_k > 1000)
-    return pcl_sq_tools::fail (kTool, "-normal_k must be in [3, 1000]");
-  for (const auto &[name, value] : {std::pair<const char *, double> {"-model_ss", p.model_ss}, {"-scene_ss", p.scene_ss},
-                                    {"-descr_rad", p.descr_rad}, {"-cg_size", p.cg_size}})
-    if (!(value > 0.0) || !std::isfinite (value))
-      return pcl_sq_tools::fail (kTool, std::string (name) + " must be a positive number");
-  if (!(p.max_descr_dist2 > 0.0) || !std::isfinite (p.max_descr_dist2))
-    return pcl_sq_tools::fail (kTool, "-max_descr_dist2 must be a positive number");
-  if (!(p.cg_thresh >= 3.0) || !std::isfinite (p.cg_thresh))
-    return pcl_sq_tools::fail (kTool, "-cg_thresh must be at least 3 (a pose needs three correspondences)");
-  if (p.threads < 0 || p.threads > 1024)
-    return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
-
-  std::vector<std::string> pcds;
-  for (const std::string &f : pcl_sq_tools::filesWithExtension (argc, argv, ".pcd"))
-    if (f != model_sq_path && f != out_path)
-      pcds.push_back (f);
-  if (pcds.size () != 2)
+  if (pcds.size () != 2 || !pcl_sq_tools::hasExtension (pcds[0], ".pcd") ||
+      !pcl_sq_tools::hasExtension (pcds[1], ".pcd"))
     return pcl_sq_tools::fail (kTool, "expected two .pcd files: model.pcd scene.pcd (see -h)");
   std::vector<std::string> inputs = pcds;
   if (!model_sq_path.empty ())

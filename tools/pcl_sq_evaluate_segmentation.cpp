@@ -3,6 +3,7 @@
  * Hoover et al. (1996) metrics: correct detection, over- and under-segmentation, missed and noise regions.
  */
 #include "label_options.h"
+#include "option_table.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/io/atomic_file.h>
@@ -10,7 +11,6 @@
 #include <pcl/superquadric/segmentation/segmentation_evaluation.h>
 #include <pcl/superquadric/io/superquadric_io.h>
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <cmath>
@@ -26,36 +26,6 @@ namespace sq = pcl::superquadric;
 namespace
 {
 const char *const kTool = "pcl_sq_evaluate_segmentation";
-
-void
-printHelp (const char *name)
-{
-  const sq::HooverOptions d;
-  print_info ("Compare a segmentation with the ground truth (Hoover et al., IEEE PAMI 18(7), 1996): correct\n"
-              "detections, over-segmentations, under-segmentations, missed and noise regions.\n\n"
-              "Usage: %s gt.pcd labels.pcd [options]\n\n", name);
-  print_info ("Both files need a 'label' field and the same WIDTH x HEIGHT (one label per pixel, same order).\n"
-              "Machine label 0 is 'unassigned', not a region.\n\n");
-  print_info ("Options:\n");
-  print_info ("  -T T               tolerance, 0.5 < T <= 1                                     (default: %g)\n",
-              d.tolerance);
-  print_info ("  -min_size N        drop ground-truth regions with fewer pixels, and their pixels (default: %zu)\n",
-              d.min_region_size);
-  print_info ("  -ignore L1,L2,...  ground-truth labels that are not regions, dropped from both   (default: 0)\n"
-              "                     ('-ignore none' keeps every label)\n");
-  print_info ("  -gt_map none|divN  map ground-truth labels before forming regions, e.g. div10: label / 10\n"
-              "                     (merges the parts of object*10+part labels; -ignore uses raw labels) (default: none)\n");
-  print_info ("  -merge A+B,C+D+E   ground-truth labels that count as one region (raw labels, before -gt_map),\n"
-              "                     e.g. two parts that join into one smooth surface           (default: none)\n");
-  print_info ("  -parts P.pcd -gt_parts G.pcd  superquadric PCDs of the segmentation's parts (labels as in labels.pcd)\n"
-              "                     and of the ground truth (labels as in gt.pcd): for every correct detection of a\n"
-              "                     superquadric by a superquadric, its volume and sorted semi-axes over the truth's\n"
-              "                     (a 'shape' column and a 'part shapes' line; not with -gt_map or -merge)\n");
-  print_info ("  -json out.json     also write the counts and per-region classifications as JSON\n");
-  print_info ("  -h                 this help\n\n");
-  print_info ("Prints a table of the ground-truth regions and, last, the summary line\n"
-              "  hoover T=0.80: gt G, machine M, correct C, over O, under U, missed X, noise N\n");
-}
 
 std::string
 joinLabels (const std::vector<std::uint32_t> &labels, const char *separator)
@@ -147,51 +117,68 @@ toJson (const sq::HooverResult &r, const std::string &gt_path, const std::string
 int
 main (int argc, char **argv)
 {
-  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
+  sq::HooverOptions options;
+  int min_size = static_cast<int> (options.min_region_size);
+  std::string json_path, parts_path, gt_parts_path, gt_map = "none", merge = "none";
+  std::map<std::uint32_t, std::uint32_t> groups;
+  pcl_sq_tools::OptionTable table (
+      kTool, "Compare a segmentation with the ground truth (Hoover et al., IEEE PAMI 18(7), 1996): correct\n"
+             "detections, over-segmentations, under-segmentations, missed and noise regions.\n\n"
+             "Usage: pcl_sq_evaluate_segmentation gt.pcd labels.pcd [options]\n"
+             "  Both files need a 'label' field and the same WIDTH x HEIGHT (one label per pixel, same order);\n"
+             "  machine label 0 is 'unassigned', not a region. Prints a table of the ground-truth regions and, last,\n"
+             "  the summary line: hoover T=0.80: gt G, machine M, correct C, over O, under U, missed X, noise N\n");
+  table.section ("Options:");
+  table.add ("-T", "T", options.tolerance, "tolerance, 0.5 < T <= 1", pcl_sq_tools::OptionTable::Above {0.5}, 1.0);
+  table.add ("-min_size", "N", min_size, "drop ground-truth regions with fewer pixels, and their pixels", 0);
+  table.custom ("-ignore", "L1,L2,...",
+                "raw ground-truth labels that are not regions, dropped from both; none: keep all",
+                joinLabels (options.ignore_labels, ","), [&options] (const std::string &text, std::string &why) {
+                  if (pcl_sq_tools::parseLabelList (text, options.ignore_labels))
+                    return true;
+                  why = "needs comma-separated non-negative labels (or 'none'), got '" + text + "'";
+                  return false;
+                });
+  table.custom ("-gt_map", "none|divN", "map ground-truth labels before forming regions, e.g. div10: label / 10",
+                gt_map, [&options, &gt_map] (const std::string &text, std::string &why) {
+                  if (pcl_sq_tools::parseGtMap (text, options.gt_label_map))
+                  {
+                    gt_map = text;
+                    return true;
+                  }
+                  why = "must be 'none' or 'divN' with N >= 1 (e.g. div10), got '" + text + "'";
+                  return false;
+                });
+  table.custom ("-merge", "A+B,C+D+E", "ground-truth labels (raw, before -gt_map) that count as one region", merge,
+                [&groups, &merge] (const std::string &text, std::string &why) {
+                  if (pcl_sq_tools::parseLabelGroups (text, groups))
+                  {
+                    merge = text;
+                    return true;
+                  }
+                  why = "must be 'none' or comma-separated groups of two or more distinct labels joined by '+' "
+                        "(e.g. 3+7,4+8), no label in two groups, got '" + text + "'";
+                  return false;
+                });
+  table.add ("-parts", "P.pcd", parts_path,
+             "the segmentation's superquadrics (labels as in labels.pcd); with -gt_parts");
+  table.add ("-gt_parts", "G.pcd", gt_parts_path,
+             "the truth's (labels of gt.pcd): volume, semi-axes / true of each correct detection; no -gt_map, -merge");
+  table.add ("-json", "out.json", json_path, "also write the counts and per-region classifications as JSON");
+  if (const int status = table.handleHelp (argc, argv); status >= 0)
     return status;
-  std::string json_path;
-  const bool want_json = parse_argument (argc, argv, "-json", json_path) > 0;
-  std::string parts_path, gt_parts_path;
-  const bool want_parts = parse_argument (argc, argv, "-parts", parts_path) > 0;
-  const bool want_gt_parts = parse_argument (argc, argv, "-gt_parts", gt_parts_path) > 0;
-  if (want_parts != want_gt_parts || (want_parts && (parts_path.empty () || gt_parts_path.empty ())))
-    return pcl_sq_tools::fail (kTool, "-parts and -gt_parts go together, each with a superquadric PCD file");
   std::vector<std::string> files;
-  for (const std::string &f : pcl_sq_tools::filesWithExtension (argc, argv, ".pcd"))
-    if ((!want_json || f != json_path) && (!want_parts || (f != parts_path && f != gt_parts_path)))
-      files.push_back (f);
-  if (files.size () != 2)
+  if (!table.parse (argc, argv, files))
+    return 1;
+  const bool want_parts = table.given ("-parts");
+  if (want_parts != table.given ("-gt_parts"))
+    return pcl_sq_tools::fail (kTool, "-parts and -gt_parts go together, each with a superquadric PCD file");
+  if (files.size () != 2 || !pcl_sq_tools::hasExtension (files[0], ".pcd") ||
+      !pcl_sq_tools::hasExtension (files[1], ".pcd"))
     return pcl_sq_tools::fail (kTool, "expected exactly two .pcd files: gt.pcd labels.pcd (see -h)");
   const std::string &gt_path = files[0];
   const std::string &seg_path = files[1];
-
-  sq::HooverOptions options;
-  if (parse_argument (argc, argv, "-T", options.tolerance) < 0 && find_argument (argc, argv, "-T") >= 0)
-    return pcl_sq_tools::fail (kTool, "-T needs a number");
-  if (!std::isfinite (options.tolerance) || !(options.tolerance > 0.5) || options.tolerance > 1.0)
-    return pcl_sq_tools::fail (kTool, "-T must be in (0.5, 1], got " + std::to_string (options.tolerance));
-  int min_size = static_cast<int> (options.min_region_size);
-  if (!pcl_sq_tools::parseOption (argc, argv, "-min_size", min_size))
-    return 1;
-  if (min_size < 0)
-    return pcl_sq_tools::fail (kTool, "-min_size must be a non-negative integer");
   options.min_region_size = static_cast<std::size_t> (min_size);
-  std::string ignore;
-  if (parse_argument (argc, argv, "-ignore", ignore) > 0 && !pcl_sq_tools::parseLabelList (ignore, options.ignore_labels))
-    return pcl_sq_tools::fail (kTool, "-ignore needs comma-separated non-negative labels (or 'none'), got '" +
-                                          ignore + "'");
-  std::string gt_map = "none";
-  parse_argument (argc, argv, "-gt_map", gt_map);
-  if (!pcl_sq_tools::parseGtMap (gt_map, options.gt_label_map))
-    return pcl_sq_tools::fail (kTool, "-gt_map must be 'none' or 'divN' with N >= 1 (e.g. div10), got '" + gt_map +
-                                          "'");
-  std::string merge = "none";
-  parse_argument (argc, argv, "-merge", merge);
-  std::map<std::uint32_t, std::uint32_t> groups;
-  if (!pcl_sq_tools::parseLabelGroups (merge, groups))
-    return pcl_sq_tools::fail (kTool, "-merge must be 'none' or comma-separated groups of two or more distinct "
-                                      "labels joined by '+' (e.g. 3+7,4+8), no label in two groups, got '" +
-                                          merge + "'");
   if (!groups.empty ())
   {
     const std::function<std::uint32_t (std::uint32_t)> then = options.gt_label_map;
@@ -207,8 +194,8 @@ main (int argc, char **argv)
   std::vector<std::string> inputs {gt_path, seg_path};
   if (want_parts)
     inputs.insert (inputs.end (), {parts_path, gt_parts_path});
-  if (want_json && (json_path.empty () || !pcl_sq_tools::checkNotOverwritingInputs (json_path, inputs)))
-    return json_path.empty () ? pcl_sq_tools::fail (kTool, "-json needs a file name") : 1;
+  if (!json_path.empty () && !pcl_sq_tools::checkNotOverwritingInputs (json_path, inputs))
+    return 1;
 
   pcl_sq_tools::LoadedCloud gt, seg;
   for (auto [path, cloud] : {std::make_pair (&gt_path, &gt), std::make_pair (&seg_path, &seg)})

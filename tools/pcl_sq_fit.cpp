@@ -2,6 +2,7 @@
  * pcl_sq_fit: recover one superquadric from the finite points of a PCD file (or from one label's points).
  */
 #include "depth_prior_options.h"
+#include "option_table.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/common/cloud_conversion.h>
@@ -12,7 +13,6 @@
 #include <pcl/superquadric/io/atomic_file.h>
 
 #include <pcl/common/time.h>
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
 #include <pcl/conversions.h>
@@ -27,105 +27,91 @@ namespace
 {
 const char *const kTool = "pcl_sq_fit";
 
-void
-printHelp (const char *name)
-{
-  const sq::FitOptions d;
-  print_info ("Recover one superquadric from the finite points of a cloud (Solina-Bajcsy fitting).\n\n"
-              "Usage: %s in.pcd out_sq.pcd [options]\n\n", name);
-  print_info ("Options:\n");
-  print_info ("  -robust            outlier-robust fit (density filter + EM mixture model)   (default: off)\n");
-  print_info ("  -label N           fit only the points whose 'label' field equals N          (default: all points)\n");
-  print_info ("  -surface F.pcd     also write the fitted surface as points with normals (x y z normal_* label)\n");
-  print_info ("  -spacing S         point spacing of -surface, cloud units      (default: 1/50 of the largest size)\n");
-  print_info ("  -cost sb|radial|approx  Solina-Bajcsy Eq. 4, radial Euclidean distance, or the segmenter's fit: the\n"
-              "                     approximate Euclidean distance (keeps one-sided views round), restarts also from\n"
-              "                     the solid behind a one-sided surface, the smallest of equally good restarts, as in\n"
-              "                     the final fit of a segmented part (default: sb)\n");
-  print_info ("  -depth_prior W     weight of the prior on the depth along the line of sight from the cloud's\n"
-              "                     sensor origin (the points are the side that faces it: the solid may not be\n"
-              "                     deeper than -depth_ratio x their smaller half extent across the view, or their\n"
-              "                     own depth, without paying W x points x excess^2); radial or approx cost only,\n"
-              "                     0 = off (default: %g with -cost approx, as the segmenter's final fit; else 0)\n",
-              sq::SuperquadricFamily::kDefaultDepthPriorWeight);
-  print_info ("  -depth_ratio R     the depth prior's cap across the view, x the points' smaller half extent\n"
-              "                     there                                                      (default: %g)\n",
-              sq::SuperquadricFamily::kDefaultDepthPriorRatio);
-  print_info ("  -emin E, -emax E   bounds of the shape exponents e1, e2              (default: %g, %g)\n",
-              d.min_epsilon, d.max_epsilon);
-  print_info ("  -max_size F        largest semi-axis, x the points' RMS radius about their centroid (default: %g)\n",
-              d.max_size_factor);
-  print_info ("  -iterations N      maximum Levenberg-Marquardt iterations                     (default: %d)\n",
-              d.max_iterations);
-  print_info ("  -h                 this help\n\n");
-  print_info ("out_sq.pcd holds one PointSuperquadric (x y z a1 a2 a3 e1 e2 phi theta psi label support fit_error\n"
-              "model_type); outputs are written atomically and never over an input file.\n");
-}
 } // namespace
 
 int
 main (int argc, char **argv)
 {
-  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
+  const sq::FitOptions defaults;
+  std::string cost = "sb", surface_path;
+  bool robust = false;
+  int label = -1;
+  double spacing = 0.0, min_epsilon = defaults.min_epsilon, max_epsilon = defaults.max_epsilon,
+         max_size = defaults.max_size_factor;
+  int iterations = defaults.max_iterations;
+  pcl_sq_tools::DepthPriorOptions depth_prior;
+  pcl_sq_tools::OptionTable table (
+      kTool, "Recover one superquadric from the finite points of a cloud (Solina-Bajcsy fitting).\n\n"
+             "Usage: pcl_sq_fit in.pcd out_sq.pcd [options]\n"
+             "  out_sq.pcd: one PointSuperquadric (x y z a1 a2 a3 e1 e2 phi theta psi label support fit_error\n"
+             "  model_type); outputs are written atomically and never over an input file.\n"
+             "  -cost approx is the segmenter's final fit of a part: the approximate Euclidean distance (keeps\n"
+             "  one-sided views round), restarts also from the solid behind a one-sided surface, the smallest of\n"
+             "  equally good restarts, with the depth prior. The depth prior (seen from the cloud's sensor origin):\n"
+             "  the solid may not be deeper than R x the points' smaller half extent across the view, or than\n"
+             "  their own depth, without paying W x points x excess^2 (radial or approx cost only).\n");
+  table.section ("Options:");
+  table.flag ("-robust", robust, "outlier-robust fit (density filter + EM mixture model)");
+  table.add ("-label", "N", label, "fit only the points whose 'label' field equals N", 0)
+      .showDefault ("-label", "all points");
+  table.add ("-surface", "F.pcd", surface_path,
+             "also write the fitted surface as points with normals (x y z normal_* label)");
+  table.add ("-spacing", "S", spacing, "point spacing of -surface, cloud units", 0.0)
+      .showDefault ("-spacing", "1/50 of the largest size");
+  table.custom ("-cost", "C", "sb (Solina-Bajcsy Eq. 4), radial (radial Euclidean distance) or approx (see above)",
+                cost, [&cost] (const std::string &text, std::string &why) {
+                  if (text != "sb" && text != "radial" && text != "approx")
+                  {
+                    why = "must be 'sb', 'radial' or 'approx'";
+                    return false;
+                  }
+                  cost = text;
+                  return true;
+                });
+  pcl_sq_tools::addDepthPriorOptions (table, depth_prior);
+  table.showDefault ("-depth_prior", pcl_sq_tools::formatDefault (depth_prior.weight) +
+                                         " with -cost approx, else 0");
+  const pcl_sq_tools::OptionTable::Above positive {0.0};
+  table.add ("-emin", "E", min_epsilon, "lower bound of the shape exponents e1, e2", positive, 10.0);
+  table.add ("-emax", "E", max_epsilon, "upper bound of the shape exponents e1, e2 (>= -emin)", positive, 10.0);
+  table.add ("-max_size", "F", max_size, "largest semi-axis, x the points' RMS radius about their centroid", 0.5, 1e6);
+  table.add ("-iterations", "N", iterations, "maximum Levenberg-Marquardt iterations", 1, 100000);
+  if (const int status = table.handleHelp (argc, argv); status >= 0)
     return status;
-  const std::vector<std::string> files = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
-  std::string surface_path;
-  parse_argument (argc, argv, "-surface", surface_path);
   std::vector<std::string> positional;
-  for (const std::string &f : files)
-    if (f != surface_path)
-      positional.push_back (f);
-  if (positional.size () != 2)
+  if (!table.parse (argc, argv, positional))
+    return 1;
+  if (positional.size () != 2 || !pcl_sq_tools::hasExtension (positional[0], ".pcd") ||
+      !pcl_sq_tools::hasExtension (positional[1], ".pcd"))
     return pcl_sq_tools::fail (kTool, "expected exactly two .pcd files: in.pcd out_sq.pcd (see -h)");
   const std::string &in_path = positional[0];
   const std::string &out_path = positional[1];
 
   sq::FitOptions options;
-  options.robust = find_switch (argc, argv, "-robust");
-  std::string cost = "sb";
-  parse_argument (argc, argv, "-cost", cost);
   if (cost == "radial")
     options.cost = sq::FitCost::RADIAL_DISTANCE;
   else if (cost == "approx")
-  {
     options = sq::SuperquadricFamily::finalFitOptions (); // the segmenter's final fit of a part
-    options.robust = find_switch (argc, argv, "-robust");
-  }
-  else if (cost != "sb")
-    return pcl_sq_tools::fail (kTool, "-cost must be 'sb', 'radial' or 'approx'");
-  pcl_sq_tools::DepthPriorOptions depth_prior;
-  if (!pcl_sq_tools::parseDepthPriorOptions (argc, argv, kTool, depth_prior))
-    return 1;
+  options.robust = robust;
   // On by default only as the segmenter's final fit (-cost approx).
-  const bool weight_given = find_argument (argc, argv, "-depth_prior") >= 0;
+  const bool weight_given = table.given ("-depth_prior");
   options.depth_prior_weight = cost == "approx" || weight_given ? depth_prior.weight : 0.0;
   options.depth_prior_ratio = depth_prior.ratio;
   if (options.depth_prior_weight > 0.0 && cost == "sb")
     return pcl_sq_tools::fail (kTool, "-depth_prior needs a distance cost (-cost radial or -cost approx)");
   if (options.depth_prior_weight > 0.0 && options.robust && weight_given)
     print_warn ("Note: -depth_prior does not apply with -robust.\n");
-  if (!pcl_sq_tools::parseOption (argc, argv, "-emin", options.min_epsilon) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-emax", options.max_epsilon) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-iterations", options.max_iterations) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-max_size", options.max_size_factor))
-    return 1;
-  if (!(options.max_size_factor >= 0.5) || !(options.max_size_factor <= 1e6))
-    return pcl_sq_tools::fail (kTool, "-max_size must be in [0.5, 1e6]");
-  if (!(options.min_epsilon > 0.0) || !(options.max_epsilon >= options.min_epsilon) || options.max_epsilon > 10.0)
+  if (table.given ("-emin"))
+    options.min_epsilon = min_epsilon;
+  if (table.given ("-emax"))
+    options.max_epsilon = max_epsilon;
+  if (table.given ("-iterations"))
+    options.max_iterations = iterations;
+  if (table.given ("-max_size"))
+    options.max_size_factor = max_size;
+  if (!(options.max_epsilon >= options.min_epsilon)) // each in (0, 10] (the table)
     return pcl_sq_tools::fail (kTool, "need 0 < -emin <= -emax <= 10");
-  if (options.max_iterations < 1 || options.max_iterations > 100000)
-    return pcl_sq_tools::fail (kTool, "-iterations must be in [1, 100000]");
-  int label = -1;
-  const bool by_label = find_argument (argc, argv, "-label") >= 0;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-label", label))
-    return 1;
-  if (by_label && label < 0)
-    return pcl_sq_tools::fail (kTool, "-label must be a non-negative integer");
-  double spacing = 0.0;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-spacing", spacing))
-    return 1;
-  if (spacing < 0.0 || !std::isfinite (spacing))
-    return pcl_sq_tools::fail (kTool, "-spacing must be positive");
+  const bool by_label = table.given ("-label");
   if (!pcl_sq_tools::checkNotOverwritingInputs (out_path, {in_path}) ||
       (!surface_path.empty () && !pcl_sq_tools::checkNotOverwritingInputs (surface_path, {in_path, out_path})))
     return 1;

@@ -2,13 +2,13 @@
  * pcl_sq_make_model: a one-part object model (JSON, docs/object_model_format.md) from a fitted superquadric
  * (e.g. pcl_sq_fit of a single object's cloud), with constraint intervals around the fit.
  */
+#include "option_table.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/io/atomic_file.h>
 #include <pcl/superquadric/recognition/object_model_from_fit.h>
 #include <pcl/superquadric/io/superquadric_io.h>
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <nlohmann/json.hpp>
@@ -23,60 +23,53 @@ namespace
 {
 const char *const kTool = "pcl_sq_make_model";
 
-void
-printHelp (const char *name)
-{
-  const sq::SinglePartModelOptions d;
-  print_info ("Make a one-part object model for pcl_sq_recognize from a fitted superquadric.\n\n"
-              "Usage: %s fit_sq.pcd model.json [options]\n\n", name);
-  print_info ("  fit_sq.pcd: a superquadric set with one part (pcl_sq_fit's output), or pick one with -label;\n"
-              "              its fit_error field (RMS radial distance) sets the verification threshold E.\n\n");
-  print_info ("Options:\n");
-  print_info ("  -name N                object name                                      (default: %s)\n", d.name.c_str ());
-  print_info ("  -part N                part name                                        (default: %s)\n",
-              d.part_name.c_str ());
-  print_info ("  -units mm|cm|m         units of the fit                                 (default: %s)\n", d.units.c_str ());
-  print_info ("  -label L               the part of fit_sq.pcd with this label           (default: the only part)\n");
-  print_info ("  -margin M              relative size margin: a' in [a'/(1+M), a'(1+M)], V in [V/(1+M)^3, V(1+M)^3]\n"
-              "                                                                         (default: %g)\n",
-              d.size_margin);
-  print_info ("  -shape_margin M        absolute margin on e'_1, e'_2                    (default: %g)\n", d.shape_margin);
-  print_info ("  -extended_distance F   V' radius S = F x the largest semi-axis, 0 = no V' (default: %g)\n",
-              d.extended_distance_factor);
-  print_info ("  -fit_error_factor F    E = F x the fit's RMS distance ...               (default: %g)\n",
-              d.fit_error_factor);
-  print_info ("  -min_fit_error F       ... and at least F x the smallest semi-axis      (default: %g)\n",
-              d.min_fit_error_fraction);
-  print_info ("  -h                     this help\n\n");
-  print_info ("The model has P = 1 (one real match), no joints and no distance constraints; it is written atomically\n"
-              "and never over an input file.\n");
-}
 } // namespace
 
 int
 main (int argc, char **argv)
 {
-  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
-    return status;
-  const std::vector<std::string> pcds = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
-  const std::vector<std::string> jsons = pcl_sq_tools::filesWithExtension (argc, argv, ".json");
-  if (pcds.size () != 1 || jsons.size () != 1)
-    return pcl_sq_tools::fail (kTool, "expected fit_sq.pcd model.json (see -h)");
   sq::SinglePartModelOptions options;
-  parse_argument (argc, argv, "-name", options.name);
-  parse_argument (argc, argv, "-part", options.part_name);
-  parse_argument (argc, argv, "-units", options.units);
   int label = -1;
-  const bool by_label = find_argument (argc, argv, "-label") >= 0;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-label", label) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-margin", options.size_margin) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-shape_margin", options.shape_margin) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-extended_distance", options.extended_distance_factor) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-fit_error_factor", options.fit_error_factor) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-min_fit_error", options.min_fit_error_fraction))
+  pcl_sq_tools::OptionTable table (
+      kTool, "Make a one-part object model for pcl_sq_recognize from a fitted superquadric.\n\n"
+             "Usage: pcl_sq_make_model fit_sq.pcd model.json [options]\n"
+             "  fit_sq.pcd: a superquadric set with one part (pcl_sq_fit's output), or pick one with -label;\n"
+             "              its fit_error field (RMS radial distance) sets the verification threshold E.\n"
+             "  The model has P = 1 (one real match), no joints and no distance constraints; it is written\n"
+             "  atomically and never over an input file.\n");
+  table.section ("Options:");
+  table.add ("-name", "N", options.name, "object name");
+  table.add ("-part", "N", options.part_name, "part name");
+  table.custom ("-units", "mm|cm|m", "units of the fit", options.units,
+                [&options] (const std::string &text, std::string &why) {
+                  if (text != "mm" && text != "cm" && text != "m")
+                  {
+                    why = "must be mm, cm or m";
+                    return false;
+                  }
+                  options.units = text;
+                  return true;
+                });
+  table.add ("-label", "L", label, "the part of fit_sq.pcd with this label", 0).showDefault ("-label", "the only part");
+  const pcl_sq_tools::OptionTable::Above positive {0.0};
+  table.add ("-margin", "M", options.size_margin,
+             "relative size margin: a' in [a'/(1+M), a'(1+M)], V in [V/(1+M)^3, V(1+M)^3]", positive);
+  table.add ("-shape_margin", "M", options.shape_margin, "absolute margin on e'_1, e'_2", positive);
+  table.add ("-extended_distance", "F", options.extended_distance_factor,
+             "V' radius S = F x the largest semi-axis, 0 = no V'", 0.0);
+  table.add ("-fit_error_factor", "F", options.fit_error_factor, "E = F x the fit's RMS distance ...", positive);
+  table.add ("-min_fit_error", "F", options.min_fit_error_fraction, "... and at least F x the smallest semi-axis",
+             0.0);
+  if (const int status = table.handleHelp (argc, argv); status >= 0)
+    return status;
+  std::vector<std::string> positional;
+  if (!table.parse (argc, argv, positional))
     return 1;
-  if (by_label && label < 0)
-    return pcl_sq_tools::fail (kTool, "-label must be a non-negative integer");
+  const std::vector<std::string> pcds = pcl_sq_tools::withExtension (positional, ".pcd");
+  const std::vector<std::string> jsons = pcl_sq_tools::withExtension (positional, ".json");
+  if (pcds.size () != 1 || jsons.size () != 1 || positional.size () != 2)
+    return pcl_sq_tools::fail (kTool, "expected fit_sq.pcd model.json (see -h)");
+  const bool by_label = table.given ("-label");
   if (!pcl_sq_tools::checkNotOverwritingInputs (jsons[0], {pcds[0]}))
     return 1;
 

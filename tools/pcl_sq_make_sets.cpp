@@ -14,6 +14,7 @@
  *   people     20 scenes of 1-5 people among furniture-like boxes and poles, with X.people.json: which people are
  *              fully visible
  */
+#include "option_table.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/io/atomic_file.h>
@@ -22,11 +23,11 @@
 #include <pcl/superquadric/simulation/scene_description.h>
 #include <pcl/superquadric/io/superquadric_io.h>
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -42,31 +43,6 @@ using nlohmann::json;
 namespace
 {
 const char *const kTool = "pcl_sq_make_sets";
-
-void
-printHelp (const char *name)
-{
-  print_info ("Regenerate the benchmark sets deterministically (scene files, organized scans with ground-truth\n"
-              "labels, ground-truth superquadrics, JSON sidecars and an index.json per set).\n\n"
-              "Usage: %s out_dir [options]\n\n", name);
-  print_info ("Options:\n");
-  print_info ("  -sets a,b,...    any of isolated, complex, negatives, simple   (default: all four)\n");
-  print_info ("  -models DIR      directory with figurine.json, h_object.json (and human.json for the people sets)\n"
-              "                   (default: data/models beside the tool's source tree, else ./data/models)\n");
-  print_info ("  -seed S          base seed; the same seed gives the same sets             (default: 2004)\n");
-  print_info ("  -realism L       ideal or realistic parts for isolated/complex/negatives/tabletop (default: realistic)\n");
-  print_info ("  -sensor S        structured_light (the sets above, mm) or kinect (metres: 640 x 480 Kinect-like\n"
-              "                   scans, sets tabletop, people_learn, people)          (default: structured_light)\n");
-  print_info ("  -scenes N        only the first N scenes of each people set (the same scenes)  (default: all)\n");
-  print_info ("  -threads N       scanner threads, 0 = all cores (output does not depend on it) (default: 0)\n");
-  print_info ("  -h               this help\n\n");
-  print_info ("Scans are 450 x 450, range noise 0.2 mm, projector shadows on; the 'simple' set uses ideal parts.\n"
-              "-sensor kinect: the set 'tabletop' (12 scenes, -sets tabletop), units m, the scene files' \"sensor\":\n"
-              "{\"model\": \"kinect\"} defaults (docs/scene_format.md): depth noise 1.425e-3 z^2, 1/8 px disparity steps,\n"
-              "depth 0.5-4 m, no depth at edges, IR projector shadows. people_learn (40 scans) and people (20 scenes, 1-5\n"
-              "people, clutter): the human model (human.json in -models) 2.4-3.8 m from a sensor 1-1.6 m high; people\n"
-              "also writes X.people.json (per person and part: pixels in the scan, pixels when alone; fully_visible).\n");
-}
 
 /** The seven figurine configurations: child part -> ZYZ joint angles in degrees. */
 std::vector<std::pair<std::string, json>>
@@ -743,42 +719,63 @@ struct Generator
 int
 main (int argc, char **argv)
 {
-  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
-    return status;
-  if (argv[1][0] == '-')
-    return pcl_sq_tools::fail (kTool, "the first argument is the output directory (see -h)");
   Generator g;
-  g.out_dir = argv[1];
   g.models_dir = PCL_SQ_SOURCE_DIR "/data/models";
   if (!fs::exists (g.models_dir))
     g.models_dir = "data/models";
-  parse_argument (argc, argv, "-models", g.models_dir);
   g.realism = "realistic";
-  parse_argument (argc, argv, "-realism", g.realism);
-  if (g.realism != "realistic" && g.realism != "ideal")
-    return pcl_sq_tools::fail (kTool, "-realism must be 'ideal' or 'realistic'");
-  int seed = 2004;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-seed", seed))
-    return 1;
-  if (seed < 0)
-    return pcl_sq_tools::fail (kTool, "-seed must be non-negative");
-  g.seed = static_cast<std::uint64_t> (seed);
   g.threads = 0;
-  if (!pcl_sq_tools::parseOption (argc, argv, "-threads", g.threads))
+  int seed = 2004;
+  std::string sensor = "structured_light", sets_arg = "isolated,complex,negatives,simple";
+  // A value that must be one of \a allowed.
+  auto oneOf = [] (std::string &value, std::vector<std::string> allowed, const std::string &message) {
+    return [&value, allowed, message] (const std::string &text, std::string &why) {
+      if (std::find (allowed.begin (), allowed.end (), text) == allowed.end ())
+      {
+        why = message;
+        return false;
+      }
+      value = text;
+      return true;
+    };
+  };
+  pcl_sq_tools::OptionTable table (
+      kTool,
+      "Regenerate the benchmark sets deterministically (scene files, organized scans with ground-truth\n"
+      "labels, ground-truth superquadrics, JSON sidecars and an index.json per set).\n\n"
+      "Usage: pcl_sq_make_sets out_dir [options]\n\n"
+      "Scans are 450 x 450, range noise 0.2 mm, projector shadows on; the 'simple' set uses ideal parts.\n"
+      "-sensor kinect: the set 'tabletop' (12 scenes, -sets tabletop), units m, the scene files' \"sensor\":\n"
+      "{\"model\": \"kinect\"} defaults (docs/scene_format.md): depth noise 1.425e-3 z^2, 1/8 px disparity steps,\n"
+      "depth 0.5-4 m, no depth at edges, IR projector shadows. people_learn (40 scans) and people (20 scenes, 1-5\n"
+      "people, clutter): the human model (human.json in -models) 2.4-3.8 m from a sensor 1-1.6 m high; people\n"
+      "also writes X.people.json (per person and part: pixels in the scan, pixels when alone; fully_visible).\n");
+  table.section ("Options:");
+  table.add ("-sets", "a,b,...", sets_arg,
+             "isolated, complex, negatives, simple; -sensor kinect: tabletop, people_learn, people")
+      .showDefault ("-sets", "the first four; tabletop");
+  table.add ("-models", "DIR", g.models_dir, "directory with figurine.json, h_object.json (and human.json for people)");
+  table.add ("-seed", "S", seed, "base seed; the same seed gives the same sets", 0);
+  table.custom ("-realism", "L", "ideal or realistic parts for isolated/complex/negatives/tabletop", g.realism,
+                oneOf (g.realism, {"ideal", "realistic"}, "must be 'ideal' or 'realistic'"));
+  table.custom ("-sensor", "S", "structured_light (mm) or kinect (metres, 640 x 480 Kinect-like scans)",
+                sensor, oneOf (sensor, {"structured_light", "kinect"}, "must be 'structured_light' or 'kinect'"));
+  table.add ("-scenes", "N", g.max_scenes, "only the first N scenes of each people set (the same scenes)", 1, 1000)
+      .showDefault ("-scenes", "all");
+  table.add ("-threads", "N", g.threads, "scanner threads, 0 = all cores (the output does not depend on it)", 0, 1024);
+  if (const int status = table.handleHelp (argc, argv); status >= 0)
+    return status;
+  std::vector<std::string> positional;
+  if (!table.parse (argc, argv, positional))
     return 1;
-  if (g.threads < 0 || g.threads > 1024)
-    return pcl_sq_tools::fail (kTool, "-threads must be in [0, 1024]");
-  if (!pcl_sq_tools::parseOption (argc, argv, "-scenes", g.max_scenes))
-    return 1;
-  if (find_argument (argc, argv, "-scenes") >= 0 && (g.max_scenes < 1 || g.max_scenes > 1000))
-    return pcl_sq_tools::fail (kTool, "-scenes must be in [1, 1000]");
-  std::string sensor = "structured_light";
-  parse_argument (argc, argv, "-sensor", sensor);
-  if (sensor != "structured_light" && sensor != "kinect")
-    return pcl_sq_tools::fail (kTool, "-sensor must be 'structured_light' or 'kinect'");
+  if (positional.size () != 1)
+    return pcl_sq_tools::fail (kTool, "expected one output directory, got " + std::to_string (positional.size ()) +
+                                          " arguments that are not options (see -h)");
+  g.out_dir = positional[0];
+  g.seed = static_cast<std::uint64_t> (seed);
   const bool kinect = sensor == "kinect";
-  std::string sets_arg = kinect ? "tabletop" : "isolated,complex,negatives,simple";
-  parse_argument (argc, argv, "-sets", sets_arg);
+  if (kinect && !table.given ("-sets"))
+    sets_arg = "tabletop";
   std::vector<std::string> sets;
   std::stringstream ss (sets_arg);
   for (std::string s; std::getline (ss, s, ',');)

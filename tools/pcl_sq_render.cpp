@@ -4,6 +4,7 @@
  *
  * pcl_sq_render: render a (segmented) cloud and its superquadric parts offscreen to a PNG image.
  */
+#include "option_table.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/io/atomic_file.h>
@@ -20,6 +21,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <exception>
@@ -43,81 +45,26 @@ const char *const kUnderXvfbVariable = "PCL_SQ_RENDER_UNDER_XVFB";
 const char *const kXvfbScreen = "-screen 0 1280x1024x24 -noreset";
 const int kMaxXvfbAttempts = 3;
 
-void
-printHelp (const char *name)
+/** The help's text before the options. */
+std::string
+usage ()
 {
-  const sqv::RenderOptions defaults;
-  print_error ("Syntax is: %s cloud.pcd [sq.pcd] out.png <options>\n", name);
-  print_info ("  Renders cloud.pcd (points coloured by their label field, else by their rgb field, else by depth)\n"
-              "  and the parts of sq.pcd (superquadrics as translucent surfaces, planes as translucent\n"
-              "  rectangles, in the colour of their label: a part and its points match) offscreen to out.png.\n");
-  print_info ("  where options are:\n");
-  print_info ("                     -width W      = image width in pixels (default: ");
-  print_value ("%d", defaults.width);
-  print_info (")\n");
-  print_info ("                     -height H     = image height in pixels (default: ");
-  print_value ("%d", defaults.height);
-  print_info (")\n");
-  print_info ("                     -point_size S = size of the cloud points in pixels (default: ");
-  print_value ("%g", defaults.point_size);
-  print_info (")\n");
-  print_info ("                     -opacity O    = opacity of the part surfaces, in [0, 1] (default: ");
-  print_value ("%g", defaults.surface_opacity);
-  print_info (")\n");
-  print_info ("                     -focus F      = what the view frames: all (cloud and parts) or parts (the parts\n"
-              "                                     of sq.pcd, e.g. the objects of a scan rather than its table)\n"
-              "                                     (default: all)\n");
-  print_info ("                     -frame F.pcd  = frame the view on the parts of the superquadric PCD F.pcd\n"
-              "                                     instead (same viewing direction), e.g. to render several\n"
-              "                                     images of one scene with one camera; not with -focus parts\n"
-              "                                     (default: none)\n");
-  print_info ("                     -h            = this help\n");
-  print_info ("  View: from cloud.pcd's sensor origin (VIEWPOINT) towards the cloud, like the range image seen from\n"
-              "  the sensor (identity orientation: looking along +z, x to the right, y down), moved back so that\n"
-              "  the whole scene fits; label 0 is grey.\n");
-  print_info ("  Display: rendering needs an X display with GLX. When DISPLAY is unset or cannot be opened,\n"
-              "  %s re-runs itself under `xvfb-run -a -s \"%s\"` (install it with\n"
-              "  `apt-get install xvfb xauth`); set %s=1 to fail instead.\n",
-              name, kXvfbScreen, kNoXvfbVariable);
-}
-
-bool
-isOption (const std::string &arg, std::string &value_name)
-{
-  static const char *const options[] = {"-width", "-height", "-point_size", "-opacity", "-focus", "-frame"};
-  for (const char *o : options)
-    if (arg == o)
-    {
-      value_name = o;
-      return true;
-    }
-  return false;
-}
-
-/** Strict number parsing of an option's value: the whole string must be a finite number. */
-bool
-parseNumber (int argc, char **argv, const char *option, double &value, bool &given, std::string &error)
-{
-  given = false;
-  const int index = find_argument (argc, argv, option);
-  if (index < 0)
-    return true;
-  given = true;
-  std::string text;
-  if (index + 1 >= argc || parse_argument (argc, argv, option, text) < 0)
-  {
-    error = std::string ("option ") + option + " needs a value";
-    return false;
-  }
-  errno = 0;
-  char *end = nullptr;
-  value = std::strtod (text.c_str (), &end);
-  if (text.empty () || end == text.c_str () || *end != '\0' || errno == ERANGE || !std::isfinite (value))
-  {
-    error = std::string ("option ") + option + ": '" + text + "' is not a number";
-    return false;
-  }
-  return true;
+  char text[2048];
+  std::snprintf (
+      text, sizeof (text),
+      "Render a cloud and its superquadric parts offscreen to a PNG image.\n\n"
+      "Usage: pcl_sq_render cloud.pcd [sq.pcd] out.png [options]\n"
+      "  Renders cloud.pcd (points coloured by their label field, else by their rgb field, else by depth)\n"
+      "  and the parts of sq.pcd (superquadrics as translucent surfaces, planes as translucent\n"
+      "  rectangles, in the colour of their label: a part and its points match) offscreen to out.png.\n"
+      "  View: from cloud.pcd's sensor origin (VIEWPOINT) towards the cloud, like the range image seen from\n"
+      "  the sensor (identity orientation: looking along +z, x to the right, y down), moved back so that\n"
+      "  the whole scene fits; label 0 is grey.\n"
+      "  Display: rendering needs an X display with GLX. When DISPLAY is unset or cannot be opened,\n"
+      "  pcl_sq_render re-runs itself under `xvfb-run -a -s \"%s\"` (install it with\n"
+      "  `apt-get install xvfb xauth`); set %s=1 to fail instead.\n",
+      kXvfbScreen, kNoXvfbVariable);
+  return text;
 }
 
 bool
@@ -285,130 +232,70 @@ ensureDisplay (int argc, char **argv)
 int
 run (int argc, char **argv)
 {
+  sqv::RenderOptions options;
+  std::string focus = "all", frame_path;
+  pcl_sq_tools::OptionTable table ("pcl_sq_render", usage ());
+  table.section ("Options:");
+  table.add ("-width", "W", options.width, "image width in pixels, in [16, 16384]", 16, 16384);
+  table.add ("-height", "H", options.height, "image height in pixels, in [16, 16384]", 16, 16384);
+  table.add ("-point_size", "S", options.point_size, "size of the cloud points in pixels, in (0, 64]",
+             pcl_sq_tools::OptionTable::Above {0.0}, 64.0);
+  table.add ("-opacity", "O", options.surface_opacity, "opacity of the part surfaces, in [0, 1]", 0.0, 1.0);
+  table.custom ("-focus", "F", "what the view frames: all (cloud and parts) or parts (of sq.pcd, e.g. not the table)",
+                focus, [&focus] (const std::string &text, std::string &why) {
+                  if (text != "all" && text != "parts")
+                  {
+                    why = "must be 'all' or 'parts'";
+                    return false;
+                  }
+                  focus = text;
+                  return true;
+                });
+  table.add ("-frame", "F.pcd", frame_path, "frame the view on these parts instead (one camera for several "
+                                            "images); not with -focus parts")
+      .showDefault ("-frame", "none");
+  if (find_switch (argc, argv, "-help")) // as PCL's tools
+  {
+    table.printHelp ();
+    return 0;
+  }
+  if (const int status = table.handleHelp (argc, argv); status >= 0)
+    return status;
   if (std::getenv (kUnderXvfbVariable) == nullptr) // re-run under xvfb-run: the banner was printed once
     print_info ("Render a cloud and its superquadric parts to a PNG image. For more information, use: %s -h\n",
                 argv[0]);
-  if (argc < 2)
-  {
-    printHelp (argv[0]);
+  std::vector<std::string> positional;
+  if (!table.parse (argc, argv, positional))
     return 1;
-  }
-  if (find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help") || find_switch (argc, argv, "-help"))
+  // The positional arguments: .pcd inputs and the .png output, nothing else.
+  std::vector<std::string> pcds, pngs;
+  for (const std::string &arg : positional)
   {
-    printHelp (argv[0]);
-    return 0;
-  }
-
-  // Every argument must be an option with its value, a .pcd input or the .png output (an option's value, such as
-  // -frame's F.pcd, is not a positional file).
-  const std::vector<int> pcd_files = parse_file_extension_argument (argc, argv, ".pcd");
-  const std::vector<int> png_files = parse_file_extension_argument (argc, argv, ".png");
-  std::vector<int> pcd_indices, png_indices;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string arg = argv[i];
-    std::string option;
-    if (isOption (arg, option))
-    {
-      ++i; // its value, checked below
-      continue;
-    }
-    if (std::find (pcd_files.begin (), pcd_files.end (), i) != pcd_files.end ())
-      pcd_indices.push_back (i);
-    else if (std::find (png_files.begin (), png_files.end (), i) != png_files.end ())
-      png_indices.push_back (i);
+    if (pcl_sq_tools::hasExtension (arg, ".pcd"))
+      pcds.push_back (arg);
+    else if (pcl_sq_tools::hasExtension (arg, ".png"))
+      pngs.push_back (arg);
     else
     {
-      if (!arg.empty () && arg[0] == '-')
-        print_error ("Unknown option '%s'. Use -h for the list of options.\n", arg.c_str ());
-      else
-        print_error ("Unexpected argument '%s': expected cloud.pcd [sq.pcd] out.png (.pcd inputs, .png output).\n",
-                     arg.c_str ());
+      print_error ("Unexpected argument '%s': expected cloud.pcd [sq.pcd] out.png (.pcd inputs, .png output).\n",
+                   arg.c_str ());
       return 1;
     }
   }
-  if (pcd_indices.empty () || pcd_indices.size () > 2)
+  if (pcds.empty () || pcds.size () > 2)
   {
-    print_error ("Need one or two .pcd inputs (cloud.pcd [sq.pcd]), got %zu.\n", pcd_indices.size ());
+    print_error ("Need one or two .pcd inputs (cloud.pcd [sq.pcd]), got %zu.\n", pcds.size ());
     return 1;
   }
-  if (png_indices.size () != 1)
+  if (pngs.size () != 1)
   {
-    print_error ("Need exactly one .png output file, got %zu.\n", png_indices.size ());
+    print_error ("Need exactly one .png output file, got %zu.\n", pngs.size ());
     return 1;
   }
-  const std::string cloud_path = argv[pcd_indices[0]];
-  const std::string sq_path = pcd_indices.size () > 1 ? argv[pcd_indices[1]] : "";
-  const std::string out_path = argv[png_indices[0]];
-
-  sqv::RenderOptions options;
+  const std::string cloud_path = pcds[0];
+  const std::string sq_path = pcds.size () > 1 ? pcds[1] : "";
+  const std::string out_path = pngs[0];
   std::string error;
-  double value = 0.0;
-  bool given = false;
-  if (!parseNumber (argc, argv, "-width", value, given, error))
-  {
-    print_error ("%s.\n", error.c_str ());
-    return 1;
-  }
-  if (given)
-  {
-    if (!(value >= 16 && value <= 16384) || value != std::floor (value))
-    {
-      print_error ("-width must be an integer in [16, 16384].\n");
-      return 1;
-    }
-    options.width = static_cast<int> (value);
-  }
-  if (!parseNumber (argc, argv, "-height", value, given, error))
-  {
-    print_error ("%s.\n", error.c_str ());
-    return 1;
-  }
-  if (given)
-  {
-    if (!(value >= 16 && value <= 16384) || value != std::floor (value))
-    {
-      print_error ("-height must be an integer in [16, 16384].\n");
-      return 1;
-    }
-    options.height = static_cast<int> (value);
-  }
-  if (!parseNumber (argc, argv, "-point_size", value, given, error))
-  {
-    print_error ("%s.\n", error.c_str ());
-    return 1;
-  }
-  if (given)
-  {
-    if (!(value > 0.0 && value <= 64.0))
-    {
-      print_error ("-point_size must be in (0, 64].\n");
-      return 1;
-    }
-    options.point_size = value;
-  }
-  if (!parseNumber (argc, argv, "-opacity", value, given, error))
-  {
-    print_error ("%s.\n", error.c_str ());
-    return 1;
-  }
-  if (given)
-  {
-    if (!(value >= 0.0 && value <= 1.0))
-    {
-      print_error ("-opacity must be in [0, 1].\n");
-      return 1;
-    }
-    options.surface_opacity = value;
-  }
-
-  std::string frame_path;
-  if (find_argument (argc, argv, "-frame") >= 0 && (parse_argument (argc, argv, "-frame", frame_path) < 0 ||
-                                                    frame_path.empty ()))
-  {
-    print_error ("option -frame needs a superquadric .pcd file.\n");
-    return 1;
-  }
 
   // Cheap checks of the file names before any loading.
   for (const std::string &in : {cloud_path, sq_path, frame_path})
@@ -495,13 +382,6 @@ run (int argc, char **argv)
   }
   if (renderer.getPointCount () == 0 && renderer.getPartCount () == 0)
     print_warn ("Nothing to draw: the image will show only the background.\n");
-  std::string focus = "all";
-  parse_argument (argc, argv, "-focus", focus);
-  if (focus != "all" && focus != "parts")
-  {
-    print_error ("-focus must be 'all' or 'parts'.\n");
-    return 1;
-  }
   if (focus == "parts" && !frame_path.empty ())
   {
     print_error ("-frame and -focus parts both say what the view frames: give one.\n");

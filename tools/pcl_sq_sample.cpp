@@ -1,19 +1,20 @@
 /*
  * pcl_sq_sample: point clouds sampled from the superquadrics of a superquadric PCD file.
  */
+#include "option_table.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/io/atomic_file.h>
 #include <pcl/superquadric/io/superquadric_io.h>
 #include <pcl/superquadric/common/surface_sampling.h>
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
 #include <pcl/point_types.h>
 
 #include <cmath>
 #include <random>
+#include <sstream>
 
 using namespace pcl::console;
 namespace sq = pcl::superquadric;
@@ -22,51 +23,64 @@ namespace
 {
 const char *const kTool = "pcl_sq_sample";
 
-void
-printHelp (const char *name)
-{
-  print_info ("Sample point clouds from superquadrics (x y z label; label = the part's label).\n\n"
-              "Usage: %s sq.pcd out.pcd [options]\n\n", name);
-  print_info ("Options:\n");
-  print_info ("  -points N           points per superquadric, before the view is applied   (default: 2000)\n");
-  print_info ("  -view full|one-sided  one-sided keeps the points whose normal faces the viewpoint (default: full)\n");
-  print_info ("  -viewpoint x,y,z    sensor position for -view one-sided; stored as the PCD sensor origin\n"
-              "                      (default: 5 x the largest size in front of the parts, along -z)\n");
-  print_info ("  -noise S            Gaussian noise, standard deviation per coordinate, cloud units (default: 0)\n");
-  print_info ("  -outliers R         fraction of the output that is outliers, uniform in 1.5 x the bounding box,\n"
-              "                      label 0, in [0, 0.95)                                   (default: 0)\n");
-  print_info ("  -seed S             random seed; the same seed gives the same cloud        (default: 1)\n");
-  print_info ("  -h                  this help\n");
-}
 } // namespace
 
 int
 main (int argc, char **argv)
 {
-  if (const int status = pcl_sq_tools::handleHelp (argc, argv, printHelp); status >= 0)
-    return status;
-  const std::vector<std::string> files = pcl_sq_tools::filesWithExtension (argc, argv, ".pcd");
-  if (files.size () != 2)
-    return pcl_sq_tools::fail (kTool, "expected exactly two .pcd files: sq.pcd out.pcd (see -h)");
   int points = 2000;
   std::string view = "full";
   double noise = 0.0, outliers = 0.0;
   int seed = 1;
-  parse_argument (argc, argv, "-view", view);
-  if (!pcl_sq_tools::parseOption (argc, argv, "-points", points) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-noise", noise) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-outliers", outliers) ||
-      !pcl_sq_tools::parseOption (argc, argv, "-seed", seed))
+  Eigen::Vector3d given_viewpoint = Eigen::Vector3d::Zero ();
+  pcl_sq_tools::OptionTable table (kTool, "Sample point clouds from superquadrics (x y z label; label = the part's "
+                                          "label).\n\nUsage: pcl_sq_sample sq.pcd out.pcd [options]\n");
+  table.section ("Options:");
+  table.add ("-points", "N", points, "points per superquadric, before the view is applied", 1, 10000000);
+  table.custom ("-view", "V", "full, or one-sided: the points whose normal faces the viewpoint", view,
+                [&view] (const std::string &text, std::string &why) {
+                  if (text != "full" && text != "one-sided")
+                  {
+                    why = "must be 'full' or 'one-sided'";
+                    return false;
+                  }
+                  view = text;
+                  return true;
+                });
+  table.custom ("-viewpoint", "x,y,z", "sensor position for -view one-sided, stored as the PCD's sensor origin",
+                "5 x the largest size along -z",
+                [&given_viewpoint] (const std::string &text, std::string &why) {
+                  std::stringstream ss (text);
+                  std::vector<double> v;
+                  for (std::string item; std::getline (ss, item, ',');)
+                  {
+                    char *end = nullptr;
+                    const double x = std::strtod (item.c_str (), &end);
+                    if (item.empty () || *end != '\0' || !std::isfinite (x))
+                      break;
+                    v.push_back (x);
+                  }
+                  if (v.size () != 3 || text.back () == ',')
+                  {
+                    why = "takes three finite numbers x,y,z, got '" + text + "'";
+                    return false;
+                  }
+                  given_viewpoint = Eigen::Vector3d (v[0], v[1], v[2]);
+                  return true;
+                });
+  table.add ("-noise", "S", noise, "Gaussian noise, standard deviation per coordinate, cloud units", 0.0);
+  table.add ("-outliers", "R", outliers, "fraction of outliers in the output, in [0, 0.95): label 0, uniform in 1.5 x "
+                                         "the bounding box", 0.0);
+  table.add ("-seed", "S", seed, "random seed; the same seed gives the same cloud", 0);
+  if (const int status = table.handleHelp (argc, argv); status >= 0)
+    return status;
+  std::vector<std::string> files;
+  if (!table.parse (argc, argv, files))
     return 1;
-  if (seed < 0)
-    return pcl_sq_tools::fail (kTool, "-seed must be non-negative");
-  if (points < 1 || points > 10000000)
-    return pcl_sq_tools::fail (kTool, "-points must be in [1, 10000000]");
-  if (view != "full" && view != "one-sided")
-    return pcl_sq_tools::fail (kTool, "-view must be 'full' or 'one-sided'");
-  if (!(noise >= 0.0) || !std::isfinite (noise))
-    return pcl_sq_tools::fail (kTool, "-noise must be a non-negative number");
-  if (!(outliers >= 0.0 && outliers < 0.95))
+  if (files.size () != 2 || !pcl_sq_tools::hasExtension (files[0], ".pcd") ||
+      !pcl_sq_tools::hasExtension (files[1], ".pcd"))
+    return pcl_sq_tools::fail (kTool, "expected exactly two .pcd files: sq.pcd out.pcd (see -h)");
+  if (!(outliers < 0.95))
     return pcl_sq_tools::fail (kTool, "-outliers must be in [0, 0.95)");
   if (!pcl_sq_tools::checkNotOverwritingInputs (files[1], {files[0]}))
     return 1;
@@ -88,13 +102,8 @@ main (int argc, char **argv)
     largest = std::max (largest, p.model.getSize ().maxCoeff ());
   }
   Eigen::Vector3d viewpoint = centre - Eigen::Vector3d::UnitZ () * 5.0 * largest;
-  std::vector<double> vp;
-  if (parse_x_arguments (argc, argv, "-viewpoint", vp) > 0)
-  {
-    if (vp.size () != 3 || !std::isfinite (vp[0]) || !std::isfinite (vp[1]) || !std::isfinite (vp[2]))
-      return pcl_sq_tools::fail (kTool, "-viewpoint takes x,y,z");
-    viewpoint = Eigen::Vector3d (vp[0], vp[1], vp[2]);
-  }
+  if (table.given ("-viewpoint"))
+    viewpoint = given_viewpoint;
 
   pcl_sq_tools::Stage sampling ("Sampling");
   pcl::PointCloud<pcl::PointXYZL> cloud;

@@ -2,6 +2,7 @@
  * pcl_sq_synth: simulate a structured-light range scan of a JSON scene (objects, superquadrics, boxes, table)
  * with ground truth.
  */
+#include "option_table.h"
 #include "tool_common.h"
 
 #include <pcl/superquadric/io/atomic_file.h>
@@ -9,10 +10,10 @@
 #include <pcl/superquadric/simulation/scene_description.h>
 #include <pcl/superquadric/io/superquadric_io.h>
 
-#include <pcl/console/parse.h>
 #include <pcl/console/print.h>
 #include <pcl/console/time.h>
 
+#include <cstdio>
 #include <fstream>
 
 using namespace pcl::console;
@@ -22,79 +23,60 @@ namespace
 {
 const char *const kTool = "pcl_sq_synth";
 
-void
-printHelp (const char *name)
+/** What the help says about the scene's defaults and the outputs, from the library's defaults. */
+std::string
+usage ()
 {
   const sq::SensorDescription d;
-  print_info ("Simulate a range scan (structured-light scanner, one ray per pixel) of a JSON scene, with ground truth.\n\n"
-              "Usage: %s scene.json out.pcd [options]\n\n", name);
-  print_info ("Options:\n");
-  print_info ("  -gt F.pcd          also write the ground-truth parts as a superquadric PCD     (default: none)\n");
-  print_info ("  -gt_json F.json    also write the JSON ground truth: objects, poses, joint angles, labels (default: none)\n");
-  print_info ("  -threads N         OpenMP threads; the output does not depend on N   (default: all cores)\n");
-  print_info ("  -h                 this help\n\n");
-  print_info ("Scene defaults (docs/scene_format.md): %dx%d pixels, sensor at (%g, %g, %g) looking at (%g, %g, %g),\n"
-              "fov %g deg, max range %g, units mm, no noise, no shadows, ideal parts, seed 1.\n",
-              d.width, d.height, d.position.x (), d.position.y (), d.position.z (), d.look_at.x (), d.look_at.y (),
-              d.look_at.z (), d.fov_deg, d.max_range);
   const sq::KinectDepthModel k;
-  print_info ("With \"sensor\": {\"model\": \"kinect\"} (metres): 640x480, fov 57.8 deg, depth noise %g z^2, disparity\n"
-              "quantised to %g px (focal %g px, baseline %g), depth in [%g, %g], edge pixels (jump > %g z) dropped,\n"
-              "projector shadows on.\n",
-              k.sigma_coefficient, k.disparity_step_px, k.focal_px, k.baseline, k.min_depth, k.max_depth, k.edge_jump);
-  print_info ("out.pcd is an organized PointXYZL cloud (width x height, NaN = no hit, binary compressed) in world\n"
-              "coordinates with the sensor pose in its header; label 0 = background/table, object o part p = o*100+p+1,\n"
-              "free superquadric s = 100000+s+1, box b = 200000+b+1. Outputs are written atomically and never over an\n"
-              "input file.\n");
-}
-
-bool
-endsWith (const std::string &s, const std::string &suffix)
-{
-  return s.size () >= suffix.size () && s.compare (s.size () - suffix.size (), suffix.size (), suffix) == 0;
+  char text[2048];
+  std::snprintf (
+      text, sizeof (text),
+      "Simulate a range scan (structured-light scanner, one ray per pixel) of a JSON scene, with ground truth.\n\n"
+      "Usage: pcl_sq_synth scene.json out.pcd [options]\n\n"
+      "Scene defaults (docs/scene_format.md): %dx%d pixels, sensor at (%g, %g, %g) looking at (%g, %g, %g),\n"
+      "fov %g deg, max range %g, units mm, no noise, no shadows, ideal parts, seed 1.\n"
+      "With \"sensor\": {\"model\": \"kinect\"} (metres): 640x480, fov 57.8 deg, depth noise %g z^2, disparity\n"
+      "quantised to %g px (focal %g px, baseline %g), depth in [%g, %g], edge pixels (jump > %g z) dropped,\n"
+      "projector shadows on.\n"
+      "out.pcd is an organized PointXYZL cloud (width x height, NaN = no hit, binary compressed) in world\n"
+      "coordinates with the sensor pose in its header; label 0 = background/table, object o part p = o*100+p+1,\n"
+      "free superquadric s = 100000+s+1, box b = 200000+b+1. Outputs are written atomically and never over an\n"
+      "input file.\n",
+      d.width, d.height, d.position.x (), d.position.y (), d.position.z (), d.look_at.x (), d.look_at.y (),
+      d.look_at.z (), d.fov_deg, d.max_range, k.sigma_coefficient, k.disparity_step_px, k.focal_px, k.baseline,
+      k.min_depth, k.max_depth, k.edge_jump);
+  return text;
 }
 } // namespace
 
 int
 main (int argc, char **argv)
 {
-  if (argc < 2 || find_switch (argc, argv, "-h") || find_switch (argc, argv, "--help"))
-  {
-    printHelp (argv[0]);
-    return argc < 2 ? 1 : 0;
-  }
   std::string gt_path, gt_json_path;
-  parse_argument (argc, argv, "-gt", gt_path);
-  parse_argument (argc, argv, "-gt_json", gt_json_path);
   int threads = 0;
-  if (find_switch (argc, argv, "-threads") && (parse_argument (argc, argv, "-threads", threads) < 0 || threads < 1 ||
-                                               threads > 1024))
-    return pcl_sq_tools::fail (kTool, "-threads must be an integer in [1, 1024]");
-  if (find_switch (argc, argv, "-gt") && gt_path.empty ())
-    return pcl_sq_tools::fail (kTool, "-gt needs a file name");
-  if (find_switch (argc, argv, "-gt_json") && gt_json_path.empty ())
-    return pcl_sq_tools::fail (kTool, "-gt_json needs a file name");
-  // Positional arguments: everything that is not an option or an option's value.
+  pcl_sq_tools::OptionTable table (kTool, usage ());
+  table.section ("Options:");
+  table.add ("-gt", "F.pcd", gt_path, "also write the ground-truth parts as a superquadric PCD")
+      .showDefault ("-gt", "none");
+  table.add ("-gt_json", "F.json", gt_json_path,
+             "also write the JSON ground truth: objects, poses, joint angles, labels")
+      .showDefault ("-gt_json", "none");
+  table.add ("-threads", "N", threads, "OpenMP threads; the output does not depend on N", 1, 1024)
+      .showDefault ("-threads", "all cores");
+  if (const int status = table.handleHelp (argc, argv); status >= 0)
+    return status;
   std::vector<std::string> positional;
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string a = argv[i];
-    if (a == "-gt" || a == "-gt_json" || a == "-threads")
-    {
-      ++i;
-      continue;
-    }
-    if (!a.empty () && a[0] == '-')
-      return pcl_sq_tools::fail (kTool, "unknown option '" + a + "' (see -h)");
-    positional.push_back (a);
-  }
-  if (positional.size () != 2 || !endsWith (positional[0], ".json") || !endsWith (positional[1], ".pcd"))
+  if (!table.parse (argc, argv, positional))
+    return 1;
+  if (positional.size () != 2 || !pcl_sq_tools::hasExtension (positional[0], ".json") ||
+      !pcl_sq_tools::hasExtension (positional[1], ".pcd"))
     return pcl_sq_tools::fail (kTool, "expected exactly: scene.json out.pcd (see -h)");
   const std::string &scene_path = positional[0];
   const std::string &out_path = positional[1];
-  if (!gt_path.empty () && !endsWith (gt_path, ".pcd"))
+  if (!gt_path.empty () && !pcl_sq_tools::hasExtension (gt_path, ".pcd"))
     return pcl_sq_tools::fail (kTool, "-gt must name a .pcd file");
-  if (!gt_json_path.empty () && !endsWith (gt_json_path, ".json"))
+  if (!gt_json_path.empty () && !pcl_sq_tools::hasExtension (gt_json_path, ".json"))
     return pcl_sq_tools::fail (kTool, "-gt_json must name a .json file");
   std::vector<std::string> outputs {out_path};
   if (!gt_path.empty ())

@@ -124,15 +124,6 @@ checkNotOverwritingInputs (const std::string &output, const std::vector<std::str
   return true;
 }
 
-std::vector<std::string>
-filesWithExtension (int argc, char **argv, const std::string &extension)
-{
-  std::vector<std::string> out;
-  for (int idx : pcl::console::parse_file_extension_argument (argc, argv, extension))
-    out.emplace_back (argv[idx]);
-  return out;
-}
-
 int
 handleHelp (int argc, char **argv, void (*print_help) (const char *))
 {

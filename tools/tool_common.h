@@ -36,10 +36,6 @@ hasField (const pcl::PCLPointCloud2 &cloud, const std::string &name);
 bool
 checkNotOverwritingInputs (const std::string &output, const std::vector<std::string> &inputs);
 
-/** Positional arguments with the given extension, in order. */
-std::vector<std::string>
-filesWithExtension (int argc, char **argv, const std::string &extension);
-
 /** Help handling shared by the tools: with no argument, -h or --help, calls \a print_help and returns the exit
   * status (1 without arguments, 0 for -h); otherwise returns -1 and the tool goes on. */
 int
