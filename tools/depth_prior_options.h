@@ -24,14 +24,6 @@ struct DepthPriorOptions
   bool given {false};
 };
 
-/** Prints the options' help lines, with the defaults. */
-void
-printDepthPriorHelp ();
-
-/** Parses -depth_prior W (in [0, 1e6], 0 = off) and -depth_ratio R (in (0, 100]); prints a clear error naming \a tool and returns false on a bad value. */
-bool
-parseDepthPriorOptions (int argc, char **argv, const char *tool, DepthPriorOptions &options);
-
 /** Adds -depth_prior W and -depth_ratio R to \a table (values checked), read into \a options, which start from the
   * superquadric family's defaults; options.given is set by depthPriorGiven (). */
 void

@@ -145,7 +145,7 @@ main (int argc, char **argv)
   table.flag ("-gt_parts", gt_parts, "use the ground-truth superquadrics X.gt.pcd instead of segmenting");
   table.add ("-segmented", "DIR", segmented_dir, "use DIR/X.labels.pcd and DIR/X.parts.pcd instead of segmenting");
   table.add ("-object", "O", object, "the instance's object index, for scans without X.gt.json", 0, 9999999)
-      .defaultText ("from X.gt.json");
+      .showDefault ("-object", "from X.gt.json");
   table.add ("-margin", "M", options.margin, "relative margin of the intervals, E and D_i", 0.0, 10.0);
   table.add ("-trim", "T", options.trim, "fraction of observations dropped on each side", 0.0, 0.4999);
   table.add ("-outlier_factor", "K", options.outlier_factor, "far outliers dropped beyond K robust sigmas; 0 = keep",
@@ -177,19 +177,10 @@ main (int argc, char **argv)
   std::vector<std::string> positional, scans, models;
   if (!table.parse (argc, argv, positional))
     return 1;
-  for (const std::string &arg : positional)
-  {
-    const auto ends_with = [&arg] (const char *suffix) {
-      const std::size_t n = std::strlen (suffix);
-      return arg.size () > n && arg.compare (arg.size () - n, n, suffix) == 0;
-    };
-    if (ends_with (".pcd"))
-      scans.push_back (arg);
-    else if (ends_with (".json"))
-      models.push_back (arg);
-    else
-      return pcl_sq_tools::fail (kTool, "unexpected argument '" + arg + "' (see -h)");
-  }
+  scans = pcl_sq_tools::withExtension (positional, ".pcd");
+  models = pcl_sq_tools::withExtension (positional, ".json");
+  if (scans.size () + models.size () != positional.size ())
+    return pcl_sq_tools::fail (kTool, "expected only .pcd and .json files besides the options (see -h)");
   if (out_path.empty ())
     return pcl_sq_tools::fail (kTool, "missing -o learned.json (see -h)");
   // -sensor sets the segmentation's threshold and smoothing; -threshold and -smooth override it.

@@ -114,10 +114,10 @@ main (int argc, char **argv)
                     return true;
                   });
   options.add ("-score_margin", "M", score_margin, "an interpretation scoring below P - M fails; 1 = off", 0.0, 1.0)
-      .defaultText ("model's");
+      .showDefault ("-score_margin", "model's");
   options.add ("-up_angle", "A", up_angle, "largest tilt (deg) of the model's up axis from the support normal; 180 = off",
                0.0, 180.0)
-      .defaultText ("model's");
+      .showDefault ("-up_angle", "model's");
   options.add ("-group_parts", "R", grouping.max_rms_ratio,
                "also match touching parts one superquadric fits within R x their RMS; 0 = off", 0.0, 100.0);
   options.add ("-group_fold", "A", grouping.max_concave_fold_deg, "never group across an inward fold over A degrees",
@@ -140,19 +140,10 @@ main (int argc, char **argv)
   std::vector<std::string> positional, pcds, models;
   if (!options.parse (argc, argv, positional))
     return 1;
-  for (const std::string &arg : positional)
-  {
-    const auto ends_with = [&arg] (const char *suffix) {
-      const std::size_t n = std::strlen (suffix);
-      return arg.size () > n && arg.compare (arg.size () - n, n, suffix) == 0;
-    };
-    if (ends_with (".pcd"))
-      pcds.push_back (arg);
-    else if (ends_with (".json"))
-      models.push_back (arg);
-    else
-      return pcl_sq_tools::fail (kTool, "unexpected argument '" + arg + "' (see -h)");
-  }
+  pcds = pcl_sq_tools::withExtension (positional, ".pcd");
+  models = pcl_sq_tools::withExtension (positional, ".json");
+  if (pcds.size () + models.size () != positional.size ())
+    return pcl_sq_tools::fail (kTool, "expected only .pcd and .json files besides the options (see -h)");
   trace = trace || trace_all;
   if (out_path.empty ())
     return pcl_sq_tools::fail (kTool, "missing -o detections.json (see -h)");

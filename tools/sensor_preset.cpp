@@ -15,40 +15,6 @@
 namespace pcl_sq_tools
 {
 void
-printSensorPresetHelp ()
-{
-  const auto kinect = pcl::superquadric::RecoverAndSelectParameters::forKinect ();
-  pcl::console::print_info (
-      "  -sensor S        auto: the threshold estimated from the cloud, no smoothing; kinect: a Kinect-\n"
-      "                   class cloud in metres, -threshold %g -smooth %d (measured on the real mOSD\n"
-      "                   scans, simulated tables and people; see the README); -threshold and\n"
-      "                   -smooth override it                                           (default: auto)\n",
-      kinect.distance_threshold, kinect.smooth_radius);
-}
-
-bool
-parseSensorPreset (int argc, char **argv, const char *tool, SensorPreset &preset)
-{
-  preset = SensorPreset ();
-  if (pcl::console::find_argument (argc, argv, "-sensor") < 0)
-    return true;
-  std::string name;
-  pcl::console::parse_argument (argc, argv, "-sensor", name);
-  preset.given = true;
-  if (name == "auto")
-    return true;
-  if (name == "kinect")
-  {
-    const auto kinect = pcl::superquadric::RecoverAndSelectParameters::forKinect ();
-    preset.name = "kinect";
-    preset.threshold = kinect.distance_threshold;
-    preset.smooth = kinect.smooth_radius;
-    return true;
-  }
-  fail (tool, "-sensor must be 'auto' or 'kinect'");
-  return false;
-}
-void
 addSensorPresetOption (OptionTable &table, std::string &name)
 {
   const auto kinect = pcl::superquadric::RecoverAndSelectParameters::forKinect ();

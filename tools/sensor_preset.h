@@ -24,13 +24,6 @@ struct SensorPreset
   bool given {false};
 };
 
-/** Prints the option's help line. */
-void
-printSensorPresetHelp ();
-
-/** Parses -sensor auto|kinect; prints a clear error naming \a tool and returns false on anything else. */
-bool
-parseSensorPreset (int argc, char **argv, const char *tool, SensorPreset &preset);
 /** Adds -sensor auto|kinect to \a table, its value read into \a name (checked). */
 void
 addSensorPresetOption (OptionTable &table, std::string &name);

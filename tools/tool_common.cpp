@@ -124,23 +124,6 @@ checkNotOverwritingInputs (const std::string &output, const std::vector<std::str
   return true;
 }
 
-std::vector<std::string>
-filesWithExtension (int argc, char **argv, const std::string &extension)
-{
-  std::vector<std::string> out;
-  for (int idx : pcl::console::parse_file_extension_argument (argc, argv, extension))
-    out.emplace_back (argv[idx]);
-  return out;
-}
-
-int
-handleHelp (int argc, char **argv, void (*print_help) (const char *))
-{
-  if (argc >= 2 && !pcl::console::find_switch (argc, argv, "-h") && !pcl::console::find_switch (argc, argv, "--help"))
-    return -1;
-  print_help (argv[0]);
-  return argc < 2 ? 1 : 0;
-}
 
 namespace
 {
@@ -166,67 +149,10 @@ Stage::done (const std::string &detail)
   pcl::console::print_info (detail.empty () ? " ms]\n" : " ms : %s]\n", detail.c_str ());
 }
 
-namespace
-{
-template <typename T>
-bool
-parseOptionImpl (int argc, char **argv, const char *name, T &value)
-{
-  if (pcl::console::find_argument (argc, argv, name) < 0)
-    return true;
-  T parsed = value;
-  if (pcl::console::parse_argument (argc, argv, name, parsed) < 0)
-  {
-    pcl::console::print_error ("Error: %s needs a %s value.\n", name,
-                               std::is_integral<T>::value ? "whole-number (integer)" : "numeric");
-    return false;
-  }
-  value = parsed;
-  return true;
-}
-} // namespace
-
-bool
-parseOption (int argc, char **argv, const char *name, int &value)
-{
-  return parseOptionImpl (argc, argv, name, value);
-}
-
-bool
-parseOption (int argc, char **argv, const char *name, double &value)
-{
-  return parseOptionImpl (argc, argv, name, value);
-}
-
-bool
-splitPositional (int argc, char **argv, const std::set<std::string> &valued, const std::set<std::string> &flags,
-                 std::vector<std::string> &pcds, std::vector<std::string> &jsons, std::string &unexpected)
-{
-  auto ends_with = [] (const std::string &s, const std::string &suffix) {
-    return s.size () > suffix.size () && s.compare (s.size () - suffix.size (), suffix.size (), suffix) == 0;
-  };
-  for (int i = 1; i < argc; ++i)
-  {
-    const std::string arg = argv[i];
-    if (valued.count (arg))
-      ++i;
-    else if (ends_with (arg, ".pcd"))
-      pcds.push_back (arg);
-    else if (ends_with (arg, ".json"))
-      jsons.push_back (arg);
-    else if (!flags.count (arg))
-    {
-      unexpected = arg;
-      return false;
-    }
-  }
-  return true;
-}
-
 int
 fail (const std::string &tool, const std::string &message)
 {
-  pcl::console::print_error ("[%s] Error: %s\n", tool.c_str (), message.c_str ());
+  pcl::console::print_error ("[%s] error: %s\n", tool.c_str (), message.c_str ());
   return 1;
 }
 

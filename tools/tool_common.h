@@ -8,7 +8,6 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include <set>
 #include <string>
 #include <vector>
 
@@ -36,15 +35,6 @@ hasField (const pcl::PCLPointCloud2 &cloud, const std::string &name);
 bool
 checkNotOverwritingInputs (const std::string &output, const std::vector<std::string> &inputs);
 
-/** Positional arguments with the given extension, in order. */
-std::vector<std::string>
-filesWithExtension (int argc, char **argv, const std::string &extension);
-
-/** Help handling shared by the tools: with no argument, -h or --help, calls \a print_help and returns the exit
-  * status (1 without arguments, 0 for -h); otherwise returns -1 and the tool goes on. */
-int
-handleHelp (int argc, char **argv, void (*print_help) (const char *));
-
 /** A timed stage printed the way PCL's tools do: "> Loading file [done, 12.3 ms : detail]". */
 class Stage
 {
@@ -65,22 +55,6 @@ private:
 int
 runSiblingRenderer (const std::string &cloud, const std::string &parts, const std::string &png,
                     const std::vector<std::string> &options);
-/** Reads option \a name into \a value. False when the option is given without a valid value (not a number, out
-  * of the type's range): PCL's parse_argument then leaves the default in place, which must not pass silently.
-  * True, with \a value unchanged, when the option is absent. */
-bool
-parseOption (int argc, char **argv, const char *name, int &value);
-bool
-parseOption (int argc, char **argv, const char *name, double &value);
-
-/** Splits the positional arguments of a tool taking clouds and model files in any order: every `.pcd` into
-  * \a pcds and every `.json` into \a jsons, in order, skipping the value after each option of \a valued and
-  * accepting the options of \a flags (no value). False, with the offending argument in \a unexpected, for anything
-  * else. */
-bool
-splitPositional (int argc, char **argv, const std::set<std::string> &valued, const std::set<std::string> &flags,
-                 std::vector<std::string> &pcds, std::vector<std::string> &jsons, std::string &unexpected);
-
 /** Prints "[tool] error: message" to stderr and returns 1, for `return fail (...)`. */
 int
 fail (const std::string &tool, const std::string &message);
