@@ -6,6 +6,11 @@ pcl_sq_add_module(recognition
   src/interpretation_tree_recognition.cpp
   src/interpretation_tree_search.cpp
   src/interpretation_verification.cpp
+  src/interpretation_verification_configuration.cpp
+  src/interpretation_verification_free_space.cpp
+  src/interpretation_verification_open_joints.cpp
+  src/interpretation_verification_refit.cpp
+  src/interpretation_verification_structure.cpp
   src/model_learning.cpp
   src/object_model_from_fit.cpp
   src/part_match_constraints.cpp
