@@ -7,3 +7,6 @@ pcl_sq_add_module(simulation
   src/scene_description.cpp
   PUBLIC pcl_superquadric_common
   PRIVATE nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+# The JSON schema checks shared with the object-model parser (pcl_superquadric/common/src/json_schema.h), private to
+# both libraries: not installed, not in the include interface.
+target_include_directories(pcl_superquadric_simulation PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../common/src)

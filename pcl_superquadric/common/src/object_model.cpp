@@ -50,8 +50,9 @@
  * in _deg) and radians in memory. Unknown keys are rejected at every level (to catch typos). Errors name the
  * key path and the reason, e.g. "joints[2].child: unknown part 'hand'".
  */
+#include "json_schema.h"
+
 #include <pcl/superquadric/common/object_model.h>
-#include <pcl/superquadric/common/input_limits.h>
 
 #include <nlohmann/json.hpp>
 
@@ -59,7 +60,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -71,134 +71,12 @@ namespace superquadric
 namespace
 {
 using nlohmann::json;
+using namespace detail::json_schema;
 
 constexpr const char *kFormat = "pcl_superquadric.object_model";
 constexpr int kVersion = 1;
 constexpr double kDegToRad = M_PI / 180.0;
 constexpr double kRadToDeg = 180.0 / M_PI;
-
-/** Internal validation failure; never leaves this file. */
-struct SchemaError
-{
-  std::string message;
-};
-
-[[noreturn]] void
-fail (const std::string &path, const std::string &reason)
-{
-  throw SchemaError {path + ": " + reason};
-}
-
-std::string
-typeName (const json &j)
-{
-  return j.type_name ();
-}
-
-void
-checkKeys (const json &object, const std::string &path, const std::set<std::string> &allowed)
-{
-  for (auto it = object.begin (); it != object.end (); ++it)
-    if (allowed.count (it.key ()) == 0)
-    {
-      std::string list;
-      for (const auto &k : allowed)
-        list += (list.empty () ? "" : ", ") + k;
-      fail (path.empty () ? it.key () : path + "." + it.key (), "unknown key (allowed: " + list + ")");
-    }
-}
-
-std::string
-join (const std::string &path, const std::string &key)
-{
-  return path.empty () ? key : path + "." + key;
-}
-
-const json &
-requireKey (const json &object, const std::string &path, const std::string &key)
-{
-  const auto it = object.find (key);
-  if (it == object.end ())
-    fail (join (path, key), "missing required key");
-  return *it;
-}
-
-const json *
-optionalKey (const json &object, const std::string &key)
-{
-  const auto it = object.find (key);
-  return it == object.end () ? nullptr : &*it;
-}
-
-const json &
-requireObject (const json &j, const std::string &path)
-{
-  if (!j.is_object ())
-    fail (path, "expected an object, got " + typeName (j));
-  return j;
-}
-
-std::string
-getString (const json &j, const std::string &path, bool allow_empty = false)
-{
-  if (!j.is_string ())
-    fail (path, "expected a string, got " + typeName (j));
-  std::string s = j.get<std::string> ();
-  if (!allow_empty && s.empty ())
-    fail (path, "must not be empty");
-  return s;
-}
-
-double
-getNumber (const json &j, const std::string &path)
-{
-  if (!j.is_number ())
-    fail (path, "expected a number, got " + typeName (j));
-  const double v = j.get<double> ();
-  if (!std::isfinite (v))
-    fail (path, "must be a finite number");
-  if (!isPlausibleInput (v))
-    fail (path, "must be within +-1e15");
-  return v;
-}
-
-long long
-getInteger (const json &j, const std::string &path)
-{
-  if (j.is_number_unsigned ())
-  {
-    const auto u = j.get<std::uint64_t> ();
-    if (u > static_cast<std::uint64_t> (std::numeric_limits<int>::max ()))
-      fail (path, "integer out of range");
-    return static_cast<long long> (u);
-  }
-  if (!j.is_number_integer ())
-    fail (path, "expected an integer, got " + typeName (j));
-  const auto v = j.get<std::int64_t> ();
-  if (v < std::numeric_limits<int>::min () || v > std::numeric_limits<int>::max ())
-    fail (path, "integer out of range");
-  return v;
-}
-
-const json &
-requireArray (const json &j, const std::string &path, std::size_t size)
-{
-  if (!j.is_array ())
-    fail (path, "expected an array of " + std::to_string (size) + " elements, got " + typeName (j));
-  if (j.size () != size)
-    fail (path, "expected " + std::to_string (size) + " elements, got " + std::to_string (j.size ()));
-  return j;
-}
-
-Eigen::Vector3d
-getVector3 (const json &j, const std::string &path)
-{
-  requireArray (j, path, 3);
-  Eigen::Vector3d v;
-  for (int i = 0; i < 3; ++i)
-    v[i] = getNumber (j[i], path + "[" + std::to_string (i) + "]");
-  return v;
-}
 
 /** [min, max]; \a non_negative rejects a negative min. */
 Interval
@@ -240,8 +118,7 @@ void
 parseParts (const json &root, ObjectModel &model, PartNames &names)
 {
   const json &parts = requireKey (root, "", "parts");
-  if (!parts.is_array ())
-    fail ("parts", "expected an array, got " + typeName (parts));
+  requireArray (parts, "parts");
   if (parts.empty ())
     fail ("parts", "must contain at least one part");
   std::set<long long> paper_indices;
@@ -254,10 +131,7 @@ parseParts (const json &root, ObjectModel &model, PartNames &names)
     part.name = getString (requireKey (p, path, "name"), path + ".name");
     if (names.index.count (part.name) != 0)
       fail (path + ".name", "duplicate part name " + quoteName (part.name));
-    part.size = getVector3 (requireKey (p, path, "a"), path + ".a");
-    for (int k = 0; k < 3; ++k)
-      if (part.size[k] <= 0.0)
-        fail (path + ".a[" + std::to_string (k) + "]", "size must be positive");
+    part.size = getPositiveVector3 (requireKey (p, path, "a"), path + ".a");
     const json &e = requireArray (requireKey (p, path, "e"), path + ".e", 2);
     const double eps[2] = {getNumber (e[0], path + ".e[0]"), getNumber (e[1], path + ".e[1]")};
     for (int k = 0; k < 2; ++k)
@@ -284,8 +158,7 @@ parseJoints (const json &root, ObjectModel &model, const PartNames &names)
   const json *joints = optionalKey (root, "joints");
   if (joints == nullptr)
     return;
-  if (!joints->is_array ())
-    fail ("joints", "expected an array, got " + typeName (*joints));
+  requireArray (*joints, "joints");
   std::map<std::string, std::size_t> child_of;
   for (std::size_t i = 0; i < joints->size (); ++i)
   {
@@ -367,8 +240,7 @@ void
 parseSearchOrder (const json &root, ObjectModel &model, const PartNames &names)
 {
   const json &order = requireKey (root, "", "search_order");
-  if (!order.is_array ())
-    fail ("search_order", "expected an array, got " + typeName (order));
+  requireArray (order, "search_order");
   std::set<std::string> seen;
   for (std::size_t i = 0; i < order.size (); ++i)
   {
@@ -431,8 +303,7 @@ parseConstraints (const json &root, ObjectModel &model, const PartNames &names)
     }
     if (const json *d = optionalKey (c, "distance"))
     {
-      if (!d->is_array ())
-        fail (path + ".distance", "expected an array, got " + typeName (*d));
+      requireArray (*d, path + ".distance");
       std::set<std::string> others;
       for (std::size_t i = 0; i < d->size (); ++i)
       {
@@ -544,8 +415,7 @@ parseVerification (const json &root, ObjectModel &model, const PartNames &names)
 void
 parseRoot (const json &root, ObjectModel &model)
 {
-  if (!root.is_object ())
-    fail ("(top level)", "expected a JSON object, got " + typeName (root));
+  requireObject (root, "");
   checkKeys (root, "",
              {"format", "version", "name", "units", "description", "parts", "central_part", "joints",
               "search_order", "constraints", "verification"});
