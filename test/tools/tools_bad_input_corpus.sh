@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The bad-input corpus (test/bad_input/, described in its README.md) against EVERY pcl_sq_* tool. Each case must
+# The bad-input corpus (test/tools/bad_input/, described in its README.md) against EVERY pcl_sq_* tool. Each case must
 # end within a time bound with exit status 1 and a message on stderr, without a sanitizer report, without creating
 # any file in the output directory and without touching the existing output files there (byte compare).
-# test/tools_bad_input.sh has the first cases for pcl_sq_fit and pcl_sq_sample; this extends them to all tools.
-#   tools_bad_input_corpus.sh <tools dir> <test/bad_input dir> <data dir>
+# test/tools/tools_bad_input.sh has the first cases for pcl_sq_fit and pcl_sq_sample; this extends them to all tools.
+#   tools_bad_input_corpus.sh <tools dir> <test/tools/bad_input dir> <data dir>
 set -u
 bin="$1"; corpus="$2"; data="$3"
 # Under the sanitizers (scripts/sanitize.sh) the tools are several times slower: a longer bound, same cases.
