@@ -1,5 +1,5 @@
 # shellcheck shell=bash
-# The learned mode's pipeline (README, "Held-out sets"; plain is the only one), sourced by scripts/run_experiments.sh.
+# The learned mode's pipeline (docs/recognition.md#held-out-sets; plain is the only one), sourced by scripts/run_experiments.sh.
 # pipeline_options NAME: sets pipeline_segment, pipeline_learn and pipeline_recognize (the extra options of
 # pcl_sq_segment, pcl_sq_learn_model and pcl_sq_recognize) and pipeline_model (the committed model in data/models that
 # relearning gives); returns 1 for a NAME that is not plain.

@@ -10,7 +10,7 @@
 # isolated -seed 7: other orientations and part deformations, the same seven postures; out_dir/learning_set) and
 # every raw scan of the isolated, complex and negatives sets is segmented (out_dir/segmentations) and searched
 # with that model, out_dir/figurine_learned.json. PIPELINE selects the learned mode's segmentation and recognition
-# (README, "Held-out sets"): plain (the default and the only one) segments and recognises with the tools' defaults and
+# (docs/recognition.md#held-out-sets): plain (the default and the only one) segments and recognises with the tools' defaults and
 # learns with "-up_axis 1 -p_quantile 0.05" (the up axis to the support plane, P at the 5% quantile; relearning gives
 # data/models/figurine_segmented.json, the demo's model). Environment: RECOGNIZE_OPTIONS, extra options of every
 # pcl_sq_recognize run; LEARN_OPTIONS, of pcl_sq_learn_model; SEGMENT_OPTIONS, of the pcl_sq_segment runs of the
@@ -105,7 +105,7 @@ if [ "$learned" = 1 ]; then
     learn_scans+=("$scan")
   done
   # shellcheck disable=SC2086 # LEARN_OPTIONS: extra options, word-split on purpose
-  # FIGURINE_LEARN_OPTIONS: the committed model's margins and open joints (README, "Score threshold", "Open joints") unless set (empty: the
+  # FIGURINE_LEARN_OPTIONS: the committed model's margins and open joints (docs/recognition.md#score-threshold, #open-joints) unless set (empty: the
   # learner's defaults, margin 0.2, no score margin, no open-joint check).
   # shellcheck disable=SC2086 # word-split on purpose
   "$bin/pcl_sq_learn_model" "$root/data/models/figurine.json" "${learn_scans[@]}" -segmented "$learning/segmentations" \

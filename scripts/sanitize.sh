@@ -6,7 +6,7 @@
 # Any ASan/UBSan/LSan report fails the test that produced it: the sanitizers exit with status 86 (not 1, which
 # the bad-input tests expect), UBSan does not recover. Leaks are checked in every test program (no test turns
 # detect_leaks off; test_render's in-process renders are clean since the visualization library keeps Mesa's DRI
-# driver loaded, see README "Hardening"). scripts/sanitizers/lsan.supp names third-party libraries only, never
+# driver loaded, see docs/development.md#rendering-and-the-x-display). scripts/sanitizers/lsan.supp names third-party libraries only, never
 # the project's own code (it is empty). Extra arguments go to ctest (e.g. -R tools_).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

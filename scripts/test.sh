@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Builds pcl_superquadric (Release) in build/ and runs the tests with ctest.
-#   scripts/test.sh           every test (the README's test command; .ci/run calls it)
+#   scripts/test.sh           every test (docs/development.md#building-and-testing; .ci/run calls it)
 #   scripts/test.sh --quick   the "unit" and "tool" labels only: the quick loop while developing
 # Extra arguments go to ctest (e.g. -R fitting). Installs the Debian packages it needs
 # (scripts/debian-packages.txt) when they are missing.

@@ -22,7 +22,9 @@ namespace superquadric
 /** \brief A closed interval [min, max]. */
 struct Interval
 {
+  /** \brief Lower bound. */
   double min {0.0};
+  /** \brief Upper bound (>= min). */
   double max {0.0};
   /** \brief True when min <= value <= max. */
   bool contains (double value) const { return value >= min && value <= max; }
@@ -31,10 +33,13 @@ struct Interval
 /** \brief One part of a part-level object model (Section 2.1 of Krivic & Solina 2004). */
 struct ModelPart
 {
+  /** \brief Part name, unique within the model. */
   std::string name;
-  /** Semi-axes a1, a2, a3 (model units). */
+  /** \brief Semi-axes a1, a2, a3 (model units, > 0). */
   Eigen::Vector3d size {Eigen::Vector3d::Ones ()};
+  /** \brief North-south shape exponent, in (0, 2]. Default 1. */
   double e1 {1.0};
+  /** \brief East-west shape exponent, in (0, 2]. Default 1. */
   double e2 {1.0};
 };
 
@@ -53,14 +58,20 @@ enum class JointType
   */
 struct Joint
 {
+  /** \brief Name of the parent part. */
   std::string parent;
+  /** \brief Name of the child part. */
   std::string child;
-  Eigen::Vector3d parent_offset {Eigen::Vector3d::Zero ()}; // r_ij
-  Eigen::Vector3d child_offset {Eigen::Vector3d::Zero ()};  // r_ji
+  /** \brief r_ij: the joint position relative to the parent's centre, in the parent's frame (model units). */
+  Eigen::Vector3d parent_offset {Eigen::Vector3d::Zero ()};
+  /** \brief r_ji: the joint position relative to the child's centre, in the child's frame (model units). */
+  Eigen::Vector3d child_offset {Eigen::Vector3d::Zero ()};
+  /** \brief Rigid or flexible. Default FLEXIBLE. */
   JointType type {JointType::FLEXIBLE};
-  /** Rigid joints: the fixed rotation R_joint as ZYZ angles (phi, theta, psi), radians. */
+  /** \brief Rigid joints: the fixed rotation R_joint as ZYZ angles (phi, theta, psi), radians. Default zero. */
   Eigen::Vector3d rotation_zyz {Eigen::Vector3d::Zero ()};
-  /** Flexible joints, optional: limits of the joint's ZYZ angles (phi, theta, psi), radians. */
+  /** \brief Flexible joints, optional: limits of the joint's ZYZ angles (phi, theta, psi), radians. Default: unset
+    * (no limits). */
   std::optional<std::array<Interval, 3>> limits;
 };
 
@@ -68,7 +79,9 @@ struct Joint
   * part and to \c other (which must come earlier in the search order). */
 struct DistanceConstraint
 {
+  /** \brief Name of the other part. */
   std::string other;
+  /** \brief The allowed centre distance (model units). */
   Interval distance;
 };
 
@@ -76,60 +89,71 @@ struct DistanceConstraint
   * checked. */
 struct PartConstraints
 {
-  /** Volume V_i. */
+  /** \brief Volume V_i (model units cubed). */
   std::optional<Interval> volume;
-  /** Extended volume V'_i: summed volume of the scene superquadrics whose centres lie within
-    * \c extended_distance (S_i) of the candidate's centre, used when there are such neighbours (otherwise the
-    * plain volume interval applies). */
+  /** \brief Extended volume V'_i (model units cubed): summed volume of the scene superquadrics whose centres lie
+    * within \c extended_distance (S_i) of the candidate's centre, used when there are such neighbours (otherwise
+    * the plain volume interval applies). */
   std::optional<Interval> extended_volume;
+  /** \brief S_i, the radius of the extended volume's neighbourhood (model units, > 0 with extended_volume). */
   double extended_distance {0.0};
-  /** Size S_{i,l}: the sizes sorted along the minimal-inertia ordering (a'_1, a'_2, a'_3). */
+  /** \brief Size S_{i,l}: the sizes sorted along the minimal-inertia ordering (a'_1, a'_2, a'_3; model units). */
   std::array<std::optional<Interval>, 3> size;
-  /** Shape H_{i,m}: e'_1, e'_2 along the minimal-inertia ordering. */
+  /** \brief Shape H_{i,m}: e'_1, e'_2 along the minimal-inertia ordering. */
   std::array<std::optional<Interval>, 2> shape;
-  /** Distances D_ij to earlier parts. */
+  /** \brief Distances D_ij to earlier parts. */
   std::vector<DistanceConstraint> distances;
 };
 
-/** \brief Verification parameters (Section 2.6, Table 4). */
+/** \brief Verification parameters (Section 2.6, Table 4), the "verification" object of a model file
+  * (docs/formats/object_model_format.md). Lengths are in the model's units. */
 struct VerificationParameters
 {
-  /** P: the least number of real (non-wildcard) matches of an accepted interpretation. */
+  /** \brief P: the least number of real (non-wildcard) matches of an accepted interpretation. Default 1;
+    * range [1, number of parts]. */
   int min_real_matches {1};
-  /** P_c (beyond the paper; 0 = not checked): the least number of matched parts joined to the central part
-    * through matched joints, the central part included. A match whose joint parent is a wildcard is checked by no
-    * distance constraint to that parent (where, as in the figurine and human models, D_ij goes to the joint
-    * parent: by none) and only loosely by the configuration; P_c keeps such matches from making up P. */
+  /** \brief P_c (beyond the paper): the least number of matched parts joined to the central part through matched
+    * joints, the central part included. A match whose joint parent is a wildcard is checked by no distance
+    * constraint to that parent (where, as in the figurine and human models, D_ij goes to the joint parent: by none)
+    * and only loosely by the configuration; P_c keeps such matches from making up P. Default 0 (not checked);
+    * range [0, P]. See docs/recognition.md#matches-joined-to-the-central-part-p_c. */
   int min_connected_matches {0};
-  /** E: the largest fitting error of the pose-only refit for parts with reliable reconstruction. */
+  /** \brief E: the largest RMS radial distance of the pose-only refit for parts with reliable reconstruction
+    * (model units). Default 2.5; > 0. */
   double max_fit_error {2.5};
-  /** D_i: the largest pole displacement of the refit, per part name, for parts with unreliable
-    * reconstruction. Parts without an entry are treated as reliable (checked against E). */
+  /** \brief D_i: the largest pole displacement of the refit, per part name, for parts with unreliable
+    * reconstruction (model units, >= 0). Parts without an entry are treated as reliable (checked against E).
+    * Default: empty. */
   std::map<std::string, double> max_pole_displacement;
-  /** Rigid joints: the largest angle (radians) between the main axes of the matched parts and the model's. */
+  /** \brief Rigid joints: the largest angle (radians) between the main axes of the matched parts and the model's.
+    * Default 0.35; range [0, pi]. */
   double max_rigid_angle {0.35};
-  /** Score threshold margin M (beyond the paper; in [0, 1], 1 = no score threshold): an interpretation whose score
-    * (real matches minus their mean normalised refit error) is below P - M fails, for models with more parts than
-    * P; VerificationOptions::score_margin overrides it. ModelLearning writes LearningOptions::score_margin. */
+  /** \brief Score threshold margin M (beyond the paper): an interpretation whose score (real matches minus their
+    * mean normalised refit error) is below P - M fails, for models with more parts than P.
+    * VerificationOptions::score_margin overrides it; ModelLearning writes LearningOptions::score_margin. Default 1
+    * (no score threshold); range [0, 1]. See docs/recognition.md#score-threshold. */
   double score_margin {1.0};
-  /** Open joints (beyond the paper; 0 = not checked): with P_c, a matched joint is seen open when at least this
-    * many samples of the bridge between its two regions, where the configured model puts the joint, lie where the
-    * sensor saw through (VerificationOptions::open_joint_samples overrides it; README, "Open joints").
-    * ModelLearning writes LearningOptions::open_joint_samples. */
+  /** \brief Open joints (beyond the paper): with P_c, a matched joint is seen open when at least this many samples
+    * of the bridge between its two regions, where the configured model puts the joint, lie where the sensor saw
+    * through. VerificationOptions::open_joint_samples overrides it; ModelLearning writes
+    * LearningOptions::open_joint_samples. Default 0 (not checked); range [0, 1000]. See
+    * docs/recognition.md#open-joints. */
   int open_joint_samples {0};
-  /** Up axis (beyond the paper; unset = not checked): the unit direction, in the central part's frame, that points
-    * away from the plane the object rests on (the figurine's head side, +z of its torso). With a support plane in
-    * the scene (findSupportPlane(), or InterpretationTreeRecognition::setSupportNormal()), an interpretation fails
+  /** \brief Up axis (beyond the paper): the unit direction, in the central part's frame, that points away from the
+    * plane the object rests on (the figurine's head side, +z of its torso). With a support plane in the scene
+    * (findSupportPlane(), or InterpretationTreeRecognition::setSupportNormal()), an interpretation fails
     * (VerificationStage::SUPPORT) when this axis, turned by the refitted central part's pose, is more than
     * max_up_angle from the plane's normal: a figurine read upside down or lying. ModelLearning learns both with
-    * LearningOptions::learn_up_axis (README, "Support plane"). */
+    * LearningOptions::learn_up_axis. Default: unset (not checked). See docs/recognition.md#support-plane. */
   std::optional<Eigen::Vector3d> up_axis;
-  /** With up_axis: the largest angle (radians) between it, in the scene, and the support plane's normal. */
+  /** \brief With up_axis: the largest angle (radians) between it, in the scene, and the support plane's normal.
+    * Default pi (no limit); range [0, pi]. */
   double max_up_angle {M_PI};
 };
 
 /** \brief A part-level object model: superquadric parts, joints, the central part, the search order, the
-  * match constraints and the verification parameters. Loaded from a documented JSON file (see README). */
+  * match constraints and the verification parameters. Loaded from a JSON file (docs/formats/object_model_format.md;
+  * loadObjectModel()). */
 class ObjectModel
 {
 public:

@@ -16,10 +16,10 @@ namespace superquadric
 /** \brief Kind of part stored in a PointSuperquadric (the \c model_type field). */
 enum class PartModelType : std::uint32_t
 {
-  /** A superquadric: x y z centre, a1 a2 a3 sizes, e1 e2 shape, phi theta psi ZYZ rotation. */
+  /** \brief A superquadric: x y z centre, a1 a2 a3 sizes, e1 e2 shape, phi theta psi ZYZ rotation. */
   SUPERQUADRIC = 0,
-  /** A plane patch: x y z a point of the patch (centroid), the rotation's local z axis is the normal,
-    * a1 a2 the half extents of the patch along local x and y, a3 = e1 = e2 = 0. */
+  /** \brief A plane patch: x y z a point of the patch (centroid), the rotation's local z axis is the normal, a1 a2 the
+    * half extents of the patch along local x and y, a3 = e1 = e2 = 0. */
   PLANE = 1
 };
 } // namespace superquadric

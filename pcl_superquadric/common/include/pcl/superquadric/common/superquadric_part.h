@@ -19,10 +19,15 @@ namespace superquadric
 /** \brief A superquadric with the bookkeeping a scene part carries in a PCD file. */
 struct SuperquadricPart
 {
+  /** \brief The superquadric (for a plane patch: see PartModelType::PLANE). */
   Superquadric model;
+  /** \brief Part label, matching the \c label of its points in a segmented cloud; unique within a scene. */
   std::uint32_t label {0};
+  /** \brief Number of points supporting the part. */
   std::uint32_t support {0};
+  /** \brief RMS radial distance of the supporting points (cloud units). */
   float fit_error {0.0f};
+  /** \brief Superquadric or plane patch. Default SUPERQUADRIC. */
   PartModelType type {PartModelType::SUPERQUADRIC};
 };
 
@@ -30,7 +35,11 @@ struct SuperquadricPart
 PointSuperquadric
 toPoint (const SuperquadricPart &part);
 
-/** \brief PCD point to part. \return false when the point has a non-finite or out-of-range value. */
+/** \brief PCD point to part.
+  * \param[in] point the PCD point
+  * \param[out] part the part (may be partly written on failure)
+  * \param[out] why the reason when false is returned (optional)
+  * \return false when the point has a non-finite or out-of-range value */
 bool
 fromPoint (const PointSuperquadric &point, SuperquadricPart &part, std::string *why = nullptr);
 

@@ -16,9 +16,13 @@ namespace superquadric
 /** \brief A point of a superquadric surface with its outward unit normal and parameters. */
 struct SurfaceSample
 {
+  /** \brief The surface point, world coordinates. */
   Eigen::Vector3d point;
+  /** \brief Outward unit normal, world coordinates. */
   Eigen::Vector3d normal;
+  /** \brief Latitude parameter, in [-pi/2, pi/2]. */
   double eta;
+  /** \brief Longitude parameter, in [-pi, pi]. */
   double omega;
 };
 

@@ -13,21 +13,22 @@ namespace pcl
 {
 namespace superquadric
 {
-/** \brief A prior on how deep a solid seen from one side is along the line of sight.
+/** \brief A prior on how deep a solid seen from one side is along the line of sight
+  * (docs/segmentation.md#fitting-a-part-seen-from-one-side).
   *
   * A range image shows the side of a part that faces the sensor. Fitted by distance alone, such a surface is
-  * explained about as well by a far deeper solid whose front passes through the same points (a limb recovered
-  * four times as deep as wide, a torso 0.8 m deep): nothing in the points says where the back is. The prior says
-  * what a viewer assumes: the unseen extent is not larger than the seen one. Its cap on the solid's half extent
-  * along the line of sight is the larger of
+  * explained about as well by a far deeper solid whose front passes through the same points: nothing in the points
+  * says where the back is. The prior says what a viewer assumes: the unseen extent is not larger than the seen one.
+  * Its cap on the solid's half extent along the line of sight is the larger of
   * - \a ratio times the points' smaller half extent across the line of sight (a limb seen from the side: its
   *   radius; a torso seen from the front: half its width), and
   * - the points' own (full) extent along the line of sight: a surface that itself recedes (a box seen over a
   *   corner) shows that the solid's half depth is at least half of it; the cap allows twice that.
   * Extents are measured between the 1st and 99th percentiles. The solid's half extent along a direction is taken
   * as that of the ellipsoid with its semi-axes, sqrt (sum_k (a_k u_k)^2) with u the direction in the local frame:
-  * exact along the axes, an underestimate for a box-like solid seen along a diagonal (by up to sqrt (3)). Beyond the cap, the fit pays \a weight times the number of points times the excess squared:
-  * with weight 1, a solid 1 mm too deep costs as much as every point 1 mm off its surface.
+  * exact along the axes, an underestimate for a box-like solid seen along a diagonal (by up to sqrt (3)). Beyond
+  * the cap, the fit pays \a weight times the number of points times the excess squared: with weight 1, a solid
+  * 1 mm too deep costs as much as every point 1 mm off its surface.
   *
   * Immutable after construction; every method is const and thread-safe.
   */
@@ -37,12 +38,12 @@ public:
   /** \brief An inactive prior (residual() is always 0). */
   DepthPrior () = default;
 
-  /** \brief The prior for \a points seen from \a view_point.
+  /** \brief The prior for \a points seen from \a view_point. Inactive when the view point coincides with the
+    * points' centroid or there are fewer than 3 points.
     * \param[in] points 3xN points (any frame)
     * \param[in] view_point the sensor's position in the same frame
     * \param[in] ratio the cap across the line of sight, times the points' smaller half extent there (> 0)
     * \param[in] weight the weight of the squared excess, per point (>= 0; 0 = inactive)
-    * Inactive when the view point coincides with the points' centroid or there are fewer than 3 points.
     */
   DepthPrior (const Eigen::Matrix3Xd &points, const Eigen::Vector3d &view_point, double ratio, double weight);
 

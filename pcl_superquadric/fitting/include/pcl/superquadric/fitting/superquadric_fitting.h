@@ -18,25 +18,25 @@ namespace superquadric
 /** \brief The error measure minimised by the fitter. */
 enum class FitCost
 {
-  /** Solina-Bajcsy: G = a1 a2 a3 sum (F^e1 - 1)^2 (Eq. 4 of Krivic & Solina 2004). */
+  /** \brief Solina-Bajcsy: G = a1 a2 a3 sum (F^e1 - 1)^2 (Eq. 4 of Krivic & Solina 2004). */
   SOLINA_BAJCSY,
-  /** Sum of squared radial Euclidean distances |p - c| (1 - F^(-e1/2)): closer to the Euclidean distance than
-    * Eq. 4 under heavy noise, but it overstates the distance where the surface is oblique to the ray from the
-    * centre (near the ends of elongated parts). */
+  /** \brief Sum of squared radial Euclidean distances |p - c| (1 - F^(-e1/2)): closer to the Euclidean distance than
+    * Eq. 4 under heavy noise, but it overstates the distance where the surface is oblique to the ray from the centre
+    * (near the ends of elongated parts). */
   RADIAL_DISTANCE,
-  /** Sum of squared approximate Euclidean distances (Superquadric::signedApproximateDistance: the distance to
-    * the surface point below the point's foot on the tangent plane where the ray from the centre meets the
-    * surface). Unlike the two above it weights every point alike whatever its place on an elongated part, so a
-    * surface seen from one side is not stretched along the line of sight. */
+  /** \brief Sum of squared approximate Euclidean distances (Superquadric::signedApproximateDistance: the distance to
+    * the surface point below the point's foot on the tangent plane where the ray from the centre meets the surface).
+    * Unlike the two above it weights every point alike whatever its place on an elongated part, so a surface seen from
+    * one side is not stretched along the line of sight. */
   APPROXIMATE_DISTANCE
 };
 
 /** \brief Which parameters the fitter may change. */
 enum class FitMode
 {
-  /** All 11 parameters: size, shape and pose. */
+  /** \brief All 11 parameters: size, shape and pose. */
   FULL,
-  /** Translation and rotation only; size and shape stay those of the initial superquadric (the paper's
+  /** \brief Translation and rotation only; size and shape stay those of the initial superquadric (the paper's
     * verification refit, Eq. 4 with Lambda = pose). */
   POSE_ONLY
 };
@@ -45,76 +45,82 @@ enum class FitMode
   * deeper than the cap). */
 constexpr double kMaxFitDepthPriorWeight = 1e6;
 
-/** \brief Options of SuperquadricFitter. Defaults suit clouds of any scale (the fitter normalises internally). */
+/** \brief Options of SuperquadricFitter. Defaults suit clouds of any scale (the fitter normalises internally); a
+  * fit with invalid options fails with a message (FitResult::message). */
 struct FitOptions
 {
-  /** Error measure. */
+  /** \brief Error measure. Default SOLINA_BAJCSY (the paper's Eq. 4). */
   FitCost cost {FitCost::SOLINA_BAJCSY};
-  /** Parameters allowed to change. */
+  /** \brief Parameters allowed to change. Default FULL. */
   FitMode mode {FitMode::FULL};
-  /** Lower bound of e1 and e2. */
+  /** \brief Lower bound of e1 and e2. Default 0.1; > 0. */
   double min_epsilon {0.1};
-  /** Upper bound of e1 and e2. */
+  /** \brief Upper bound of e1 and e2. Default 1.9; >= min_epsilon. */
   double max_epsilon {1.9};
-  /** Smallest semi-axis, as a fraction of the cloud's RMS radius about its centroid. */
+  /** \brief Smallest semi-axis, as a fraction of the cloud's RMS radius about its centroid. Default 1e-3; > 0. */
   double min_size_fraction {1e-3};
-  /** Largest semi-axis, as a multiple of the cloud's RMS radius about its centroid. A surface seen from one side
-    * (half a limb, the end of a box) is also fitted well by a far larger superquadric whose flank passes through
-    * it; the bound keeps the fit about the size of its points. A solid's semi-axes are at most about 1.8 times
-    * the RMS radius of any large patch of its surface (a limb's half length: 1.73). */
+  /** \brief Largest semi-axis, as a multiple of the cloud's RMS radius about its centroid. A surface seen from one
+    * side (half a limb, the end of a box) is also fitted well by a far larger superquadric whose flank passes
+    * through it; the bound keeps the fit about the size of its points (a solid's semi-axes are at most about 1.8
+    * times the RMS radius of any large patch of its surface). Default 3.0; > min_size_fraction
+    * (pcl_sq_fit -max_size). See docs/segmentation.md#fitting-a-part-seen-from-one-side. */
   double max_size_factor {3.0};
-  /** Largest number of Levenberg-Marquardt iterations of the final refinement. */
+  /** \brief Largest number of Levenberg-Marquardt iterations of the final refinement. Default 100; >= 1. */
   int max_iterations {100};
-  /** Relative decrease of the cost below which the iteration has converged. */
+  /** \brief Relative decrease of the cost below which the iteration has converged. Default 1e-6; > 0. */
   double tolerance {1e-6};
-  /** Try the three principal-axis assignments of the local z axis (ignored with a warm start). */
+  /** \brief Try the three principal-axis assignments of the local z axis (ignored with a warm start). Default
+    * true. */
   bool restarts {true};
-  /** With restarts: also start from the solids a surface seen from one side suggests (oneSidedEstimate(), local
-    * z along the largest spread, e1 = 0.5, e2 = 1; depth from a round cross-section and from the curvature). From the points' own box alone, a half limb
-    * converges as often to a superquadric two to three times its volume that passes through the same points
-    * (a thigh (7, 7, 17) came out (19, 26, 10) at a larger RMS than the truth's). Not in robust mode. Off by default (the paper's fitter); the segmenter's
-    * superquadric family turns it on. */
+  /** \brief With restarts: also start from the solids a surface seen from one side suggests (oneSidedEstimate(),
+    * local z along the largest spread, e1 = 0.5, e2 = 1; depth from a round cross-section and from the curvature).
+    * From the points' own box alone, a half limb often converges to a superquadric two to three times its volume
+    * that passes through the same points. Not in robust mode. Default false (the paper's fitter); the segmenter's
+    * superquadric family turns it on (docs/segmentation.md#fitting-a-part-seen-from-one-side). */
   bool one_sided_restarts {false};
-  /** With restarts: among the restarts whose RMS distance is within this fraction of the best one's, the one
-    * of the smallest volume is refined (the surface seen does not tell the depth of the solid behind it; the
-    * smallest solid that explains it as well is the one the data support). 0 = the best RMS wins (the default;
-    * the segmenter's superquadric family uses 0.03). */
+  /** \brief With restarts: among the restarts whose RMS distance is within this fraction of the best one's, the
+    * one of the smallest volume is refined (the surface seen does not tell the depth of the solid behind it; the
+    * smallest solid that explains it as well is the one the data support). Default 0 (the best RMS wins; the
+    * segmenter's superquadric family uses 0.03); >= 0. */
   double restart_volume_tolerance {0.0};
-  /** Weight of the prior on the depth of a surface seen from one side (DepthPrior): with a distance cost in the
-    * full mode, a solid deeper along the line of sight from the fitter's view point
-    * (SuperquadricFitter::setViewPoint) than the points' extents suggest pays
-    * this times the number of points times the excess squared (the squared distances' units). 0 = off (the
-    * default); not in robust mode, nor with the Solina-Bajcsy cost (its residuals are not distances). */
+  /** \brief Weight of the prior on the depth of a surface seen from one side (DepthPrior): with a distance cost in
+    * the full mode, a solid deeper along the line of sight from the fitter's view point
+    * (SuperquadricFitter::setViewPoint) than the points' extents suggest pays this times the number of points
+    * times the excess squared (the squared distances' units). Not in robust mode, nor with the Solina-Bajcsy cost
+    * (its residuals are not distances). Default 0 (off); range [0, kMaxFitDepthPriorWeight]. See
+    * docs/segmentation.md#fitting-a-part-seen-from-one-side. */
   double depth_prior_weight {0.0};
-  /** The depth prior's cap across the line of sight, as a multiple of the points' smaller half extent there
-    * (DepthPrior's ratio). */
+  /** \brief The depth prior's cap across the line of sight, as a multiple of the points' smaller half extent there
+    * (DepthPrior's ratio). Default 1.25; > 0. */
   double depth_prior_ratio {1.25};
-  /** Outlier-robust mode: expectation-maximisation over a Gaussian-inlier / uniform-outlier mixture of the
-    * radial distances, with annealed inlier scale, alternating with weighted Levenberg-Marquardt. */
+  /** \brief Outlier-robust mode: expectation-maximisation over a Gaussian-inlier / uniform-outlier mixture of the
+    * radial distances, with annealed inlier scale, alternating with weighted Levenberg-Marquardt. Default false
+    * (pcl_sq_fit -robust). */
   bool robust {false};
-  /** Robust mode: largest number of expectation-maximisation rounds (it stops when the inlier scale settles). */
+  /** \brief Robust mode: largest number of expectation-maximisation rounds (it stops when the inlier scale
+    * settles). Default 12; >= 1. */
   int robust_rounds {12};
 };
 
 /** \brief Outcome of a fit. */
 struct FitResult
 {
-  /** The fitted superquadric (world coordinates). */
+  /** \brief The fitted superquadric (world coordinates). */
   Superquadric model;
-  /** Root-mean-square radial Euclidean distance of the (inlier-weighted) points to the fitted surface. */
+  /** \brief Root-mean-square radial Euclidean distance of the (inlier-weighted) points to the fitted surface. */
   double rms_distance {0.0};
-  /** Final value of the minimised cost (Eq. 4 or the sum of squared distances, plus the depth prior's term where
+  /** \brief Final value of the minimised cost (Eq. 4 or the sum of squared distances, plus the depth prior's term where
     * it is on), in the cloud's units. */
   double cost {0.0};
-  /** Levenberg-Marquardt iterations used, over all restarts and rounds. */
+  /** \brief Levenberg-Marquardt iterations used, over all restarts and rounds. */
   int iterations {0};
-  /** True when the final refinement met the tolerance before max_iterations. */
+  /** \brief True when the final refinement met the tolerance before max_iterations. */
   bool converged {false};
-  /** False when the input could not be fitted (too few or degenerate points); model is then the input guess. */
+  /** \brief False when the input could not be fitted (too few or degenerate points); model is then the input guess. */
   bool success {false};
-  /** Why the fit failed, when success is false. */
+  /** \brief Why the fit failed, when success is false. */
   std::string message;
-  /** Robust mode: the posterior inlier probability of each point (empty otherwise). */
+  /** \brief Robust mode: the posterior inlier probability of each point (empty otherwise). */
   std::vector<double> inlier_probability;
 };
 
@@ -189,11 +195,12 @@ public:
   static constexpr int kMinimumPoints = Superquadric::kParameterCount;
 
 private:
-  /** fit(points) and fitWithRestarts(): the restarts, \a initial (when given) among them, then the refinement. */
+  /** \brief fit(points) and fitWithRestarts(): the restarts, \a initial (when given) among them, then the refinement.
+    */
   FitResult
   fitRestarting (const Eigen::Matrix3Xd &points, const Superquadric *initial) const;
 
-  /** Warm-start fit; \a density, when given, are the robust mode's initial weights (already computed). */
+  /** \brief Warm-start fit; \a density, when given, are the robust mode's initial weights (already computed). */
   FitResult
   fitFrom (const Eigen::Matrix3Xd &points, const Superquadric &initial, const std::vector<double> *density) const;
 

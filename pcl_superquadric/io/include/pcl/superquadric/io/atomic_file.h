@@ -25,7 +25,8 @@ bool
 writeFileAtomically (const std::string &path, const std::function<bool (const std::string &)> &writer,
                      std::string &error);
 
-/** \brief Write a text (e.g. JSON) to a file atomically (see writeFileAtomically()). */
+/** \brief Write a text (e.g. JSON) to a file atomically (see writeFileAtomically()).
+  * \return true on success; \a error says why otherwise */
 bool
 writeTextFileAtomically (const std::string &path, const std::string &text, std::string &error);
 
@@ -80,7 +81,11 @@ private:
   std::vector<Entry> entries_;
 };
 
-/** \brief Save a cloud as a binary PCD file atomically, keeping its sensor origin and orientation. */
+/** \brief Save a cloud as a binary_compressed PCD file atomically, keeping its sensor origin and orientation.
+  * \param[in] path destination
+  * \param[in] cloud the cloud
+  * \param[out] error the reason on failure
+  * \return true on success */
 template <typename PointT>
 bool
 savePCDFileAtomic (const std::string &path, const pcl::PointCloud<PointT> &cloud, std::string &error)
@@ -91,7 +96,7 @@ savePCDFileAtomic (const std::string &path, const pcl::PointCloud<PointT> &cloud
       error);
 }
 
-/** \brief Save a generic (any fields) cloud as a binary PCD file atomically.
+/** \brief Save a generic (any fields) cloud as a binary_compressed PCD file atomically.
   * \param[in] path destination
   * \param[in] cloud the cloud, with all its fields
   * \param[in] origin sensor origin to store in the header (as returned by pcl::io::loadPCDFile)

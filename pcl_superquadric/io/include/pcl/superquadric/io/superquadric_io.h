@@ -13,8 +13,8 @@ namespace pcl
 {
 namespace superquadric
 {
-/** \brief Load a superquadric PCD file, validating every part (finite values, positive sizes and
-  * exponents, the required fields present).
+/** \brief Load a superquadric PCD file (docs/formats/superquadric_pcd_format.md), validating every part (finite
+  * values, positive sizes, exponents in (0, 10], the required fields present).
   * \param[in] path file name
   * \param[out] parts the parts, in file order
   * \param[out] error the reason, when false is returned
@@ -23,8 +23,8 @@ namespace superquadric
 bool
 loadSuperquadricPCD (const std::string &path, std::vector<SuperquadricPart> &parts, std::string &error);
 
-/** \brief Save parts as a binary superquadric PCD file, atomically (temporary file, then rename), so a
-  * failure never leaves a half-written or clobbered file.
+/** \brief Save parts as a binary_compressed superquadric PCD file (docs/formats/superquadric_pcd_format.md),
+  * atomically (temporary file, then rename), so a failure never leaves a half-written or clobbered file.
   * \return true on success; \a error says why otherwise
   */
 bool

@@ -24,15 +24,16 @@ namespace superquadric
 /** \brief What the sensor saw along the rays to a set of surface samples facing it. */
 struct FreeSpaceCounts
 {
-  /** The sensor saw farther than the sample by more than the margin: the sample lies in space seen to be empty. */
+  /** \brief The sensor saw farther than the sample by more than the margin: the sample lies in space seen to be empty.
+    */
   std::size_t violating {0};
-  /** The sensor saw the sample's range within the margin. */
+  /** \brief The sensor saw the sample's range within the margin. */
   std::size_t explained {0};
-  /** The sensor saw something nearer by more than the margin: the sample may be hidden behind it. */
+  /** \brief The sensor saw something nearer by more than the margin: the sample may be hidden behind it. */
   std::size_t occluded {0};
-  /** No observed point along the ray (a hole, a shadow, or outside the image). */
+  /** \brief No observed point along the ray (a hole, a shadow, or outside the image). */
   std::size_t no_data {0};
-  /** Samples not facing the sensor (not counted above). */
+  /** \brief Samples not facing the sensor (not counted above). */
   std::size_t back_facing {0};
 
   /** \brief Samples with an observation along their ray. */

@@ -29,38 +29,39 @@ namespace superquadric
 struct PartMatch
 {
   std::string model_part;
-  /** Scene part label; empty for a wildcard match. For a group of scene parts (setPartGrouping()) the smallest of
-    * its members' labels. */
+  /** \brief Scene part label; empty for a wildcard match. For a group of scene parts (setPartGrouping()) the smallest
+    * of its members' labels. */
   std::optional<std::uint32_t> scene_label;
-  /** The labels of the scene parts the match covers, ascending: scene_label alone, or a group's members; empty for
-    * a wildcard. */
+  /** \brief The labels of the scene parts the match covers, ascending: scene_label alone, or a group's members; empty
+    * for a wildcard. */
   std::vector<std::uint32_t> scene_labels;
 };
 
 /** \brief An accepted (verified) interpretation. */
 struct RecognitionHypothesis
 {
-  /** The model's name and its index in setObjectModels(). */
+  /** \brief The model's name and its index in setObjectModels(). */
   std::string model_name;
   int model_index {0};
-  /** Real matches minus the mean normalised refit error (see VerificationResult::score). */
+  /** \brief Real matches minus the mean normalised refit error (see VerificationResult::score). */
   double score {0.0};
-  /** Real (non-wildcard) matches (VerificationResult::real_matches). */
+  /** \brief Real (non-wildcard) matches (VerificationResult::real_matches). */
   int real_matches {0};
-  /** One per model part, in the model's part order. */
+  /** \brief One per model part, in the model's part order. */
   std::vector<PartMatch> matches;
-  /** Object pose: local-to-world transform of the (refitted) central part. */
+  /** \brief Object pose: local-to-world transform of the (refitted) central part. */
   Eigen::Matrix4d pose {Eigen::Matrix4d::Identity ()};
-  /** The refitted model parts in world coordinates, in the model's part order (wildcards: as configured). */
+  /** \brief The refitted model parts in world coordinates, in the model's part order (wildcards: as configured). */
   std::vector<Superquadric> parts;
-  /** Per part: refit error (RMS radial distance or pole displacement, see VerificationResult); -1 = wildcard. */
+  /** \brief Per part: refit error (RMS radial distance or pole displacement, see VerificationResult); -1 = wildcard. */
   std::vector<double> part_errors;
-  /** Per part: the free-space violating fraction of the refitted part (VerificationResult::part_free_space); -1 =
-    * not judged. */
+  /** \brief Per part: the free-space violating fraction of the refitted part (VerificationResult::part_free_space); -1
+    * = not judged. */
   std::vector<double> part_free_space;
-  /** The whole object's free-space fraction (VerificationResult::free_space); -1 = not judged. */
+  /** \brief The whole object's free-space fraction (VerificationResult::free_space); -1 = not judged. */
   double free_space {-1.0};
-  /** The up axis' angle (radians) to the support plane's normal (VerificationResult::up_angle); -1 = not measured. */
+  /** \brief The up axis' angle (radians) to the support plane's normal (VerificationResult::up_angle); -1 = not
+    * measured. */
   double up_angle {-1.0};
 };
 
@@ -162,13 +163,15 @@ public:
     return used_support_normal_.has_value ();
   }
 
-  /** \brief Set the largest number of accepted hypotheses (default 16). */
+  /** \brief Set the largest number of accepted hypotheses.
+    * \param[in] max_detections default 16; >= 1 (pcl_sq_recognize -max_detections) */
   void setMaxDetections (int max_detections) { max_detections_ = max_detections; }
   /** \brief Get the largest number of accepted hypotheses. */
   int getMaxDetections () const { return max_detections_; }
 
-  /** \brief Set a callback that receives the search trace (interpretations tried, verified, rejected with the
-    * reason; with \a with_inconsistent also every inconsistent match). */
+  /** \brief Set a callback that receives the search trace.
+    * \param[in] callback called for every interpretation tried, verified or rejected (with the stage and reason)
+    * \param[in] with_inconsistent also call it for every inconsistent match (default false) */
   void
   setTraceCallback (const SearchTraceCallback &callback, bool with_inconsistent = false)
   {
@@ -186,12 +189,13 @@ public:
   bool
   recognize (std::vector<RecognitionHypothesis> &hypotheses);
 
-  /** \brief After recognize (): nodes expanded and interpretations verified over all searches. */
+  /** \brief After recognize (): the search-tree nodes expanded over all searches. */
   std::uint64_t getNodesExpanded () const { return nodes_; }
+  /** \brief After recognize (): the interpretations verified over all searches. */
   std::uint64_t getVerifications () const { return verifications_; }
 
 private:
-  /** Appends the groups of touching scene parts to the searched scene, their members and their regions. */
+  /** \brief Appends the groups of touching scene parts to the searched scene, their members and their regions. */
   void appendPartGroups (std::vector<SuperquadricPart> &scene, std::vector<std::vector<int>> &members,
                          std::vector<Eigen::Matrix3Xd> &regions);
 

@@ -36,43 +36,47 @@ toString (SearchEvent event);
 /** \brief One entry of the search trace. */
 struct SearchTraceEntry
 {
-  /** Name of the model searched. */
+  /** \brief Name of the model searched. */
   std::string model;
   SearchEvent event {SearchEvent::REJECTED};
-  /** Scene labels matched so far, one per level in the model's search order: -1 is the wildcard. For
+  /** \brief Scene labels matched so far, one per level in the model's search order: -1 is the wildcard. For
     * INCONSISTENT the last entry is the rejected candidate. */
   std::vector<std::int64_t> labels;
-  /** Verification stage (REJECTED, VERIFIED, NOT_BETTER). */
+  /** \brief Verification stage (REJECTED, VERIFIED, NOT_BETTER). */
   VerificationStage stage {VerificationStage::ACCEPTED};
-  /** Why (the failed constraint or verification step). */
+  /** \brief Why (the failed constraint or verification step). */
   std::string reason;
-  /** Score of a verified interpretation. */
+  /** \brief Score of a verified interpretation. */
   double score {0.0};
 };
 
 /** \brief Receives every trace entry, in search order. */
 using SearchTraceCallback = std::function<void (const SearchTraceEntry &)>;
 
-/** \brief Options of the search. */
+/** \brief Options of the search; the defaults are the improvements beyond the paper, paperAlgorithm() is the paper's
+  * Algorithm 1 (docs/recognition.md#matching-and-search). */
 struct SearchOptions
 {
-  /** Best-first: at every level try the consistent scene parts in order of increasing dissimilarity to the
-    * model part (plus the normalised misfit of the distance constraints); off = scene order, as the paper. */
+  /** \brief Best-first: at every level try the consistent scene parts in order of increasing dissimilarity to the
+    * model part (plus the normalised misfit of the distance constraints); false = scene order, as the paper.
+    * Default true. */
   bool best_first {true};
-  /** Object-size bound: a scene part farther from an already matched one than the two model parts can ever be
-    * (joint-chain length between their centres plus both parts' largest semi-axes) is never tried. */
+  /** \brief Object-size bound: a scene part farther from an already matched one than the two model parts can ever
+    * be (joint-chain length between their centres plus both parts' largest semi-axes) is never tried. Default
+    * true. */
   bool bound_by_object_size {true};
-  /** Interleave verification with the search (Sec. 2 of the paper: "the second and third steps can be
+  /** \brief Interleave verification with the search (Sec. 2 of the paper: "the second and third steps can be
     * interleaved"): once the central part is matched, every new real match is followed by the structural checks
     * (configuration, rigid joints, joint limits) of the partial interpretation, and a failing subtree is pruned.
-    * Off = verify only at the leaves, as Algorithm 1. */
+    * false = verify only at the leaves, as Algorithm 1. Default true. */
   bool interleave_verification {true};
-  /** Verify interpretations (off: every consistent leaf counts as verified with score = real matches, which
-    * measures the bare tree search; the size threshold P still applies, P_c, a verification step, does not). */
+  /** \brief Verify interpretations. false: every consistent leaf counts as verified with score = real matches,
+    * which measures the bare tree search; the size threshold P still applies, P_c (a verification step) does not.
+    * Default true. */
   bool verify {true};
-  /** Largest number of tree nodes expanded per search. */
+  /** \brief Largest number of tree nodes expanded per search. Default 20000000; >= 1. */
   std::uint64_t max_nodes {20000000};
-  /** Largest number of interpretations verified per search. */
+  /** \brief Largest number of interpretations verified per search. Default 20000; >= 1. */
   std::uint64_t max_verifications {20000};
 
   /** \brief The paper's Algorithm 1 (pcl_sq_recognize -paper_order 1): scene order, no object-size bound,
@@ -91,14 +95,17 @@ struct SearchOptions
 /** \brief The best interpretation found by a search. */
 struct SearchResult
 {
-  /** False when no interpretation passed verification. */
+  /** \brief False when no interpretation passed verification. */
   bool found {false};
-  /** Per model part (index-aligned with model.parts): scene part index or -1. */
+  /** \brief Per model part (index-aligned with model.parts): the matched scene part index, or -1 (wildcard). */
   std::vector<int> assignment;
+  /** \brief The verification of the best interpretation. */
   VerificationResult verification;
-  /** Nodes expanded, interpretations verified. */
+  /** \brief Tree nodes expanded. */
   std::uint64_t nodes {0};
+  /** \brief Interpretations verified. */
   std::uint64_t verifications {0};
+  /** \brief True when the search stopped at SearchOptions::max_nodes or max_verifications. */
   bool truncated {false};
 };
 

@@ -45,87 +45,90 @@ enum class VerificationStage
 const char *
 toString (VerificationStage stage);
 
-/** \brief Tunables of the verification that the paper leaves open (defaults documented per member). */
+/** \brief Tunables of the verification that the paper leaves open. Every member documents its default and range;
+  * the checks beyond the paper are described in docs/recognition.md#verification. */
 struct VerificationOptions
 {
-  /** Configuration check: a matched scene part's centre may lie at most this factor times the model part's
-    * largest semi-axis away from the centre the configured model gives that part. */
+  /** \brief Configuration check: a matched scene part's centre may lie at most this factor times the model part's
+    * largest semi-axis from the centre the configured model (Eq. 3) gives that part. Default 1.0; > 0
+    * (pcl_sq_recognize -tolerance). */
   double centre_tolerance_factor {1.0};
-  /** Unseen wildcards (beyond the paper; only with a FreeSpaceCheck): a wildcard hanging from a matched part is
-    * hidden or missing from the view, so somewhere it could hang must be out of sight. The interpretation fails
-    * (FREE_SPACE) when every pose tried for it puts more than this fraction of its observed surface samples facing
-    * the sensor where the sensor saw through. Poses tried: the wildcard's joint on its refitted parent, the part
-    * pointing from the parent's centre through the joint first, then turned about it in 64 directions (those that
-    * put its centre inside the parent are no poses). The margin is the configuration's tolerance
-    * (centre_tolerance_factor times the wildcard's largest semi-axis: a configured joint may be that far off), and a
-    * pose with fewer than min_free_space_samples observed samples is out of sight. At 0.3 it changes two
-    * detections of the five figurine sets' 430 scans, one of them a false positive removed (README, "Unseen
-    * wildcards"). 1 or more turns the check off. */
+  /** \brief Unseen wildcards (beyond the paper; only with a FreeSpaceCheck): the largest fraction of a wildcard's
+    * observed surface samples that may lie where the sensor saw through, in the least violating of the poses it
+    * could hang in. A wildcard hanging from a matched part is hidden or missing, so some pose of it must be out of
+    * sight; when every pose exceeds the fraction the interpretation fails (VerificationStage::FREE_SPACE). The poses
+    * put the wildcard's joint on its refitted parent and point the part from the parent's centre through the joint,
+    * then turn it about the joint in 64 directions (poses with its centre inside the parent are skipped). The margin
+    * is centre_tolerance_factor times the wildcard's largest semi-axis; a pose with fewer than
+    * min_free_space_samples observed samples is out of sight. Default 0.3 (chosen on the benchmark sets:
+    * docs/recognition.md#unseen-wildcards); range [0, 1], 1 or more turns the check off
+    * (pcl_sq_recognize -unseen_free_space). */
   double max_unseen_free_space_fraction {0.3};
-  /** Refit: at most this many points of a region are used (an evenly strided subset, deterministic). */
+  /** \brief Refit: the largest number of a region's points used (an evenly strided, deterministic subset). Default
+    * 200; >= 1. */
   int max_region_points {200};
-  /** Without a range image: about this many points on a regular (eta, omega) grid of the scene superquadric. */
+  /** \brief Without a range image: the approximate number of points taken on a regular (eta, omega) grid of the
+    * scene superquadric's surface as its region. Default 300; >= 1. */
   int surface_samples {300};
-  /** Refit: fewer points than this and the matched part fails with NO_POINTS. */
+  /** \brief Refit: a matched part with fewer region points than this fails (VerificationStage::NO_POINTS). Default
+    * 12; >= 1. */
   int min_region_points {12};
-  /** Levenberg-Marquardt iterations of each pose-only refit. */
+  /** \brief Levenberg-Marquardt iterations of each pose-only refit. Default 20; >= 1. */
   int refit_iterations {20};
-  /** Free space (only with a FreeSpaceCheck: InterpretationTreeRecognition makes one from an organized input cloud
-    * and its sensor origin): a refitted matched part fails when more than this fraction of its observed surface
-    * samples facing the sensor lie nearer than what the sensor saw along their rays by more than the margin (the
-    * sensor looked through the part). 1 or more turns the check off. A rejected part is a wildcard in the next
-    * interpretation, so a strict value costs a match, not the object, except for one-part models. On the benchmark
-    * sets' ground-truth parts (Table 3 model, labelled scans) 99% of the parts of the accepted detections stay at
-    * or under 0.11 (median 0); README, "Free space", has what stricter values do end to end. */
+  /** \brief Free space (only with a FreeSpaceCheck: InterpretationTreeRecognition makes one from an organized input
+    * cloud and its sensor origin): the largest fraction of a refitted matched part's observed surface samples that
+    * may lie nearer than what the sensor saw along their rays by more than the margin (the sensor looked through the
+    * part). A part above it fails and becomes a wildcard in the next interpretation, so a strict value costs a
+    * match, not the object, except for one-part models. Default 0.3 (chosen on the benchmark sets:
+    * docs/recognition.md#free-space); range [0, 1], 1 or more turns the check off (pcl_sq_recognize -free_space). */
   double max_free_space_fraction {0.3};
-  /** Free space, the whole object (beyond the paper): an interpretation fails when more than this fraction of the
-    * observed surface samples of all its judged parts together (VerificationResult::free_space) lie in seen free
-    * space. A part may be partial and is allowed max_free_space_fraction on its own; an object made of several
-    * parts that each stand a little beside their data (clutter arranged like the model) is not a view of it. On the
-    * benchmark and held-out sets' segmentations the accepted true detections pool at most 0.13 (all but one at or
-    * under 0.08), clutter assemblies 0.07 to 0.22; README, "Free space of the whole object". Judged only with two
-    * or more judged parts (one is the part check's). 1 or more turns it off. */
+  /** \brief Free space of the whole object (beyond the paper): the largest fraction of the observed surface samples
+    * of all judged parts together (VerificationResult::free_space) that may lie in seen free space. Each part may be
+    * partial and is allowed max_free_space_fraction on its own; an object whose parts each stand a little beside
+    * their data (clutter arranged like the model) is not a view of it. Judged only with two or more judged parts.
+    * Default 0.1 (chosen on the benchmark sets: docs/recognition.md#free-space-of-the-whole-object); range [0, 1],
+    * 1 or more turns the check off (pcl_sq_recognize -object_free_space). */
   double max_object_free_space_fraction {0.1};
-  /** Score threshold, relative to the size threshold P (VerificationParameters::min_real_matches; beyond the
-    * paper): an interpretation fails when its score (VerificationResult::score: real matches minus their mean
-    * normalised refit error, each error in [0, 1]) is below P - M. At M = 0.5 an interpretation of only P parts must
-    * fit on average within half of its limits (E, D_i), while one more part pays for any error. Applied only to
-    * models with more parts than P (a one-part model is left to E and D_i). M = 1 turns it off: every
-    * interpretation of P or more parts scores above P - 1. Unset (the default), M is the model's
-    * (VerificationParameters::score_margin: 1 in a model file without one, such as the paper's Table 3 and 4 model;
-    * ModelLearning writes LearningOptions::score_margin, 0.5 in data/models/figurine_segmented.json next to limits
-    * widened by 0.4, README "Score threshold"); set, it overrides the model's. Range [0, 1]. */
+  /** \brief Score threshold margin M, relative to the size threshold P (VerificationParameters::min_real_matches;
+    * beyond the paper): an interpretation fails (VerificationStage::SCORE) when its score (VerificationResult::score:
+    * real matches minus their mean normalised refit error, each error in [0, 1]) is below P - M. At M = 0.5 an
+    * interpretation of only P parts must fit on average within half of its limits (E, D_i), while one more part pays
+    * for any error. Applied only to models with more parts than P (a one-part model is left to E and D_i). Range
+    * [0, 1]; 1 turns it off (every interpretation of P or more parts scores above P - 1). Unset (the default), the
+    * model's VerificationParameters::score_margin applies; set, it overrides it (pcl_sq_recognize -score_margin).
+    * See docs/recognition.md#score-threshold. */
   std::optional<double> score_margin;
   /** \brief The score margin M used for \a model: score_margin when set, else the model's. */
   double scoreMargin (const VerificationParameters &model) const { return score_margin.value_or (model.score_margin); }
   /** \brief True when either free-space check (a part's, the whole object's) is on: only then are the refitted
     * parts judged against free space. */
   bool judgesFreeSpace () const { return max_free_space_fraction < 1.0 || max_object_free_space_fraction < 1.0; }
-  /** Free space: the margin is this factor times the part's smallest semi-axis (so it scales with the model:
-    * millimetres for the figurine, centimetres for a person in metres), and at least the spread of the ranges the
-    * sensor saw around the ray (FreeSpaceCheck::evaluate: its noise and depth steps, and silhouettes). */
+  /** \brief Free space: the margin, as a factor of the part's smallest semi-axis (so it scales with the model:
+    * millimetres for the figurine, centimetres for a person in metres); the margin is at least the spread of the
+    * ranges the sensor saw around the ray (FreeSpaceCheck::evaluate: noise, depth steps, silhouettes). Default 0.5;
+    * >= 0. */
   double free_space_margin_factor {0.5};
-  /** Free space: samples per model part (uniform by area over its closed surface, fixed seed; about half face the
-    * sensor). */
+  /** \brief Free space: surface samples per model part (uniform by area over its closed surface, fixed seed; about
+    * half face the sensor). Default 400; >= 1. */
   int free_space_samples {400};
-  /** Free space: a part with fewer observed samples facing the sensor than this is not judged (mostly hidden, or
-    * outside the image). */
+  /** \brief Free space: a part (or an unseen wildcard's pose) with fewer observed samples facing the sensor than
+    * this is not judged (mostly hidden, or outside the image). Default 20; >= 1. */
   int min_free_space_samples {20};
-  /** Open joints (beyond the paper; only with regions, a FreeSpaceCheck, and a model with P_c,
-    * VerificationParameters::min_connected_matches): the parts of one object meet at their joints, or the gap
-    * between them there is hidden (behind an occluder, in a shadow, or on the object's own unsegmented surface);
-    * clutter set out like the model leaves gaps the sensor looked through. At each matched joint, where the
-    * configured model (Eq. 3) puts it, the bridge from the parent's region point nearest the joint to the child's
-    * is judged when it is longer than the smaller of the two model parts' smallest semi-axes: the joint is seen
-    * open when at least this many of its samples (a fifth of that semi-axis apart) lie where the sensor saw
-    * through (FreeSpaceCheck::evaluate, margin free_space_margin_factor times that semi-axis). A child across an
-    * open joint, and everything below it, does not count towards P_c. 0 turns it off. Unset (the default), the
-    * model's (VerificationParameters::open_joint_samples: 0 in a model file without one; 3 in
-    * data/models/figurine_segmented.json); set, it overrides the model's. README, "Open joints". */
+  /** \brief Open joints (beyond the paper; only with regions, a FreeSpaceCheck, and a model with P_c,
+    * VerificationParameters::min_connected_matches): the number of bridge samples in seen free space that open a
+    * joint. The parts of one object meet at their joints, or the gap between them is hidden; clutter set out like
+    * the model leaves gaps the sensor looked through. At each matched joint, where the configured model (Eq. 3) puts
+    * it, the bridge from the parent's region point nearest the joint to the child's is judged when it is longer than
+    * the smaller of the two model parts' smallest semi-axes; its samples are a fifth of that semi-axis apart and
+    * judged with FreeSpaceCheck::evaluate (margin free_space_margin_factor times that semi-axis). A child across an
+    * open joint, and everything below it, does not count towards P_c. 0 turns it off; range [0, 1000] in
+    * pcl_sq_recognize -open_joint. Unset (the default), the model's VerificationParameters::open_joint_samples
+    * applies; set, it overrides it. See docs/recognition.md#open-joints. */
   std::optional<int> open_joint_samples;
-  /** Support plane (beyond the paper): the largest angle (radians) between the model's up axis
-    * (VerificationParameters::up_axis) in the scene and the support plane's normal. Unset (the default), the
-    * model's max_up_angle; set, it overrides it (pi turns the check off). Range [0, pi]. */
+  /** \brief Support plane (beyond the paper): the largest angle (radians) between the model's up axis
+    * (VerificationParameters::up_axis) in the scene and the support plane's normal. Range [0, pi]; pi turns the
+    * check off. Unset (the default), the model's VerificationParameters::max_up_angle applies; set, it overrides it
+    * (pcl_sq_recognize -up_angle, in degrees). See docs/recognition.md#support-plane. */
   std::optional<double> max_up_angle;
   /** \brief The up-axis angle limit used for \a model: max_up_angle when set, else the model's. */
   double maxUpAngle (const VerificationParameters &model) const { return max_up_angle.value_or (model.max_up_angle); }
@@ -140,30 +143,31 @@ struct VerificationOptions
 struct VerificationResult
 {
   VerificationStage stage {VerificationStage::ACCEPTED};
-  /** Why it was rejected (empty when accepted). */
+  /** \brief Why it was rejected (empty when accepted). */
   std::string reason;
-  /** Real (non-wildcard) matches. */
+  /** \brief Real (non-wildcard) matches. */
   int real_matches {0};
-  /** Score: real matches minus the mean normalised refit error of the matched model parts (error / E or pole
+  /** \brief Score: real matches minus the mean normalised refit error of the matched model parts (error / E or pole
     * displacement / D_i, each in [0, 1]); in (real - 1, real]. */
   double score {0.0};
-  /** The configured model (Eq. 3), index-aligned with model.parts. */
+  /** \brief The configured model (Eq. 3), index-aligned with model.parts. */
   std::vector<Superquadric> configured;
-  /** The refitted model parts (world), index-aligned with model.parts; wildcard parts keep the configured pose. */
+  /** \brief The refitted model parts (world), index-aligned with model.parts; wildcard parts keep the configured pose.
+    */
   std::vector<Superquadric> refitted;
-  /** Per model part: refit RMS radial distance (reliable parts) or pole displacement (unreliable); -1 for
+  /** \brief Per model part: refit RMS radial distance (reliable parts) or pole displacement (unreliable); -1 for
     * wildcards. */
   std::vector<double> part_error;
-  /** Per model part: the free-space violating fraction of the refitted part; -1 when not judged (wildcard, no
+  /** \brief Per model part: the free-space violating fraction of the refitted part; -1 when not judged (wildcard, no
     * FreeSpaceCheck, too few observed samples, or the part failed before). */
   std::vector<double> part_free_space;
-  /** The whole object's free-space fraction: violating over observed samples, summed over the judged parts (-1
+  /** \brief The whole object's free-space fraction: violating over observed samples, summed over the judged parts (-1
     * when none was judged). */
   double free_space {-1.0};
-  /** The angle (radians) between the model's up axis, turned by the refitted central part's pose, and the support
-    * plane's normal; -1 when not measured (no up axis in the model, no support normal, or rejected before). */
+  /** \brief The angle (radians) between the model's up axis, turned by the refitted central part's pose, and the
+    * support plane's normal; -1 when not measured (no up axis in the model, no support normal, or rejected before). */
   double up_angle {-1.0};
-  /** The object pose: the refitted central part's pose. */
+  /** \brief The object pose: the refitted central part's pose. */
   Eigen::Isometry3d pose {Eigen::Isometry3d::Identity ()};
 
   bool accepted () const { return stage == VerificationStage::ACCEPTED; }
@@ -304,7 +308,7 @@ private:
   int countConnected (const std::vector<int> &assignment, bool closed_only, int &open_joint) const;
   bool jointOpen (int joint, const std::vector<int> &assignment, const std::vector<Superquadric> &configured) const;
   mutable std::vector<std::vector<SurfaceSample>> local_samples_; // per model part, at the identity pose
-  /** Values remembered per (model part, scene part) and exact pose, at most 64 poses per pair. */
+  /** \brief Values remembered per (model part, scene part) and exact pose, at most 64 poses per pair. */
   template <typename T>
   class PoseCache
   {
@@ -357,8 +361,8 @@ private:
   int central_ {-1};
   std::vector<int> parent_joint_;             // per part: index into model_.joints, -1 for the central part
   std::vector<std::vector<int>> child_joints_; // per part: joints whose parent it is
-  std::vector<int> main_axis_;
-  std::vector<int> joint_parent_, joint_child_; // per joint: part indices                // per part: local index of the minimal-inertia axis
+  std::vector<int> main_axis_;                  // per part: local index of the minimal-inertia axis
+  std::vector<int> joint_parent_, joint_child_; // per joint: part indices
 };
 
 } // namespace superquadric

@@ -13,31 +13,33 @@ namespace pcl
 {
 namespace superquadric
 {
-/** \brief How makeSinglePartModel() turns a fitted superquadric into a one-part object model. Margins are
-  * documented in docs/object_model_format.md ("One-part models from a fit").
+/** \brief How makeSinglePartModel() turns a fitted superquadric into a one-part object model. The margins are
+  * described in docs/formats/object_model_format.md#one-part-models-from-a-fit.
   */
 struct SinglePartModelOptions
 {
-  /** Object name (non-empty). */
+  /** \brief Object name (non-empty). Default "object". */
   std::string name {"object"};
-  /** Name of the one part (non-empty). */
+  /** \brief Name of the one part (non-empty). Default "body". */
   std::string part_name {"body"};
-  /** Length unit of the fit: "mm", "cm" or "m". */
+  /** \brief Length unit of the fit: "mm", "cm" or "m". Default "m". */
   std::string units {"m"};
-  /** Relative size margin m > 0: each ordered size a'_l gets [a'_l / (1 + m), a'_l (1 + m)] and the volume
-    * [V / (1 + m)^3, V (1 + m)^3]. The default 0.5 is about as wide as the paper's Table 2 intervals (the head's
-    * a'_1 = 10 mm: [6.5, 15]): a part seen from another side, or partly merged or cut by the segmentation, is
-    * fitted with other sizes. */
+  /** \brief Relative size margin m: each ordered size a'_l gets [a'_l / (1 + m), a'_l (1 + m)] and the volume
+    * [V / (1 + m)^3, V (1 + m)^3], so that a part seen from another side, or partly merged or cut by the
+    * segmentation, still matches. Default 0.5, about as wide as the paper's Table 2 intervals (the head's
+    * a'_1 = 10 mm: [6.5, 15]); > 0. */
   double size_margin {0.5};
-  /** Absolute shape margin (> 0) on e'_1, e'_2: [e' - margin, e' + margin], clamped below at 0 (the paper's
-    * head: e = 0.7, 1.0 -> [0.5, 1.4], [0.4, 1.5]). */
+  /** \brief Absolute shape margin on e'_1, e'_2: [e' - margin, e' + margin], clamped below at 0 (the paper's
+    * head: e = 0.7, 1.0 -> [0.5, 1.4], [0.4, 1.5]). Default 0.5; > 0. */
   double shape_margin {0.5};
-  /** Extended volume V': S_i = this factor x the largest semi-axis (0 = no V' constraint); the range is the
-    * volume interval. */
+  /** \brief Extended volume V': S_i = this factor x the largest semi-axis, with the volume interval as its range.
+    * Default 1.0; >= 0, 0 = no V' constraint. */
   double extended_distance_factor {1.0};
-  /** Verification E = this factor x the fit's RMS radial distance ... */
+  /** \brief Verification threshold E = max (this factor x the fit's RMS radial distance, min_fit_error_fraction x
+    * the smallest semi-axis). Default 3.0; > 0. */
   double fit_error_factor {3.0};
-  /** ... and at least this fraction of the smallest semi-axis (the scene's view differs from the model's). */
+  /** \brief The floor of E, as a fraction of the smallest semi-axis (the scene's view differs from the model's).
+    * Default 0.05; >= 0. */
   double min_fit_error_fraction {0.05};
 };
 

@@ -24,11 +24,11 @@ namespace superquadric
   */
 struct InertiaOrderedDescriptor
 {
-  /** a'_1, a'_2, a'_3. */
+  /** \brief a'_1, a'_2, a'_3 (model units). */
   Eigen::Vector3d size {Eigen::Vector3d::Zero ()};
-  /** e'_1, e'_2. */
+  /** \brief e'_1, e'_2. */
   Eigen::Vector2d shape {Eigen::Vector2d::Zero ()};
-  /** Local axis index of each a'_l (axis[0] is the main axis). */
+  /** \brief Local axis index of each a'_l (axis[0] is the main axis). */
   Eigen::Vector3i axis {0, 1, 2};
 };
 
@@ -56,7 +56,9 @@ enum class ConstraintFailure
   * human-readable reason such as "shape e'_1 = 0.1 not in [0.7, 1.3]". */
 struct ConstraintCheck
 {
+  /** \brief The failed constraint; NONE when consistent. */
   ConstraintFailure failure {ConstraintFailure::NONE};
+  /** \brief Human-readable reason (only when asked for; empty when consistent). */
   std::string reason;
   /** \brief True when every checked constraint holds. */
   bool ok () const { return failure == ConstraintFailure::NONE; }
@@ -65,7 +67,9 @@ struct ConstraintCheck
 /** \brief Per-scene-part quantities the unary constraints need, computed once per scene. */
 struct ScenePartFeatures
 {
+  /** \brief The part's minimal-inertia-ordered size and shape. */
   InertiaOrderedDescriptor descriptor;
+  /** \brief The part's volume (cloud units cubed). */
   double volume {0.0};
 };
 
@@ -94,7 +98,11 @@ ConstraintCheck
 checkUnaryConstraints (const PartConstraints &constraints, const ScenePartFeatures &features,
                        double extended_volume_sum, int neighbours, bool explain);
 
-/** \brief One binary distance constraint D_ij on the distance between two matched scene part centres. */
+/** \brief One binary distance constraint D_ij on the distance between two matched scene part centres.
+  * \param[in] constraint the constraint (the other part and the distance interval)
+  * \param[in] distance the distance between the two scene parts' centres (cloud units)
+  * \param[in] explain fill ConstraintCheck::reason
+  * \return DISTANCE when the distance is outside the interval, else NONE */
 ConstraintCheck
 checkDistanceConstraint (const DistanceConstraint &constraint, double distance, bool explain);
 

@@ -17,52 +17,57 @@ namespace pcl
 {
 namespace superquadric
 {
-/** \brief Options of groupAdjacentParts(). */
+/** \brief Options of groupAdjacentParts() (docs/recognition.md#part-grouping). */
 struct PartGroupingOptions
 {
-  /** Two parts touch where image-neighbour points of the two lie at most this factor times the image's median
-    * neighbour spacing apart in 3-D (a depth step larger than that is an occluding edge, not a seam). */
+  /** \brief Two parts touch where image-neighbour points of the two lie at most this factor times the image's
+    * median neighbour spacing apart in 3-D (a depth step larger than that is an occluding edge, not a seam).
+    * Default 4.0; > 0. */
   double max_gap_factor {4.0};
-  /** Fewest touching image-neighbour pairs along the two parts' common boundary. */
+  /** \brief Fewest touching image-neighbour pairs along the two parts' common boundary. Default 5; >= 1. */
   int min_contact {5};
-  /** One superquadric must explain the two parts' points together with an RMS distance of at most this factor
-    * times the pooled RMS distance of each part to its own model (superquadric: radial distance; plane: distance
-    * to the plane); the pooled RMS is taken at least min_rms. (2.5 since the ridge check, max_convex_fold_deg; it
-    * was 1.5. README, "Part grouping", has what other values do on the benchmark and on two held-out sets.) */
+  /** \brief One superquadric must explain the two parts' points together with an RMS distance of at most this
+    * factor times the pooled RMS distance of each part to its own model (superquadric: radial distance; plane:
+    * distance to the plane); the pooled RMS is taken at least min_rms. Default 2.5 (chosen on the benchmark sets:
+    * docs/recognition.md#part-grouping); > 0 (pcl_sq_recognize -group_parts, where 0 turns grouping off). */
   double max_rms_ratio {2.5};
-  /** Floor of the pooled RMS distance (cloud units; 0: none). Keeps two exact parts (RMS 0) groupable. */
+  /** \brief Floor of the pooled RMS distance (cloud units). Keeps two exact parts (RMS 0) groupable. Default 0
+    * (none); >= 0. */
   double min_rms {0.0};
-  /** Two touching parts whose surface folds inward across their boundary by more than this many degrees
+  /** \brief Two touching parts whose surface folds inward across their boundary by more than this many degrees
     * (PartSeam::fold_deg below minus this; findPartSeams()) are two solids meeting, as a limb meets the torso, and
-    * never share a group. 180 (or more): no check. */
+    * never share a group. Default 10 (chosen on the benchmark sets: docs/recognition.md#part-grouping); >= 0,
+    * 180 or more: no check (pcl_sq_recognize -group_fold). */
   double max_concave_fold_deg {10.0};
-  /** Two touching parts whose surface folds outward across their boundary by more than this many degrees (a ridge:
-    * PartSeam::fold_deg above this) never share a group either. Grouping rejoins the pieces of a smooth part that
-    * the segmentation cut in two, which meet smoothly; across a sharp ridge lie two faces of a polyhedral solid
-    * (a box), which the segmentation describes as planes on purpose. (Measured on the benchmark segmentations,
-    * README "Part grouping": pieces of one figurine part fold by at most 35 degrees but for one arm's end cap,
-    * faces of boxes and blocks by 70-90.) 180 (or more): no check. */
+  /** \brief Two touching parts whose surface folds outward across their boundary by more than this many degrees (a
+    * ridge: PartSeam::fold_deg above this) never share a group either. Grouping rejoins the pieces of a smooth part
+    * that the segmentation cut in two, which meet smoothly; across a sharp ridge lie two faces of a polyhedral solid
+    * (a box), which the segmentation describes as planes on purpose. Default 45 (chosen on the benchmark sets:
+    * docs/recognition.md#part-grouping); >= 0, 180 or more: no check (pcl_sq_recognize -group_convex). */
   double max_convex_fold_deg {45.0};
-  /** Half width in pixels of the band on each side of a boundary whose points give the fold. */
+  /** \brief Half width in pixels of the band on each side of a boundary whose points give the fold. Default 3;
+    * >= 1. */
   int seam_band {3};
-  /** Fewest points in each part's region (smaller regions are not grouped). */
+  /** \brief Fewest points in each part's region (smaller regions are not grouped). Default 30; >= 1. */
   int min_region_points {30};
-  /** Most parts in one group: pairs first, then groups grown by one touching part at a time while one
-    * superquadric still explains them (a torso covered by several plane strips). */
+  /** \brief Most parts in one group: pairs first, then groups grown by one touching part at a time while one
+    * superquadric still explains them (a torso covered by several plane strips). Default 4; >= 2. */
   int max_members {4};
-  /** Most groups tried per group size (the first ones in their members' label order); bounds the time. */
+  /** \brief Most groups tried per group size (the first ones in their members' label order); bounds the time.
+    * Default 400; >= 1. */
   int max_candidates {400};
 };
 
 /** \brief Touching scene parts that one superquadric explains nearly as well as their own models do. */
 struct ScenePartGroup
 {
-  /** The superquadric fitted to the members' points (label: left for the caller; support: the points). */
+  /** \brief The superquadric fitted to the members' points (label: left for the caller; support: the points). */
   SuperquadricPart part;
-  /** The members' labels, ascending. */
+  /** \brief The members' labels, ascending. */
   std::vector<std::uint32_t> members;
-  /** RMS radial distance of the members' points to part.model, and the members' pooled own RMS. */
+  /** \brief RMS radial distance of the members' points to part.model (cloud units). */
   double rms {0.0};
+  /** \brief The members' pooled RMS distance to their own models (cloud units). */
   double members_rms {0.0};
 };
 

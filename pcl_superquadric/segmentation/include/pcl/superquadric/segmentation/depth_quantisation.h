@@ -16,17 +16,17 @@ namespace superquadric
   * 1/8-pixel disparity gives), and the step model step(d) = coefficient x d^2 at depth d. */
 struct DepthQuantisation
 {
-  /** True when the depth is quantised (see estimateDepthQuantisation for the test). */
+  /** \brief True when the depth is quantised (see estimateDepthQuantisation for the test). */
   bool quantised {false};
-  /** Fraction of the neighbour pairs (without depth jump) whose depths are equal (to float precision). */
+  /** \brief Fraction of the neighbour pairs (without depth jump) whose depths are equal (to float precision). */
   double equal_fraction {0.0};
-  /** Step model: the depth step at depth d is coefficient x d^2 (1 / length unit); 0 when not quantised. */
+  /** \brief Step model: the depth step at depth d is coefficient x d^2 (1 / length unit); 0 when not quantised. */
   double coefficient {0.0};
-  /** Median depth of the valid points in front of the sensor (cloud units). */
+  /** \brief Median depth of the valid points in front of the sensor (cloud units). */
   double median_depth {0.0};
-  /** The step at the median depth, coefficient x median_depth^2; 0 when not quantised. */
+  /** \brief The step at the median depth, coefficient x median_depth^2; 0 when not quantised. */
   double step {0.0};
-  /** Neighbour pairs examined. */
+  /** \brief Neighbour pairs examined. */
   std::size_t pairs {0};
 };
 
@@ -38,13 +38,15 @@ struct DepthQuantisation
   * two neighbours either have exactly the same depth or differ by whole steps, |z1 - z2| = k c z1 z2 with c = the
   * disparity step / (f b). The image is called quantised when
   *  - at least 30% of the pairs have equal depth (to 1e-6 of the coordinates' magnitude: float rounding of world
-  *    coordinates is far smaller; continuous noise gives about 0.2%, Kinect-class clouds about 50%), and
+  *    coordinates is far smaller; continuous noise gives almost none, Kinect-class clouds about half:
+  *    docs/segmentation.md#thresholds-and-quantised-depth), and
   *  - the non-zero steps keep away from zero: their 5th percentile of |z1 - z2| / (z1 z2) is at least 0.4 x c
   *    (continuous values, e.g. a noiseless fronto-parallel plane beside other surfaces, have no such gap).
   * c is the median of |z1 - z2| / (z1 z2) over the non-zero pairs up to 1.5 x their 20th percentile (the one-step
   * cluster; pairs on slanted surfaces differ by several steps). Deterministic (serial, no sampling).
   * \param[in] grid the range image, with its sensor pose
-  * \param[in] max_step neighbours farther apart than this (3-D) are a depth jump and not examined
+  * \param[in] max_step neighbours farther apart than this (3-D, cloud units, > 0) are a depth jump and not examined
+  * \return the detection and, when quantised, the step model
   */
 DepthQuantisation
 estimateDepthQuantisation (const OrganizedPoints &grid, double max_step);

@@ -53,7 +53,7 @@ public:
 /** \brief What is known of how a part's points were seen: the sensor's position in the points' frame. */
 struct PartView
 {
-  /** The sensor's position in the points' frame. */
+  /** \brief The sensor's position in the points' frame. */
   Eigen::Vector3d view_point {Eigen::Vector3d::Zero ()};
 };
 

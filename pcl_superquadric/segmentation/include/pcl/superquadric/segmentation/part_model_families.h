@@ -62,20 +62,20 @@ public:
   /** \brief Get the depth prior's ratio. */
   double getDepthPriorRatio () const { return depth_prior_ratio_; }
 
-  /** The final fit's depth prior weight by default: a solid 1 mm deeper than the cap costs as much as every point
-    * 1 mm off its surface. */
+  /** \brief The final fit's depth prior weight by default: a solid 1 mm deeper than the cap costs as much as every
+    * point 1 mm off its surface. */
   static constexpr double kDefaultDepthPriorWeight = 1.0;
-  /** The depth prior's ratio by default (a round cross-section, with a margin). */
+  /** \brief The depth prior's ratio by default (a round cross-section, with a margin). */
   static constexpr double kDefaultDepthPriorRatio = 1.25;
-  /** The largest depth prior weight FitOptions accepts. */
+  /** \brief The largest depth prior weight FitOptions accepts. */
   static constexpr double kMaxDepthPriorWeight = kMaxFitDepthPriorWeight;
 
   /** \brief The family's default fit options: FitOptions with the APPROXIMATE_DISTANCE cost and the smallest of
-    * equally good restarts (restart_volume_tolerance 0.03). The regions of a
-    * range image are surfaces seen from one side; the Solina-Bajcsy cost (FitOptions' default) weights each
-    * point by the inverse of the semi-axis along its normal, so it stretches such a surface's superquadric
-    * along the line of sight (a limb of radius 6 seen from the side came out 6 wide and 14 deep), and the
-    * radial distance overstates the distance near the ends of elongated parts. */
+    * equally good restarts (restart_volume_tolerance 0.03). The regions of a range image are surfaces seen from one
+    * side; the Solina-Bajcsy cost (FitOptions' default) weights each point by the inverse of the semi-axis along its
+    * normal, so it stretches such a surface's superquadric along the line of sight, and the radial distance
+    * overstates the distance near the ends of elongated parts
+    * (docs/segmentation.md#fitting-a-part-seen-from-one-side). */
   static FitOptions
   defaultFitOptions ()
   {
@@ -100,10 +100,14 @@ public:
   std::unique_ptr<PartModel> fit (const Eigen::Matrix3Xd &points, const PartModel *previous) const override;
 protected:
   /** \brief SuperquadricFitter::fitWithRestarts() with finalFitOptions(), and with the depth prior
-    * (setDepthPriorWeight()) when \a view is given: the previous model competes
-    * with fresh starts, among them the solid behind a surface seen from one side, and of the equally good the
-    * smallest wins (FitOptions::restart_volume_tolerance). Only here, not in every seed's and growing fit: there
-    * the one-sided starts cost 55% more time on the PCL tutorial's scene (74 superquadrics instead of 46). */
+    * (setDepthPriorWeight()) when \a view is given: the previous model competes with fresh starts, among them the
+    * solid behind a surface seen from one side, and of the equally good the smallest wins
+    * (FitOptions::restart_volume_tolerance). Only the final fit uses the one-sided starts (in every seed's and
+    * growing fit they were slower and worse: docs/segmentation.md#options-measured-and-left-at-their-defaults).
+    * \param[in] points 3xN finite points
+    * \param[in] previous the part's model so far
+    * \param[in] view how the points were seen, or nullptr when unknown (no depth prior then)
+    * \return the model, or nullptr when the points cannot be fitted */
   std::unique_ptr<PartModel> refineModel (const Eigen::Matrix3Xd &points, const PartModel &previous,
                                           const PartView *view) const override;
 

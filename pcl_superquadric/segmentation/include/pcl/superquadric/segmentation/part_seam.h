@@ -20,19 +20,20 @@ namespace superquadric
 /** \brief Where two labelled regions of a range image touch, and how the surface folds across that boundary. */
 struct PartSeam
 {
-  /** The two regions' labels, label_a < label_b. */
+  /** \brief The smaller of the two regions' labels. */
   std::uint32_t label_a {0};
+  /** \brief The larger of the two regions' labels (label_a < label_b). */
   std::uint32_t label_b {0};
-  /** Touching image-neighbour pairs (4-neighbours, one in each region, at most the gap apart in 3-D). */
+  /** \brief Touching image-neighbour pairs (4-neighbours, one in each region, at most the gap apart in 3-D). */
   int contacts {0};
-  /** Contacts where the fold could be measured (a plane through at least 3 points on each side). */
+  /** \brief Contacts where the fold could be measured (a plane through at least 3 points on each side). */
   int measured {0};
-  /** Signed fold of the surface across the boundary, degrees, the median over the contacts. At each contact a plane
-    * is fitted to each side's points within the band around its pixel (centroid c, unit normal n facing the
-    * sensor), and the fold is 2 asin (s / 2) with s = (n_a - n_b) . (c_a - c_b) / |c_a - c_b| (the convexity
-    * criterion of Stein et al., LCCP, CVPR 2014; two planes at a dihedral angle 180 - f give |f|). Positive: a
-    * convex ridge, as over an edge of one solid; negative: a concave valley, where two solids meet (Hoffman and
-    * Richards' part boundaries); about 0: smooth or flat. 0 when no contact could be measured. */
+  /** \brief Signed fold of the surface across the boundary, degrees, the median over the contacts. At each contact a
+    * plane is fitted to each side's points within the band around its pixel (centroid c, unit normal n facing the
+    * sensor), and the fold is 2 asin (s / 2) with s = (n_a - n_b) . (c_a - c_b) / |c_a - c_b| (the convexity criterion
+    * of Stein et al., LCCP, CVPR 2014; two planes at a dihedral angle 180 - f give |f|). Positive: a convex ridge, as
+    * over an edge of one solid; negative: a concave valley, where two solids meet (Hoffman and Richards' part
+    * boundaries); about 0: smooth or flat. 0 when no contact could be measured. */
   double fold_deg {0.0};
 };
 

@@ -21,11 +21,13 @@ namespace superquadric
 /** \brief A correctly detected ground-truth part and the superquadric the segmentation recovered for it. */
 struct PartShapeComparison
 {
+  /** \brief The ground-truth part's label. */
   std::uint32_t gt_label {0};
+  /** \brief The recovered part's label (in the segmentation's labelled cloud). */
   std::uint32_t machine_label {0};
-  /** Volume of the recovered superquadric over that of the ground-truth one. */
+  /** \brief Volume of the recovered superquadric over that of the ground-truth one. */
   double volume_ratio {0.0};
-  /** Semi-axes of each, sorted increasing, recovered over true (a limb's depth, width and length roughly). */
+  /** \brief Semi-axes of each, sorted increasing, recovered over true (a limb's depth, width and length roughly). */
   Eigen::Vector3d size_ratio {Eigen::Vector3d::Zero ()};
 };
 

@@ -20,28 +20,33 @@ namespace superquadric
 /** \brief An organized grid of points (a range image): width x height, row-major, with validity. */
 struct OrganizedPoints
 {
+  /** \brief Columns (> 0). */
   int width {0};
+  /** \brief Rows (> 0). */
   int height {0};
+  /** \brief width x height points, row-major (cloud units). */
   std::vector<Eigen::Vector3d> points;
+  /** \brief Per point: non-zero when the point was measured (finite). */
   std::vector<std::uint8_t> valid;
-  /** Sensor position and viewing direction (optical axis) in the points' frame: a point's depth is
-    * (p - sensor_origin) . sensor_axis. The detection and the smoothing of quantised depth use them (see
-    * depth_quantisation.h), and the parts' final fits the sensor position (PartModelFamily::refine, the
-    * superquadric family's depth prior); the defaults are a cloud in the sensor's frame (origin 0, looking along
-    * +z). Both must be finite. */
+  /** \brief Sensor position in the points' frame: a point's depth is (p - sensor_origin) . sensor_axis. The
+    * detection and the smoothing of quantised depth use it (depth_quantisation.h), and so do the parts' final fits
+    * (PartModelFamily::refine, the superquadric family's depth prior). Default the origin (a cloud in the sensor's
+    * frame); must be finite. */
   Eigen::Vector3d sensor_origin {Eigen::Vector3d::Zero ()};
+  /** \brief The sensor's viewing direction (optical axis), a unit vector in the points' frame. Default +z; must be
+    * finite. */
   Eigen::Vector3d sensor_axis {Eigen::Vector3d::UnitZ ()};
 };
 
-/** \brief Parameters of recover-and-select segmentation. Lengths are in the cloud's units; 0 means "estimate from
-  * the data" where noted. */
+/** \brief Parameters of recover-and-select segmentation (docs/segmentation.md#how-it-works). Lengths are in the
+  * cloud's units; 0 means "estimate from the data" where noted. recoverAndSelect() refuses values outside the
+  * ranges given. */
 struct RecoverAndSelectParameters
 {
   /** \brief The parameters for a Kinect-class sensor (640 x 480, structured light, depth in metres, quantised in
-    * disparity steps): distance_threshold 0.01 m and smooth_radius 3, the rest the defaults. Measured with these:
-    * the real mOSD scans 13 of 14 objects, the simulated tabletop set 43 of 43 and the people sets (2.4-3.8 m away)
-    * 18 of 19 people end to end; the estimated threshold merges people's limbs at that range (README, Kinect-scale
-    * data). pcl_sq_segment -sensor kinect. */
+    * disparity steps): distance_threshold 0.01 m and smooth_radius 3, the rest the defaults (pcl_sq_segment -sensor
+    * kinect). At the range of people (2.4-3.8 m) the estimated threshold merges limbs
+    * (docs/segmentation.md#thresholds-and-quantised-depth). */
   static RecoverAndSelectParameters
   forKinect ()
   {
@@ -51,70 +56,76 @@ struct RecoverAndSelectParameters
     return parameters;
   }
 
-  /** Distance between seed windows, pixels. */
+  /** \brief Distance between seed windows, pixels. Default 10; >= 1 (pcl_sq_segment -seed_spacing). */
   int seed_spacing {10};
-  /** Side of a seed window, pixels (all its points must be valid). */
+  /** \brief Side of a seed window, pixels (all its points must be valid). Default 5; >= 2 (-seed_window). */
   int seed_window {5};
-  /** Largest point-to-model distance for a point to join a description (tau). 0: threshold_noise_factor x the
-    * image's noise (the median RMS residual of local quadric surfaces fitted to 9 x 9 pixel windows), or of the
-    * effective noise when the depth is quantised (see depth_step_noise_factor). */
+  /** \brief Largest point-to-model distance for a point to join a description (tau), cloud units. 0 (the default):
+    * threshold_noise_factor x the image's noise (the median RMS residual of local quadric surfaces fitted to 9 x 9
+    * pixel windows), or x the effective noise when the depth is quantised (see depth_step_noise_factor); >= 0
+    * (-threshold). */
   double distance_threshold {0.0};
-  /** Largest RMS distance of a description's points for it to keep growing. 0: rms_noise_factor x the noise when
-    * the threshold is estimated, 0.7 x distance_threshold when it is set. */
+  /** \brief Largest RMS distance of a description's points for it to keep growing, cloud units. 0 (the default):
+    * rms_noise_factor x the noise when the threshold is estimated, 0.7 x distance_threshold when it is set; >= 0. */
   double max_rms_error {0.0};
-  /** The estimated threshold in units of the noise. */
+  /** \brief The estimated threshold, in units of the noise. Default 5.0; > 0. */
   double threshold_noise_factor {5.0};
-  /** The estimated RMS bar in units of the noise. */
+  /** \brief The estimated RMS bar, in units of the noise. Default 2.0; > 0. */
   double rms_noise_factor {2.0};
-  /** When the depth is quantised (a Kinect's disparity steps; estimateDepthQuantisation), the estimated threshold
-    * and RMS bar use the effective noise max(noise, depth_step_noise_factor x the depth step at the median depth):
-    * a sample rounded to its step is up to half a step off, so the noise is at least half a step (tau = 2.5
-    * steps, RMS bar 1 step with the default factors). 0: off (the local noise alone). */
+  /** \brief When the depth is quantised (a Kinect's disparity steps; estimateDepthQuantisation()), the estimated
+    * threshold and RMS bar use the effective noise max (noise, depth_step_noise_factor x the depth step at the median
+    * depth): a sample rounded to its step is up to half a step off, so the noise is at least half a step (tau = 2.5
+    * steps, RMS bar 1 step with the default factors). Default 0.5; >= 0, 0 = off (the local noise alone). */
   double depth_step_noise_factor {0.5};
-  /** Edge-preserving smoothing of quantised depth before segmenting (smoothQuantisedDepth in depth_quantisation.h):
-    * its window radius in pixels, 0 = off. Applied only where the depth is detected as quantised; the parts are
-    * then grown and fitted on the smoothed points (the labels index the same pixels). For Kinect-class clouds whose
-    * depth steps at the subjects' range exceed the distance threshold (about 3.5 cm at 3.5 m against 1 cm): there
-    * a smooth surface comes out as terraces that no threshold keeping parts apart can grow over. */
+  /** \brief Edge-preserving smoothing of quantised depth before segmenting (smoothQuantisedDepth()): its window
+    * radius in pixels. Applied only where the depth is detected as quantised; the parts are then grown and fitted on
+    * the smoothed points (the labels index the same pixels). Meant for Kinect-class clouds whose depth steps at the
+    * subjects' range exceed the distance threshold: there a smooth surface comes out as terraces that no threshold
+    * keeping parts apart can grow over. Default 0 (off); range [0, 50] (-smooth). */
   int smooth_radius {0};
-  /** The smoothing's range sigma, in depth steps at each point's own depth (> 0). */
+  /** \brief The smoothing's range sigma, in depth steps at each point's own depth. Default 1.0; > 0
+    * (-smooth_sigma). */
   double smooth_range_sigma {1.0};
-  /** Seeds on curved surfaces: a seed whose first-family RMS exceeds this fraction of the RMS bar is refitted with
-    * every family on its window widened by seed_refit_margin pixels a side, and the most compact description
-    * kept (a plane seed on a thin cylinder becomes a superquadric seed). 0: off. */
+  /** \brief Seeds on curved surfaces: a seed whose first-family RMS exceeds this fraction of the RMS bar is
+    * refitted with every family on its window widened by seed_refit_margin pixels a side, and the most compact
+    * description kept (a plane seed on a thin cylinder becomes a superquadric seed). Default 0.5; >= 0, 0 = off. */
   double seed_refit_ratio {0.5};
-  /** Pixels added on each side of a seed window for that refit. */
+  /** \brief Pixels added on each side of a seed window for that refit. Default 3; >= 0. */
   int seed_refit_margin {3};
-  /** How far (pixels) a description may grow in one stage. 0: seed_spacing. */
+  /** \brief How far (pixels) a description may grow in one stage. Default 0 (seed_spacing); >= 0. */
   int growth_depth {0};
-  /** Growing stages between selections (growing and selection interleaved). */
+  /** \brief Growing stages between selections (growing and selection interleaved). Default 2; >= 1. */
   int stages_per_selection {2};
-  /** Largest number of growing stages. */
+  /** \brief Largest number of growing stages. Default 40; >= 1 (-stages). */
   int max_stages {40};
-  /** A description has converged (stops growing) when a stage adds fewer than this fraction of its points: it then
-    * only picks up stray noise points along its border. 0: grow while any point is added. */
+  /** \brief A description has converged (stops growing) when a stage adds fewer than this fraction of its points:
+    * it then only picks up stray noise points along its border. Default 0.01; >= 0, 0 = grow while any point is
+    * added (-min_growth). */
   double min_growth_fraction {0.01};
-  /** A merge trial that failed is tried again only when one of the two descriptions has changed family or its
-    * region has grown by more than this fraction since (growth of a few percent does not make a rejected merge
-    * acceptable, and re-trying every pair at every selection is most of the time of the later rounds). 0: tried
-    * again after any change. */
+  /** \brief A merge trial that failed is tried again only when one of the two descriptions has changed family or
+    * its region has grown by more than this fraction since (growth of a few percent does not make a rejected merge
+    * acceptable, and re-trying every pair at every selection would dominate the later rounds). Default 0.05; >= 0,
+    * 0 = tried again after any change. */
   double merge_retry_growth {0.05};
-  /** Re-seeding passes: after growing and selection have ended, new seeds (on a grid of half the spacing) are
-    * placed where no selected description explains the points, and growing and selection go on. 0: off. */
+  /** \brief Re-seeding passes: after growing and selection have ended, new seeds (on a grid of half the spacing)
+    * are placed where no selected description explains the points, and growing and selection go on. Default 1;
+    * >= 0, 0 = off (-reseed). */
   int reseed_passes {1};
-  /** Smallest region kept in the result. */
+  /** \brief Smallest region kept in the result, points. Default 50; >= 1 (-min_size). */
   int min_region_size {50};
-  /** A description tries the other families once its region has this many points. */
+  /** \brief A description tries the other families once its region has this many points. Default 40. */
   int family_switch_points {40};
-  /** Fits use at most this many points of a region (a deterministic strided subsample). */
+  /** \brief Fits use at most this many points of a region (a deterministic strided subsample). Default 800;
+    * >= 16. */
   int fit_subsample {800};
-  /** MDL weights: benefit of an explained point, cost of its squared error (in units of tau^2), cost of a
-    * parameter (in points). */
+  /** \brief MDL weight: the benefit of an explained point. Default 1.0; > 0. */
   double point_weight {1.0};
+  /** \brief MDL weight: the cost of a point's squared error, in units of tau^2. Default 0.5; >= 0. */
   double error_weight {0.5};
+  /** \brief MDL weight: the cost of a model parameter, in points. Default 4.0; >= 0. */
   double parameter_weight {4.0};
-  /** After each selection, a selected description with fewer than this fraction of its points not explained by
-    * another selected one is dropped (the most redundant first). 0: off. */
+  /** \brief After each selection, a selected description with fewer than this fraction of its points not explained
+    * by another selected one is dropped (the most redundant first). Default 0.25; range [0, 1], 0 = off. */
   double min_exclusive_fraction {0.25};
 };
 
@@ -122,36 +133,48 @@ struct RecoverAndSelectParameters
   * the RMS distance of those points. */
 struct RecoveredPart
 {
+  /** \brief The part's fitted model. */
   std::shared_ptr<const PartModel> model;
+  /** \brief Indices into the organized grid of the points it explains. */
   std::vector<int> indices;
+  /** \brief RMS distance of those points to the model (cloud units). */
   double rms_distance {0.0};
 };
 
-/** \brief Progress report: the stage ("seeds", "growing", "selection", "assignment"), the iteration, the number of
-  * descriptions alive and of points they explain. */
+/** \brief Progress report: the stage, the iteration, the number of descriptions alive and of points they
+  * explain. */
 struct RecoverAndSelectProgress
 {
+  /** \brief "seeds", "growing", "selection", "reseeding" or "assignment". */
   std::string stage;
+  /** \brief The growing stage reached (0 for the seeds). */
   int iteration {0};
+  /** \brief Descriptions alive. */
   std::size_t descriptions {0};
+  /** \brief Points they explain. */
   std::size_t points_explained {0};
 };
 
 /** \brief The outcome: a label per grid point (0 = unassigned, else 1 + index into parts) and the parts. */
 struct RecoverAndSelectResult
 {
+  /** \brief Per grid point: 0 = unassigned, else 1 + the index into parts. */
   std::vector<std::uint32_t> labels;
+  /** \brief The selected parts. */
   std::vector<RecoveredPart> parts;
+  /** \brief The distance threshold tau used, given or estimated (cloud units). */
   double distance_threshold {0.0};
+  /** \brief The RMS bar used, given or estimated (cloud units). */
   double max_rms_error {0.0};
-  /** The noise estimate of the image (cloud units). */
+  /** \brief The noise estimate of the image (cloud units). */
   double noise {0.0};
-  /** The depth step at the median depth when the depth is quantised, else 0 (cloud units). */
+  /** \brief The depth step at the median depth when the depth is quantised, else 0 (cloud units). */
   double depth_step {0.0};
-  /** Points moved by the smoothing of quantised depth (0 when it is off or the depth is not quantised). */
+  /** \brief Points moved by the smoothing of quantised depth (0 when it is off or the depth is not quantised). */
   std::size_t smoothed_points {0};
-  /** The noise the estimated thresholds used: max(noise, depth_step_noise_factor x depth_step). */
+  /** \brief The noise the estimated thresholds used: max (noise, depth_step_noise_factor x depth_step). */
   double effective_noise {0.0};
+  /** \brief Growing stages run. */
   int stages {0};
 };
 

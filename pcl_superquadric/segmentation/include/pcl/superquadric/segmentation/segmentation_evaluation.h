@@ -25,17 +25,19 @@ namespace superquadric
 /** \brief Options of the Hoover et al. (1996) evaluation. */
 struct HooverOptions
 {
-  /** Tolerance T of the region correspondences, 0.5 < T <= 1 (the paper reports curves for 0.51 .. 0.95). */
+  /** \brief Tolerance T of the region correspondences. Default 0.8; range (0.5, 1] (the paper reports curves for
+    * 0.51 .. 0.95). */
   double tolerance = 0.8;
-  /** Ground-truth regions with fewer pixels than this (after dropping ignored pixels) are ignored: their
-    * pixels are dropped from both segmentations, as if they were ignored labels (0 keeps every region). */
+  /** \brief Ground-truth regions with fewer pixels than this (after dropping ignored pixels) are ignored: their
+    * pixels are dropped from both segmentations, as if they were ignored labels. Default 100; 0 keeps every
+    * region. */
   std::size_t min_region_size = 100;
-  /** Ground-truth labels that are not regions (background, table, ...): their pixels are dropped from both
-    * segmentations. Compared with the raw ground-truth label, before \a gt_label_map. */
+  /** \brief Ground-truth labels that are not regions (background, table, ...): their pixels are dropped from both
+    * segmentations. Compared with the raw ground-truth label, before \a gt_label_map. Default {0}. */
   std::vector<std::uint32_t> ignore_labels {0};
-  /** Optional mapping of the (not ignored) raw ground-truth labels to region labels, applied before regions are
-    * formed, e.g. `[] (std::uint32_t l) { return l / 10; }` to merge the parts of an object labelled
-    * object * 10 + part. Empty: the identity. */
+  /** \brief Optional mapping of the (not ignored) raw ground-truth labels to region labels, applied before regions
+    * are formed, e.g. `[] (std::uint32_t l) { return l / 10; }` to merge the parts of an object labelled
+    * object * 10 + part. Default empty: the identity. */
   std::function<std::uint32_t (std::uint32_t)> gt_label_map;
 };
 
@@ -59,16 +61,16 @@ struct HooverRegion
   std::uint32_t label = 0;          ///< region label (ground truth: after the label map)
   std::size_t size = 0;             ///< pixels counted (ignored pixels dropped)
   HooverClass classification = HooverClass::MISSED;
-  /** The regions of the other segmentation it corresponds with (sorted): for a ground-truth region, the machine
-    * regions (one when correct, two or more when over-segmented, one when part of an under-segmentation); for a
-    * machine region the ground-truth regions. Empty for missed and noise regions. */
+  /** \brief The regions of the other segmentation it corresponds with (sorted): for a ground-truth region, the machine
+    * regions (one when correct, two or more when over-segmented, one when part of an under-segmentation); for a machine
+    * region the ground-truth regions. Empty for missed and noise regions. */
   std::vector<std::uint32_t> matched;
 };
 
 /** \brief Result of evaluateSegmentation(). */
 struct HooverResult
 {
-  double tolerance = 0.0;
+  double tolerance = 0.0;           ///< the tolerance T used
   std::size_t gt_regions = 0;       ///< ground-truth regions evaluated (not ignored, not too small)
   std::size_t machine_regions = 0;  ///< machine regions with at least one counted pixel
   std::size_t correct = 0;          ///< correct detections (instances = pairs)
@@ -82,10 +84,10 @@ struct HooverResult
   std::size_t unassigned_pixels = 0; ///< counted pixels with machine label 0 (unassigned)
   std::vector<HooverRegion> gt;     ///< ground-truth regions, by increasing label
   std::vector<HooverRegion> machine; ///< machine regions, by increasing label
-  /** correct / gt_regions (0 without ground-truth regions). */
+  /** \brief correct / gt_regions (0 without ground-truth regions). */
   double correct_fraction = 0.0;
 
-  /** One line: "hoover T=0.80: gt 12, machine 15, correct 9, over 1, under 1, missed 1, noise 3". */
+  /** \brief One line: "hoover T=0.80: gt 12, machine 15, correct 9, over 1, under 1, missed 1, noise 3". */
   std::string
   summary () const;
 };

@@ -24,9 +24,10 @@ namespace superquadric
   * planes, PCL style: setInputCloud () with an organized cloud (optionally setIndices () to restrict it),
   * parameters through setters, segment () for the point indices and the part of every selected description.
   *
-  * See recoverAndSelect () for the algorithm. Lengths are in the cloud's units; by default the distance
-  * threshold is estimated from the data (point spacing and seed-plane residuals), which suits millimetre scans
-  * and metre-scale Kinect clouds alike; set it explicitly with setDistanceThreshold () otherwise.
+  * See recoverAndSelect () for the algorithm and docs/segmentation.md. Lengths are in the cloud's units. By
+  * default the distance threshold is estimated from the image's noise, which suits millimetre scans; for
+  * Kinect-class clouds use setParameters (RecoverAndSelectParameters::forKinect ()), or set the threshold with
+  * setDistanceThreshold ().
   * \tparam PointT a point type with x, y, z
   */
 template <typename PointT>
@@ -41,44 +42,50 @@ public:
   /** \brief Segmentation with planes (the seeds' family) and superquadrics. */
   SuperquadricSegmentation ();
 
-  /** \brief Set all parameters at once. */
+  /** \brief Set all parameters at once (e.g. RecoverAndSelectParameters::forKinect ()). */
   void setParameters (const RecoverAndSelectParameters &parameters) { parameters_ = parameters; }
   /** \brief Get all parameters. */
   const RecoverAndSelectParameters &getParameters () const { return parameters_; }
 
-  /** \brief Set the distance between seed windows, pixels. */
+  /** \brief Set the distance between seed windows.
+    * \param[in] pixels default 10; >= 1 */
   void setSeedSpacing (int pixels) { parameters_.seed_spacing = pixels; }
   /** \brief Get the distance between seed windows, pixels. */
   int getSeedSpacing () const { return parameters_.seed_spacing; }
 
-  /** \brief Set the side of a seed window, pixels. */
+  /** \brief Set the side of a seed window.
+    * \param[in] pixels default 5; >= 2 */
   void setSeedWindow (int pixels) { parameters_.seed_window = pixels; }
   /** \brief Get the side of a seed window, pixels. */
   int getSeedWindow () const { return parameters_.seed_window; }
 
-  /** \brief Set the largest point-to-model distance (cloud units) of a description's points; 0 = estimate. */
+  /** \brief Set the largest point-to-model distance of a description's points (tau).
+    * \param[in] threshold cloud units, >= 0; 0 (the default) = estimated from the image's noise */
   void setDistanceThreshold (double threshold) { parameters_.distance_threshold = threshold; }
   /** \brief Get the distance threshold as set (0 = estimate); see getUsedDistanceThreshold (). */
   double getDistanceThreshold () const { return parameters_.distance_threshold; }
 
-  /** \brief Set the radius (pixels) of the edge-preserving smoothing of quantised depth done before segmenting
-    * (RecoverAndSelectParameters::smooth_radius; 0 = off, the default). It acts only on clouds whose depth is
-    * detected as quantised (Kinect-class sensors) and helps where their depth steps exceed the distance threshold. */
+  /** \brief Set the radius of the edge-preserving smoothing of quantised depth done before segmenting
+    * (RecoverAndSelectParameters::smooth_radius). It acts only on clouds whose depth is detected as quantised
+    * (Kinect-class sensors) and helps where their depth steps exceed the distance threshold.
+    * \param[in] pixels range [0, 50]; 0 (the default) = off */
   void setSmoothingRadius (int pixels) { parameters_.smooth_radius = pixels; }
-  /** \brief Get the radius of the smoothing of quantised depth (0 = off). */
+  /** \brief Get the radius of the smoothing of quantised depth, pixels (0 = off). */
   int getSmoothingRadius () const { return parameters_.smooth_radius; }
 
-  /** \brief Set the smallest part kept, points. */
+  /** \brief Set the smallest part kept.
+    * \param[in] points default 50; >= 1 */
   void setMinRegionSize (int points) { parameters_.min_region_size = points; }
   /** \brief Get the smallest part kept, points. */
   int getMinRegionSize () const { return parameters_.min_region_size; }
 
-  /** \brief Set the part model families, the seeds' family first. */
+  /** \brief Set the part model families, the seeds' family first (default: PlaneFamily, SuperquadricFamily). */
   void setFamilies (const Families &families) { families_ = families; }
   /** \brief Get the part model families. */
   const Families &getFamilies () const { return families_; }
 
-  /** \brief Set a progress callback (stage, descriptions alive, points explained). */
+  /** \brief Set a progress callback (stage, descriptions alive, points explained); called from the calling
+    * thread. */
   void setProgressCallback (const ProgressCallback &callback) { progress_ = callback; }
 
   /** \brief Segment the input.
@@ -99,7 +106,7 @@ public:
   pcl::PointCloud<pcl::PointXYZL>::Ptr
   getLabelledCloud () const;
 
-  /** \brief After segment (): the distance threshold used (estimated or set). */
+  /** \brief After segment (): the distance threshold used (estimated or set; cloud units). */
   double getUsedDistanceThreshold () const { return used_threshold_; }
 
   /** \brief After segment (): the image's noise estimate (cloud units; the median RMS residual of local quadric
@@ -108,7 +115,8 @@ public:
 
   /** \brief After segment (): the depth step at the median depth when the cloud's depth is quantised (a Kinect's
     * disparity steps, measured along the sensor's z axis from sensor_origin_ / sensor_orientation_; see
-    * depth_quantisation.h), else 0. The estimated threshold is then at least 5 x half this step. */
+    * depth_quantisation.h), else 0 (cloud units). The estimated threshold is then at least
+    * threshold_noise_factor x depth_step_noise_factor x this step (2.5 steps with the defaults). */
   double getDepthStep () const { return depth_step_; }
 
   /** \brief After segment (): the number of points the smoothing of quantised depth moved (0 when off or when the

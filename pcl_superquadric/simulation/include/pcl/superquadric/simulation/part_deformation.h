@@ -19,20 +19,21 @@ namespace superquadric
 {
 /** \brief Strength of the per-part perturbations away from the ideal model ("the figurine cannot be perfectly
   * modelled by superquadrics"). All zero = ideal parts. The random values are drawn uniformly in
-  * [-level, level] (bumps: fixed amplitude, random pattern).
+  * [-level, level] (bumps: fixed amplitude, random pattern). See
+  * docs/formats/scene_format.md#realism-part-deformations.
   */
 struct DeformationLevels
 {
-  /** Relative size jitter: a_i *= 1 + U(-size, size). */
+  /** \brief Relative size jitter: a_i *= 1 + U(-size, size). */
   double size {0.0};
-  /** Absolute shape jitter: e_i += U(-shape, shape), clamped to [0.1, max(2, e_i)]. */
+  /** \brief Absolute shape jitter: e_i += U(-shape, shape), clamped to [0.1, max(2, e_i)]. */
   double shape {0.0};
-  /** Tapering: K_x, K_y ~ U(-taper, taper), |K| <= 1. */
+  /** \brief Tapering: K_x, K_y ~ U(-taper, taper), |K| <= 1. */
   double taper {0.0};
-  /** Bending: bend angle over the half length a3, radians; curvature k = U(-bend, bend) / a3. */
+  /** \brief Bending: bend angle over the half length a3, radians; curvature k = U(-bend, bend) / a3. */
   double bend {0.0};
-  /** Surface bumps: relative radial amplitude (a fraction of the local radius: along the smallest semi-axis
-    * this is that fraction of the part's smallest size). */
+  /** \brief Surface bumps: relative radial amplitude (a fraction of the local radius: along the smallest semi-axis this
+    * is that fraction of the part's smallest size). */
   double bumps {0.0};
 
   /** \brief All zero. */
@@ -47,9 +48,13 @@ struct DeformationLevels
   * u) + phase). */
 struct BumpWave
 {
+  /** \brief Unit direction of the wave. */
   Eigen::Vector3d direction {Eigen::Vector3d::UnitZ ()};
+  /** \brief Frequency: the factor of dot(direction, u) inside the sine. */
   double frequency {1.0};
+  /** \brief Phase, radians. */
   double phase {0.0};
+  /** \brief Weight of the wave in the sum. */
   double weight {1.0};
 };
 
@@ -61,12 +66,15 @@ struct BumpWave
   */
 struct PartDeformation
 {
+  /** \brief Tapering factor K_x along local x, |K_x| <= 1. */
   double taper_x {0.0};
+  /** \brief Tapering factor K_y along local y, |K_y| <= 1. */
   double taper_y {0.0};
-  /** Curvature of the bent z axis, 1/length. */
+  /** \brief Curvature of the bent z axis, 1/length. */
   double bend_curvature {0.0};
-  /** Relative radial bump amplitude: the surface point at radius r moves by up to amplitude * r. */
+  /** \brief Relative radial bump amplitude: the surface point at radius r moves by up to amplitude * r. */
   double bump_amplitude {0.0};
+  /** \brief The sinusoids of the bump pattern. */
   std::vector<BumpWave> waves;
 
   /** \brief True when nothing is deformed. */

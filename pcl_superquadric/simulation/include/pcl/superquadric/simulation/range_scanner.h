@@ -24,7 +24,8 @@ namespace superquadric
 {
 /** \brief Label scheme of simulated scans (\c label of every pixel and of the ground-truth parts):
   * 0 = background, table and planes; object o (0-based), part p (0-based, p < 99): o * 100 + p + 1
-  * (o < 1000, so 1 .. 99999); free superquadric s: 100000 + s + 1; box b: 200000 + b + 1. */
+  * (o < 1000, so 1 .. 99999); free superquadric s: 100000 + s + 1; box b: 200000 + b + 1
+  * (docs/formats/scene_format.md#label-scheme). */
 namespace scan_labels
 {
 constexpr std::uint32_t kBackground = 0;
@@ -51,15 +52,17 @@ struct ScenePrimitive
   };
   Kind kind {Kind::SUPERQUADRIC};
   std::uint32_t label {0};
-  /** SUPERQUADRIC: the (deformed) part. */
+  /** \brief SUPERQUADRIC: the (deformed) part. */
   DeformedSuperquadric part;
-  /** BOX: pose and half extents. */
+  /** \brief BOX: the box's local-to-world pose. */
   Eigen::Isometry3d box_pose {Eigen::Isometry3d::Identity ()};
+  /** \brief BOX: half extents along the box's local axes (scene units). */
   Eigen::Vector3d half_extents {Eigen::Vector3d::Zero ()};
-  /** PLANE: a point and the unit normal. */
+  /** \brief PLANE: a point of the plane (world). */
   Eigen::Vector3d plane_point {Eigen::Vector3d::Zero ()};
+  /** \brief PLANE: the unit normal (world). */
   Eigen::Vector3d plane_normal {Eigen::Vector3d::UnitZ ()};
-  /** World bounding box (SUPERQUADRIC, BOX). */
+  /** \brief World bounding box (SUPERQUADRIC, BOX). */
   Eigen::AlignedBox3d bounds;
 
   /** \brief First hit in [t_min, t_max]; a ray starting inside a solid returns t_min. */
@@ -75,31 +78,32 @@ struct ObjectGroundTruth
   Eigen::Isometry3d pose {Eigen::Isometry3d::Identity ()};
   JointAngles joint_angles;
   std::vector<std::string> part_names;
-  /** Labels of the parts, index-aligned with the model's parts. */
+  /** \brief Labels of the parts, index-aligned with the model's parts. */
   std::vector<std::uint32_t> part_labels;
 };
 
 /** \brief Output of a simulated scan. */
 struct ScanResult
 {
-  /** Organised width x height cloud in world coordinates (row-major, row 0 at the top of the image), NaN
-    * where nothing was hit, is_dense false; sensor_origin_ / sensor_orientation_ hold the sensor pose
-    * (camera frame: x right, y down, z along the optical axis). */
+  /** \brief Organised width x height cloud in world coordinates (row-major, row 0 at the top of the image), NaN where
+    * nothing was hit, is_dense false; sensor_origin_ / sensor_orientation_ hold the sensor pose (camera frame: x right,
+    * y down, z along the optical axis). */
   pcl::PointCloud<pcl::PointXYZL> cloud;
-  /** Ground-truth parts (objects' parts, then free superquadrics, then boxes): the underlying (size/shape
-    * jittered) superquadric, label, support = number of pixels of the part, type SUPERQUADRIC. Boxes are
-    * listed as superquadrics with e1 = e2 = 0.1 and a = half extents (an approximation of the box). */
+  /** \brief Ground-truth parts (objects' parts, then free superquadrics, then boxes): the underlying (size/shape
+    * jittered) superquadric, label, support = number of pixels of the part, type SUPERQUADRIC. Boxes are listed as
+    * superquadrics with e1 = e2 = 0.1 and a = half extents (an approximation of the box). */
   std::vector<SuperquadricPart> parts;
-  /** Deformation of each ground-truth part (index-aligned with \c parts; identity for boxes). */
+  /** \brief Deformation of each ground-truth part (index-aligned with \c parts; identity for boxes). */
   std::vector<PartDeformation> deformations;
-  /** Per-object ground truth. */
+  /** \brief Per-object ground truth. */
   std::vector<ObjectGroundTruth> objects;
-  /** Pixels hit on the planes (label 0). */
+  /** \brief Pixels hit on the planes (label 0). */
   std::size_t plane_pixels {0};
-  /** Pixels dropped by projector shadows. */
+  /** \brief Pixels dropped by projector shadows. */
   std::size_t shadowed_pixels {0};
-  /** KINECT sensor: pixels dropped next to depth jumps, and for depth outside [min_depth, max_depth]. */
+  /** \brief KINECT sensor: pixels dropped next to depth jumps. */
   std::size_t edge_pixels {0};
+  /** \brief KINECT sensor: pixels dropped for a depth outside [min_depth, max_depth]. */
   std::size_t out_of_range_pixels {0};
 };
 
@@ -117,13 +121,19 @@ public:
     * \return false with \a error when the scene cannot be rendered */
   bool setScene (const SceneDescription &scene, std::string &error);
 
-  /** \brief Render. \param[in] threads OpenMP threads, 0 = the OpenMP default. */
+  /** \brief Render the scene set with setScene().
+    * \param[out] result the scan and its ground truth
+    * \param[out] error the reason when false is returned
+    * \param[in] threads OpenMP threads, 0 (the default) = the OpenMP default; the output does not depend on it
+    * \return false when no scene is set or the scan fails */
   bool scan (ScanResult &result, std::string &error, int threads = 0) const;
 
   /** \brief The primitives of the current scene. */
   const std::vector<ScenePrimitive> &primitives () const { return primitives_; }
 
-  /** \brief Nearest hit among all primitives in [t_min, t_max]. \param[out] label the label of the hit.
+  /** \brief Nearest hit among all primitives in [t_min, t_max] along origin + t direction.
+    * \param[out] t the ray parameter of the hit
+    * \param[out] label the label of the hit
     * \return true on a hit */
   bool castRay (const Eigen::Vector3d &origin, const Eigen::Vector3d &direction, double t_min, double t_max,
                 double &t, std::uint32_t &label) const;

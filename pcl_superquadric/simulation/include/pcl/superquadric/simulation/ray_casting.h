@@ -19,15 +19,17 @@ namespace superquadric
 /** \brief Options of the first-root search of an implicit function along a ray segment. */
 struct RootSearchOptions
 {
-  /** Uniform samples of the segment before refinement (brackets the first sign change). */
+  /** \brief Uniform samples of the segment before refinement (brackets the first sign change). Default 64; values
+    * below 2 count as 2. */
   int samples {64};
-  /** Relative tolerance on the ray parameter t of the root: |dt| <= tolerance * max(1, |t|). */
+  /** \brief Relative tolerance on the ray parameter t of the root: |dt| <= tolerance * max(1, |t|). Default 1e-9;
+    * > 0. */
   double relative_tolerance {1e-9};
-  /** Largest number of refinement (Illinois) and golden-section iterations. */
+  /** \brief Largest number of refinement (Illinois) and golden-section iterations. Default 100; >= 0. */
   int max_iterations {100};
-  /** The golden-section search for the minimum of f (grazing rays) stops when its bracket is shorter than this
-    * fraction of the segment (or the relative tolerance): f is quadratic near its minimum, so the minimum's
-    * value is then known to about (1e-5)^2 of f's curvature scale. */
+  /** \brief The golden-section search for the minimum of f (grazing rays) stops when its bracket is shorter than
+    * this fraction of the segment (or the relative tolerance): f is quadratic near its minimum, so the minimum's
+    * value is then known to about (1e-5)^2 of f's curvature scale. Default 1e-5; > 0. */
   double grazing_tolerance {1e-5};
 };
 

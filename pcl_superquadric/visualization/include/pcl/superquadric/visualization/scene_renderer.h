@@ -41,12 +41,12 @@ struct Camera
 /** \brief How cloud points are coloured. */
 enum class PointColoring
 {
-  /** By the \c label field when the cloud has one, else by the \c rgb / \c rgba field when it has one,
-    * else by depth. */
+  /** \brief By the \c label field when the cloud has one, else by the \c rgb / \c rgba field when it has one, else by
+    * depth. */
   AUTO,
-  /** By the distance from RenderOptions::sensor_origin, through depthColor(). */
+  /** \brief By the distance from RenderOptions::sensor_origin, through depthColor(). */
   DEPTH,
-  /** All points RenderOptions::point_color. */
+  /** \brief All points RenderOptions::point_color. */
   SINGLE
 };
 
@@ -63,21 +63,21 @@ enum class PointColoring
   */
 struct RenderOptions
 {
-  /** \brief Image width in pixels. */
+  /** \brief Image width in pixels. Default 1024; > 0. */
   int width {1024};
-  /** \brief Image height in pixels. */
+  /** \brief Image height in pixels. Default 768; > 0. */
   int height {768};
-  /** \brief Background colour, RGB in [0, 1]. */
+  /** \brief Background colour, RGB in [0, 1]. Default white. */
   Eigen::Vector3d background {1.0, 1.0, 1.0};
-  /** \brief Rendered size of cloud points in pixels. */
+  /** \brief Rendered size of cloud points in pixels. Default 2. */
   double point_size {2.0};
-  /** \brief Opacity of superquadric and plane surfaces, in [0, 1]. */
+  /** \brief Opacity of superquadric and plane surfaces, in [0, 1]. Default 0.45. */
   double surface_opacity {0.45};
-  /** \brief Latitude (eta) subdivisions of the superquadric surface mesh. */
+  /** \brief Latitude (eta) subdivisions of the superquadric surface mesh. Default 48. */
   int surface_resolution_eta {48};
-  /** \brief Longitude (omega) subdivisions of the superquadric surface mesh. */
+  /** \brief Longitude (omega) subdivisions of the superquadric surface mesh. Default 96. */
   int surface_resolution_omega {96};
-  /** \brief Point colouring mode, applied when a cloud is added. */
+  /** \brief Point colouring mode, applied when a cloud is added. Default AUTO. */
   PointColoring point_coloring {PointColoring::AUTO};
   /** \brief Point colour for PointColoring::SINGLE, RGB in [0, 1]. */
   Eigen::Vector3d point_color {0.15, 0.35, 0.75};
@@ -85,7 +85,7 @@ struct RenderOptions
   Eigen::Vector3d sensor_origin {Eigen::Vector3d::Zero ()};
   /** \brief Sensor orientation (as in a PCD header's VIEWPOINT), used for the default view's up direction. */
   Eigen::Matrix3d sensor_orientation {Eigen::Matrix3d::Identity ()};
-  /** \brief Vertical field of view of the default camera, in degrees. */
+  /** \brief Vertical field of view of the default camera, in degrees. Default 30. */
   double view_angle {30.0};
   /** \brief Explicit camera; when unset the default sensor-like camera described above is used. */
   std::optional<Camera> camera;
@@ -94,8 +94,11 @@ struct RenderOptions
 /** \brief A rendered RGB image, rows from the top, 3 bytes per pixel. */
 struct Image
 {
+  /** \brief Width in pixels. */
   int width {0};
+  /** \brief Height in pixels. */
   int height {0};
+  /** \brief width x height x 3 bytes, R G B per pixel, rows from the top. */
   std::vector<std::uint8_t> rgb;
 
   /** \brief Colour of pixel (\a col, \a row), row 0 at the top. */
@@ -218,7 +221,8 @@ public:
     * child process, so that even a crash inside the GL driver (Mesa can crash when the X server dies during its
     * GLX set-up) becomes an error; with other threads running it stays in this process, where such driver
     * crashes cannot be caught. Transient connection refusals (an X server without -noreset, e.g. xvfb-run's,
-    * resets when its last client disconnects) are retried for a few seconds.
+    * resets when its last client disconnects) are retried for a few seconds. See
+    * docs/development.md#rendering-and-the-x-display.
     * \param[out] image the rendered image (options' width x height)
     * \param[out] error the reason when false is returned (e.g. no display, no OpenGL, VTK error)
     * \return true on success
