@@ -1,5 +1,5 @@
 /*
- * pcl_sq_make_model: a one-part object model (JSON, docs/object_model_format.md) from a fitted superquadric
+ * pcl_sq_make_model: a one-part object model (JSON, docs/formats/object_model_format.md) from a fitted superquadric
  * (e.g. pcl_sq_fit of a single object's cloud), with constraint intervals around the fit.
  */
 #include "option_table.h"

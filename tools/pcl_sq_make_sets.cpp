@@ -746,7 +746,7 @@ main (int argc, char **argv)
       "Usage: pcl_sq_make_sets out_dir [options]\n\n"
       "Scans are 450 x 450, range noise 0.2 mm, projector shadows on; the 'simple' set uses ideal parts.\n"
       "-sensor kinect: the set 'tabletop' (12 scenes, -sets tabletop), units m, the scene files' \"sensor\":\n"
-      "{\"model\": \"kinect\"} defaults (docs/scene_format.md): depth noise 1.425e-3 z^2, 1/8 px disparity steps,\n"
+      "{\"model\": \"kinect\"} defaults (docs/formats/scene_format.md): depth noise 1.425e-3 z^2, 1/8 px disparity steps,\n"
       "depth 0.5-4 m, no depth at edges, IR projector shadows. people_learn (40 scans) and people (20 scenes, 1-5\n"
       "people, clutter): the human model (human.json in -models) 2.4-3.8 m from a sensor 1-1.6 m high; people\n"
       "also writes X.people.json (per person and part: pixels in the scan, pixels when alone; fully_visible).\n");

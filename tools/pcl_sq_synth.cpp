@@ -34,7 +34,7 @@ usage ()
       text, sizeof (text),
       "Simulate a range scan (structured-light scanner, one ray per pixel) of a JSON scene, with ground truth.\n\n"
       "Usage: pcl_sq_synth scene.json out.pcd [options]\n\n"
-      "Scene defaults (docs/scene_format.md): %dx%d pixels, sensor at (%g, %g, %g) looking at (%g, %g, %g),\n"
+      "Scene defaults (docs/formats/scene_format.md): %dx%d pixels, sensor at (%g, %g, %g) looking at (%g, %g, %g),\n"
       "fov %g deg, max range %g, units mm, no noise, no shadows, ideal parts, seed 1.\n"
       "With \"sensor\": {\"model\": \"kinect\"} (metres): 640x480, fov 57.8 deg, depth noise %g z^2, disparity\n"
       "quantised to %g px (focal %g px, baseline %g), depth in [%g, %g], edge pixels (jump > %g z) dropped,\n"

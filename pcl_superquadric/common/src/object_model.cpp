@@ -3,7 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 /*
- * Part-level object model files (JSON), see also docs/object_model_format.md.
+ * Part-level object model files (JSON), see also docs/formats/object_model_format.md.
  *
  *   {
  *     "format": "pcl_superquadric.object_model",      required, exactly this string
